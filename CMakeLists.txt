@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.20)
+project(skewframe VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+
+option(SKEWFRAME_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Gmsh REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_path(LBFGSPP_INCLUDE_DIR LBFGS.h PATH_SUFFIXES include REQUIRED)
+
+file(GLOB_RECURSE SKEWFRAME_SOURCES CONFIGURE_DEPENDS src/skewframe/*.cpp)
+add_library(skewframe_lib STATIC ${SKEWFRAME_SOURCES})
+target_include_directories(skewframe_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${LBFGSPP_INCLUDE_DIR})
+target_link_libraries(skewframe_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Gmsh::Gmsh PkgConfig::CAIRO)
+target_compile_options(skewframe_lib PRIVATE -Wall -Wextra)
+set_target_properties(skewframe_lib PROPERTIES OUTPUT_NAME skewframe)
+
+add_executable(skewframe cli/main.cpp)
+target_link_libraries(skewframe PRIVATE skewframe_lib CLI11::CLI11)
+set_target_properties(skewframe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+if(SKEWFRAME_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,32 @@
+// Singularities of a 2D frame field (MATH.md sec. 6).
+// For each interior vertex, walk its ring of triangles; across each edge match the two
+// lines of the next frame to the tracked ones (the permutation with the smallest
+// squared rotation, each rotation taken in (-pi/2, pi/2]), and accumulate the rotation
+// of both tracked directions. The index is (rot(u) + rot(v)) / (4 pi): a multiple of
+// 1/4 even when the loop swaps the two skewed directions.
+#pragma once
+#include <vector>
+
+#include "skewframe/core/types.h"
+#include "skewframe/field/frame_field_2d.h"
+#include "skewframe/mesh/tri_mesh.h"
+#include "skewframe/mesh/tri_topology.h"
+
+namespace skewframe {
+
+struct Singularity2D {
+  int vertex = -1;
+  double index = 0;  // a multiple of 1/4
+  Vec2 position;     // in the plane frame (mesh.plane.to3d for 3D)
+  bool boundary = false;
+};
+
+// Index of the field around interior vertex v, in quarters (an integer).
+int vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                             const FrameField2D& field, int v);
+
+// All interior vertices with a non-zero index.
+std::vector<Singularity2D> singularities_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                                            const FrameField2D& field);
+
+}  // namespace skewframe

@@ -1,0 +1,58 @@
+// Constraints of a 2D frame field (MATH.md sec. 5, Desobry et al. Sec. 2.4):
+//  - a triangle with a boundary edge has one direction fixed to that edge's tangent;
+//    two boundary edges of one triangle meeting almost straight (turning below the
+//    feature angle) count as one constraint (their mean tangent);
+//  - every triangle incident to a sharp corner vertex has both directions fixed to the
+//    two corner tangents;
+//  - user constraints (a file, see read_user_constraints_2d) win over boundary ones.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "skewframe/core/types.h"
+#include "skewframe/mesh/tri_mesh.h"
+#include "skewframe/mesh/tri_topology.h"
+
+namespace skewframe {
+
+enum class ConstraintSource { None = 0, Boundary = 1, Corner = 2, User = 3 };
+
+struct FacetConstraint2D {
+  int count = 0;                  // 0, 1 or 2 fixed directions
+  std::array<Vec2, 2> dir{};      // fixed unit directions (sign irrelevant)
+  ConstraintSource source = ConstraintSource::None;
+};
+
+struct Constraints2D {
+  std::vector<FacetConstraint2D> facets;  // #F
+  std::vector<int> corner_vertices;       // sharp corners found (vertex ids)
+  int fixed_directions() const;
+  int constrained_facets() const;
+};
+
+struct ConstraintOptions2D {
+  double feature_angle_deg = 30.0;  // a boundary vertex turning at least this much is a corner
+};
+
+// Sharp corners of the boundary loops. A vertex is a corner when its turning angle
+// reaches the feature angle, except inside a uniformly turning run (both neighbours
+// turn the same way by at least half as much: a discretized curve), where only a
+// turning of at least max(2 * feature angle, 60 deg) counts. Corner hints from the file
+// (point elements) are corners whatever their angle, unless they turn by less than 1 deg.
+std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                                   const ConstraintOptions2D& opt);
+
+Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                                      const ConstraintOptions2D& opt);
+
+// User constraints file: one line per facet, `facet_id angle_deg [angle_deg]`, angles in
+// degrees from the x axis of the mesh's plane frame (the input's x axis for meshes in
+// the z = const plane), '#' starts a comment, blank lines are ignored. Facet ids are
+// 0-based in the order of the input's triangles. Throws InputError naming the file and
+// line for malformed lines, out-of-range ids, non-finite angles, repeated facets, and
+// two directions closer than 1 deg (linearly dependent).
+void apply_user_constraints_2d(const std::string& path, const TriMesh2D& mesh,
+                               Constraints2D& constraints);
+
+}  // namespace skewframe

@@ -1,0 +1,42 @@
+// Writers of a 2D field result: VTU for ParaView, a gmsh .msh with element data views,
+// a plain text field file, and a PNG picture (drawn with cairo).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "skewframe/analysis/singularities_2d.h"
+#include "skewframe/field/constraints_2d.h"
+#include "skewframe/field/frame_field_2d.h"
+#include "skewframe/mesh/tri_mesh.h"
+#include "skewframe/mesh/tri_topology.h"
+
+namespace skewframe {
+
+struct FieldView2D {
+  const TriMesh2D& mesh;
+  const TriTopology& topo;
+  const FrameField2D& field;
+  const Constraints2D& constraints;
+  const std::vector<Singularity2D>& singularities;
+  const std::vector<double>& energy_density;  // #F, smoothness energy per facet
+};
+
+// VTK XML unstructured grid (ASCII): triangles in 3D (mesh.plane.to3d) with cell data
+// u, v (3D unit vectors), angle_deg (acute angle between them), energy_density,
+// fixed (number of fixed directions).
+void write_field_vtu_2d(const std::string& path, const FieldView2D& view);
+// Singularities as VTK vertices with point data `index`.
+void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view);
+// gmsh .msh (4.1) with the mesh and element data views u, v, angle_deg.
+void write_field_msh_2d(const std::string& path, const FieldView2D& view);
+// Plain text, one line per facet (format in README "File formats").
+void write_field_txt_2d(const std::string& path, const FieldView2D& view);
+
+struct RenderOptions2D {
+  int long_side_px = 1600;
+  int max_crosses = 2500;  // frames drawn on a subsample of at most this many facets
+};
+void render_field_png_2d(const std::string& path, const FieldView2D& view,
+                         const RenderOptions2D& opt = {});
+
+}  // namespace skewframe

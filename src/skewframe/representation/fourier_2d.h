@@ -1,0 +1,50 @@
+// Fourier coefficients of a 2D frame (Desobry et al., "Designing 2D and 3D
+// Non-Orthogonal Frame Fields", Eqs. 4, 5, 7, 8; MATH.md sec. 2).
+//
+// A frame {+-u, +-v} with u = (cos a, sin a), v = (cos b, sin b) is the polynomial
+// p(s) = <u,s>^4 + <v,s>^4 on the unit circle. Its non-constant Fourier coefficients,
+// scaled by 8 (Eq. 4), are
+//     c2 = 4 (cos 2a + cos 2b, sin 2a + sin 2b),   c4 = (cos 4a + cos 4b, sin 4a + sin 4b).
+// In the double-angle variables ub = (cos 2a, sin 2a), vb (Sec. 2.3):
+//     c2 = 4 (ub + vb)
+//     c4, paper form (Eq. 5):  (2 ub1^2 + 2 vb1^2 - 2, 2 ub1 ub2 + 2 vb1 vb2)
+//     c4, equivariant form:    (ub1^2 - ub2^2 + vb1^2 - vb2^2, 2 ub1 ub2 + 2 vb1 vb2)
+// (equal for unit ub, vb; only the equivariant one commutes with rotations when
+// |ub| != 1). The PolyVector variant (Eqs. 7-8) uses
+//     ct2 = 2 (ub + vb),   ct4 = 2 ub * vb (complex product).
+// This module is the only place these formulas live; energies and analysis call it.
+#pragma once
+#include <Eigen/Core>
+
+#include "skewframe/core/types.h"
+
+namespace skewframe {
+
+enum class C4Form { Paper, Equivariant };
+enum class Coefficients2D { Ours, PolyVector };
+
+struct FourierOptions {
+  C4Form c4 = C4Form::Equivariant;
+  Coefficients2D kind = Coefficients2D::Ours;
+};
+
+using Vec4 = Eigen::Matrix<double, 4, 1>;
+using Mat4 = Eigen::Matrix<double, 4, 4>;
+
+// Coefficient vector (c2_x, c2_y, c4_x, c4_y) of a frame given in double-angle
+// variables, for any (not necessarily unit) ub, vb.
+Vec4 frame_coefficients_2d(const Vec2& ub, const Vec2& vb, const FourierOptions& opt);
+
+// Jacobian d(c2, c4) / d(ub1, ub2, vb1, vb2), row i = coefficient i.
+Mat4 frame_coefficients_jacobian_2d(const Vec2& ub, const Vec2& vb, const FourierOptions& opt);
+
+// Eq. 4 directly from the direction angles (reference for tests).
+Vec4 frame_coefficients_from_angles_2d(double a, double b);
+
+// Band-weighted squared distance lambda |c2_i - c2_j|^2 + |c4_i - c4_j|^2.
+inline double band_distance2(const Vec4& ci, const Vec4& cj, double lambda) {
+  const Vec4 d = ci - cj;
+  return lambda * d.head<2>().squaredNorm() + d.tail<2>().squaredNorm();
+}
+
+}  // namespace skewframe
