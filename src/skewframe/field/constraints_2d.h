@@ -38,8 +38,9 @@ struct ConstraintOptions2D {
 // Sharp corners of the boundary loops. A vertex is a corner when its turning angle
 // reaches the feature angle, except inside a uniformly turning run (both neighbours
 // turn the same way by at least half as much: a discretized curve), where only a
-// turning of at least max(2 * feature angle, 60 deg) counts. Corner hints from the file
-// (point elements) are corners whatever their angle, unless they turn by less than 1 deg.
+// turning of at least max(2 * feature angle, 60 deg) counts. So a circle meshed with
+// 12 segments (30 deg at every vertex) has no corner, while a rhombus's 150 deg corners
+// (30 deg turning between straight sides) are corners.
 std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& topo,
                                    const ConstraintOptions2D& opt);
 

@@ -1,0 +1,185 @@
+// Boundary, sharp-corner and user constraints of 2D frame fields (Desobry et al.,
+// Sec. 2.4 "boundary alignment" and "sharp features"; MATH.md sec. 5).
+#include "skewframe/field/constraints_2d.h"
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "skewframe/core/errors.h"
+
+namespace skewframe {
+
+int Constraints2D::fixed_directions() const {
+  int n = 0;
+  for (const auto& f : facets) n += f.count;
+  return n;
+}
+
+int Constraints2D::constrained_facets() const {
+  int n = 0;
+  for (const auto& f : facets) n += f.count > 0;
+  return n;
+}
+
+namespace {
+
+// Signed turning angle at b of the polyline a -> b -> c, in (-pi, pi].
+double turning(const Vec2& a, const Vec2& b, const Vec2& c) {
+  const Vec2 t1 = b - a, t2 = c - b;
+  return std::atan2(t1.x() * t2.y() - t1.y() * t2.x(), t1.dot(t2));
+}
+
+// Angle in [0, pi/2] between two lines.
+double line_gap(const Vec2& a, const Vec2& b) {
+  const double c = std::abs(a.normalized().dot(b.normalized()));
+  return std::acos(std::min(1.0, c));
+}
+
+struct CornerInfo {
+  Vec2 t_in, t_out;
+};
+
+}  // namespace
+
+std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                                   const ConstraintOptions2D& opt) {
+  const double fa = deg2rad(opt.feature_angle_deg);
+  const double run_threshold = std::max(2 * fa, deg2rad(60.0));
+  std::vector<int> corners;
+  for (const auto& loop : topo.boundary_loops) {
+    const int n = static_cast<int>(loop.size());
+    std::vector<double> th(n);
+    for (int i = 0; i < n; ++i) {
+      th[i] = turning(mesh.vertices[loop[(i + n - 1) % n]], mesh.vertices[loop[i]],
+                      mesh.vertices[loop[(i + 1) % n]]);
+    }
+    for (int i = 0; i < n; ++i) {
+      const double a = std::abs(th[i]);
+      if (a < fa - 1e-9) continue;
+      const double p = th[(i + n - 1) % n], q = th[(i + 1) % n];
+      const bool uniform_run = p * th[i] > 0 && q * th[i] > 0 && std::abs(p) >= 0.5 * a &&
+                               std::abs(q) >= 0.5 * a;
+      if (uniform_run && a < run_threshold - 1e-9) continue;
+      corners.push_back(loop[i]);
+    }
+  }
+  return corners;
+}
+
+Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                                      const ConstraintOptions2D& opt) {
+  Constraints2D C;
+  C.facets.assign(mesh.num_facets(), {});
+  const double fa = deg2rad(opt.feature_angle_deg);
+  // Boundary edges: tangent along the loop direction (domain on the left).
+  std::vector<std::vector<Vec2>> tangents(mesh.num_facets());
+  for (int e : topo.boundary_edges) {
+    const int t = topo.edge_tris[e][0];
+    const auto& f = mesh.triangles[t];
+    int k = 0;
+    while (topo.tri_edges[t][k] != e) ++k;
+    tangents[t].push_back((mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[f[k]]).normalized());
+  }
+  for (int t = 0; t < mesh.num_facets(); ++t) {
+    auto& ts = tangents[t];
+    if (ts.empty()) continue;
+    // Merge tangents that turn by less than the feature angle (one smooth boundary).
+    std::vector<Vec2> merged;
+    for (const Vec2& d : ts) {
+      bool done = false;
+      for (Vec2& m : merged) {
+        if (std::acos(std::clamp(m.normalized().dot(d), -1.0, 1.0)) < fa) {
+          m += d;
+          done = true;
+          break;
+        }
+      }
+      if (!done) merged.push_back(d);
+    }
+    auto& fc = C.facets[t];
+    fc.source = ConstraintSource::Boundary;
+    fc.count = 0;
+    for (const Vec2& m : merged) {
+      if (fc.count == 2) break;
+      if (fc.count == 1 && line_gap(fc.dir[0], m) < deg2rad(1.0)) continue;
+      fc.dir[fc.count++] = m.normalized();
+    }
+  }
+  // Sharp corners: every incident triangle takes both corner tangents.
+  C.corner_vertices = detect_corners_2d(mesh, topo, opt);
+  std::vector<char> taken(mesh.num_facets(), 0);
+  for (const auto& loop : topo.boundary_loops) {
+    const int n = static_cast<int>(loop.size());
+    for (int i = 0; i < n; ++i) {
+      const int v = loop[i];
+      if (std::find(C.corner_vertices.begin(), C.corner_vertices.end(), v) == C.corner_vertices.end()) continue;
+      const Vec2 t_in = (mesh.vertices[v] - mesh.vertices[loop[(i + n - 1) % n]]).normalized();
+      const Vec2 t_out = (mesh.vertices[loop[(i + 1) % n]] - mesh.vertices[v]).normalized();
+      for (int t : topo.vertex_tris[v]) {
+        if (taken[t]) continue;  // a triangle at two corners keeps the first one
+        taken[t] = 1;
+        auto& fc = C.facets[t];
+        fc.source = ConstraintSource::Corner;
+        fc.dir[0] = t_in;
+        fc.count = 1;
+        if (line_gap(t_in, t_out) >= deg2rad(1.0)) fc.dir[fc.count++] = t_out;
+      }
+    }
+  }
+  return C;
+}
+
+void apply_user_constraints_2d(const std::string& path, const TriMesh2D& mesh,
+                               Constraints2D& C) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the constraints file");
+  std::vector<char> seen(mesh.num_facets(), 0);
+  std::string line;
+  int lineno = 0;
+  auto fail = [&](const std::string& what) {
+    throw InputError(path + ": line " + std::to_string(lineno) + ": " + what);
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (auto h = line.find('#'); h != std::string::npos) line.erase(h);
+    std::istringstream ls(line);
+    std::vector<std::string> tok;
+    for (std::string s; ls >> s;) tok.push_back(s);
+    if (tok.empty()) continue;
+    if (tok.size() < 2 || tok.size() > 3) fail("expected 'facet_id angle_deg [angle_deg]'");
+    long long id;
+    std::size_t used = 0;
+    try {
+      id = std::stoll(tok[0], &used);
+    } catch (...) {
+      fail("facet id '" + tok[0] + "' is not an integer");
+    }
+    if (used != tok[0].size()) fail("facet id '" + tok[0] + "' is not an integer");
+    if (id < 0 || id >= mesh.num_facets()) {
+      fail("facet id " + tok[0] + " out of range (the mesh has " + std::to_string(mesh.num_facets()) + " facets)");
+    }
+    if (seen[id]) fail("facet " + tok[0] + " is constrained twice");
+    seen[id] = 1;
+    FacetConstraint2D fc;
+    fc.source = ConstraintSource::User;
+    for (std::size_t k = 1; k < tok.size(); ++k) {
+      double a;
+      try {
+        a = std::stod(tok[k], &used);
+      } catch (...) {
+        fail("angle '" + tok[k] + "' is not a number");
+      }
+      if (used != tok[k].size()) fail("angle '" + tok[k] + "' is not a number");
+      if (!std::isfinite(a)) fail("angle '" + tok[k] + "' is not finite");
+      fc.dir[fc.count++] = Vec2(std::cos(deg2rad(a)), std::sin(deg2rad(a)));
+    }
+    if (fc.count == 2 && line_gap(fc.dir[0], fc.dir[1]) < deg2rad(1.0)) {
+      fail("the two directions of facet " + tok[0] + " are parallel (closer than 1 deg)");
+    }
+    C.facets[id] = fc;
+  }
+  if (in.bad()) throw InputError(path + ": read error");
+}
+
+}  // namespace skewframe

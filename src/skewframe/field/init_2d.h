@@ -1,0 +1,36 @@
+// Initial 2D fields for the MBO scheme (Desobry et al. Sec. 2.3, "initialization";
+// MATH.md sec. 4):
+//  - Smooth: the smoothest orthogonal cross field. In the complex representation
+//    z = e^{4ia} (Knoeppel et al. / Bommes et al. style), minimize sum_E w_ij |z_i - z_j|^2
+//    with z fixed to dir^4 on constrained facets (one sparse linear solve, shared by
+//    the real and imaginary parts), then z / |z|; frames {a, a + pi/2}.
+//  - RandomOrthogonal: a random cross per facet (the paper's Fig. 13, "random").
+//  - Random: two independent random directions per facet, possibly nearly flat
+//    (Fig. 13, the degenerate start).
+// Fixed directions are then imposed exactly (apply_constraints_2d).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "skewframe/field/constraints_2d.h"
+#include "skewframe/field/energy_2d.h"
+#include "skewframe/field/frame_field_2d.h"
+
+namespace skewframe {
+
+enum class InitKind { Smooth, RandomOrthogonal, Random };
+
+struct InitOptions2D {
+  InitKind kind = InitKind::Smooth;
+  std::uint64_t seed = 1;
+};
+
+FrameField2D init_field_2d(int num_facets, const std::vector<FacetPair>& pairs,
+                           const Constraints2D& constraints, const InitOptions2D& opt);
+
+// Sets the fixed directions of every constrained facet; a facet with one fixed
+// direction keeps its other direction unless it would coincide with the fixed one
+// (then it is made orthogonal).
+void apply_constraints_2d(FrameField2D& field, const Constraints2D& constraints);
+
+}  // namespace skewframe

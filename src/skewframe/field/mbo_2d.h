@@ -1,0 +1,56 @@
+// MBO optimization of a 2D non-orthogonal frame field (Desobry et al., Eq. 6;
+// MATH.md sec. 4). Each iteration:
+//   1. diffusion: x_{n+1} = argmin_x E_s(x) + b E_b(x) + tau |x - x_n|^2 over the free
+//      directions (fixed ones held exactly), by L-BFGS (LBFGSpp);
+//   2. renormalization of every free direction to unit length.
+// Step control (ours): if an iteration raises E_s (at unit vectors) by more than the
+// tolerance, it is undone and retried with tau doubled (a shorter step); after an
+// accepted step tau relaxes back toward its nominal value. So E_s never rises.
+// Stop rule: the mean decrease over the last `window` iterations falls below
+// `tolerance * E + absolute_tolerance * E_0`, or E <= absolute_tolerance * E_0, or the
+// iteration cap. The window keeps the scheme going across plateaus where the
+// energy decreases slowly but steadily (MATH.md sec. 7: the rhombus plateau).
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "skewframe/field/constraints_2d.h"
+#include "skewframe/field/energy_2d.h"
+#include "skewframe/field/frame_field_2d.h"
+
+namespace skewframe {
+
+struct MboOptions2D {
+  double tau = 0.5;                 // proximal weight (paper: 1/2)
+  double b = 10;                    // unit-norm weight on boundary facets (paper: 10)
+  int max_iterations = 1000;        // MBO iteration cap
+  double tolerance = 1e-6;          // relative mean decrease per iteration to stop at
+  double absolute_tolerance = 1e-12;  // relative to the initial energy
+  int window = 10;                  // iterations the mean decrease is taken over
+  int inner_max_iterations = 50;    // L-BFGS iterations per diffusion step
+  double inner_tolerance = 1e-8;    // L-BFGS relative gradient tolerance
+  std::function<void(int iter, double energy, double rel_change, double seconds)> on_iteration;
+};
+
+struct MboIteration {
+  int iteration;
+  double energy;    // E_s at unit vectors after the step
+  double tau;       // tau used for the accepted step
+  int inner_iterations;
+};
+
+struct MboResult2D {
+  FrameField2D field;
+  double initial_energy = 0;
+  double final_energy = 0;
+  std::vector<MboIteration> iterations;
+  int rejected_steps = 0;
+  std::string stop_reason;  // "converged", "zero energy", "iteration cap"
+};
+
+MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D& energy,
+                            const std::vector<int>& boundary_slots, const Constraints2D& constraints,
+                            const MboOptions2D& opt);
+
+}  // namespace skewframe
