@@ -1,0 +1,45 @@
+// The 2D pipeline as one library call: topology, constraints, initialization, MBO
+// optimization and analysis of a planar triangle mesh. The CLI only fills the options,
+// reads, calls this, and writes.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "skewframe/analysis/frame_stats_2d.h"
+#include "skewframe/analysis/singularities_2d.h"
+#include "skewframe/field/constraints_2d.h"
+#include "skewframe/field/energy_2d.h"
+#include "skewframe/field/init_2d.h"
+#include "skewframe/field/mbo_2d.h"
+#include "skewframe/mesh/tri_mesh.h"
+#include "skewframe/mesh/tri_topology.h"
+
+namespace skewframe {
+
+struct FieldOptions2D {
+  double lambda = 1.5;                 // band-2 weight; 1 = geometric L2 distance (paper: 1.5)
+  FourierOptions fourier;              // c4 form and ours / PolyVector coefficients
+  PairWeighting weights = PairWeighting::Uniform;
+  ConstraintOptions2D constraints;
+  std::string constraints_file;        // optional user constraints (see constraints_2d.h)
+  InitOptions2D init;
+  MboOptions2D mbo;
+};
+
+struct FieldResult2D {
+  TriMesh2D mesh;
+  TriTopology topo;
+  Constraints2D constraints;
+  FrameField2D initial, field;
+  MboResult2D mbo;
+  EnergyBands initial_bands, final_bands;
+  std::vector<double> energy_density;  // #F
+  std::vector<Singularity2D> singularities;
+  FrameStats2D stats;
+  std::map<std::string, double> timings_s;  // constraints, init, optimize, analysis
+};
+
+FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& opt);
+
+}  // namespace skewframe
