@@ -1,5 +1,6 @@
 // Writers of a 2D field result: VTU for ParaView, a gmsh .msh with element data views,
 // a plain text field file, and a PNG picture (drawn with cairo).
+// All writers throw OutputError (io/output_error.h) when the file cannot be written.
 #pragma once
 #include <string>
 #include <vector>
@@ -19,6 +20,7 @@ struct FieldView2D {
   const Constraints2D& constraints;
   const std::vector<Singularity2D>& singularities;
   const std::vector<double>& energy_density;  // #F, smoothness energy per facet
+  // (empty constraints.facets / energy_density are written as zeros)
 };
 
 // VTK XML unstructured grid (ASCII): triangles in 3D (mesh.plane.to3d) with cell data
@@ -36,7 +38,13 @@ struct RenderOptions2D {
   int long_side_px = 1600;
   int max_crosses = 2500;  // frames drawn on a subsample of at most this many facets
 };
+// The picture is long_side_px (clamped to [1000, 16384]) pixels on its long side.
 void render_field_png_2d(const std::string& path, const FieldView2D& view,
                          const RenderOptions2D& opt = {});
+// The facets that carry a cross in the picture (sorted): on a square grid over the
+// domain, the facet whose centroid is closest to each cell centre; at most max_crosses.
+// `spacing` receives the grid spacing (the crosses are 0.8 * spacing long).
+std::vector<int> render_cross_facets_2d(const TriMesh2D& mesh, int max_crosses,
+                                        double* spacing = nullptr);
 
 }  // namespace skewframe
