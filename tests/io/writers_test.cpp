@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "skewframe/io/field_outputs_2d.h"
+#include "skewframe/io/gmsh_session.h"
 #include "skewframe/io/output_error.h"
 
 namespace fs = std::filesystem;
@@ -196,24 +197,20 @@ TEST_F(WritersTest, GmshFieldOpensWithThreeViews) {
   const Scene s(6, 4, 2.0, 1.0, /*tilted=*/true);
   const std::string file = path("field.msh");
   testing::internal::CaptureStdout();
-  write_field_msh_2d(file, s.view());
+  testing::internal::CaptureStderr();
+  write_field_msh_2d(file, s.view());  // in a session of its own
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
   EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
-
-  // The writer leaves no views and no extra model behind.
-  std::vector<int> tags;
-  gmsh::view::getTags(tags);
-  EXPECT_TRUE(tags.empty());
-  std::vector<std::string> models;
-  gmsh::model::list(models);
-  for (const auto& m : models) EXPECT_NE(m, "skewframe_field");
 
   const std::string text = read_text(file);
   EXPECT_EQ(text.rfind("$MeshFormat\n4.1 0", 0), 0u);
   EXPECT_EQ(count(text, "$Nodes"), 1);  // the mesh is written once
   EXPECT_EQ(count(text, "$ElementData"), 3);
 
-  gmsh::option::setNumber("General.Terminal", 0);
+  GmshSession session;
   gmsh::open(file);
+  EXPECT_TRUE(session.errors().empty());
+  std::vector<int> tags;
   gmsh::view::getTags(tags);
   ASSERT_EQ(tags.size(), 3u);
   std::vector<std::size_t> elem_tags, elem_nodes;
@@ -248,20 +245,23 @@ TEST_F(WritersTest, GmshFieldOpensWithThreeViews) {
     }
   }
   EXPECT_EQ(names, (std::vector<std::string>{"u", "v", "angle_deg"}));
-  gmsh::clear();
 }
 
 TEST_F(WritersTest, GmshWriterKeepsTheCallersGmshState) {
   const Scene s(3, 2, 2.0, 1.0, /*tilted=*/false);
-  gmsh::initialize(0, nullptr, false);
-  gmsh::option::setNumber("General.Terminal", 0);
+  GmshSession session;  // the caller's: the writer's session nests in it
   gmsh::model::add("caller_model");
   const int caller_view = gmsh::view::add("caller_view");
   gmsh::option::setNumber("Mesh.MshFileVersion", 2.2);
+  std::vector<std::string> models_before, models_after;
+  gmsh::model::list(models_before);
+
   write_field_msh_2d(path("a.msh"), s.view());
   std::string current;
   gmsh::model::getCurrent(current);
   EXPECT_EQ(current, "caller_model");
+  gmsh::model::list(models_after);
+  EXPECT_EQ(models_after, models_before);
   std::vector<int> tags;
   gmsh::view::getTags(tags);
   EXPECT_EQ(tags, std::vector<int>{caller_view});
@@ -269,21 +269,7 @@ TEST_F(WritersTest, GmshWriterKeepsTheCallersGmshState) {
   gmsh::option::getNumber("Mesh.MshFileVersion", version);
   EXPECT_EQ(version, 2.2);
   EXPECT_EQ(read_text(path("a.msh")).rfind("$MeshFormat\n4.1 0", 0), 0u);
-  gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
-  gmsh::view::remove(caller_view);
-  gmsh::model::remove();
-
-  // After a finalize, the writer starts gmsh again, silently.
-  gmsh::finalize();
-  testing::internal::CaptureStdout();
-  testing::internal::CaptureStderr();
-  write_field_msh_2d(path("b.msh"), s.view());
-  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
-  EXPECT_EQ(testing::internal::GetCapturedStdout(), "");
-  gmsh::open(path("b.msh"));
-  gmsh::view::getTags(tags);
-  EXPECT_EQ(tags.size(), 3u);
-  gmsh::clear();
+  EXPECT_TRUE(session.errors().empty());
 }
 
 TEST_F(WritersTest, TextFieldHasHeaderAndOneLinePerFacet) {

@@ -1,13 +1,14 @@
 // gmsh .msh (4.1, ASCII) field file written through the gmsh SDK: the triangles as one
 // discrete surface, followed by element data views u, v (3D vectors) and angle_deg,
-// so that gmsh opens the mesh with the three views. The work happens in a temporary
-// model; models, views and the options touched are restored afterwards.
+// so that gmsh opens the mesh with the three views. The work happens in a GmshSession,
+// in a temporary model; models, views and the options touched are restored afterwards.
 #include <gmsh.h>
 
 #include <map>
 
 #include "skewframe/core/errors.h"
 #include "skewframe/io/field_outputs_2d.h"
+#include "skewframe/io/gmsh_session.h"
 #include "skewframe/io/output_error.h"
 
 namespace skewframe {
@@ -15,22 +16,16 @@ namespace {
 
 constexpr const char* kModel = "skewframe_field";
 
-// Makes sure gmsh is initialized and silent, and restores the file-format options it
-// changes. gmsh 4.8 has no isInitialized(), and querying an option after a finalize()
-// prints an error, so initialize() is called unconditionally: on an initialized gmsh
-// it is a no-op (its warning is silent, as General.Terminal is 0 in this program).
-// gmsh is left initialized (another part of the program may be using it) and silent
-// (General.Terminal = 0).
-class GmshScope {
+// Saves the file-format options this writer changes and the current model, and
+// restores them: an enclosing GmshSession of the caller keeps its state.
+class KeptGmshState {
  public:
-  GmshScope() {
-    gmsh::initialize(0, nullptr, /*readConfigFiles=*/false);
-    gmsh::option::setNumber("General.Terminal", 0);
+  KeptGmshState() {
     for (const char* name : {"Mesh.MshFileVersion", "Mesh.Binary", "PostProcessing.SaveMesh"})
       saved_[name] = get(name);
     gmsh::model::getCurrent(previous_model_);
   }
-  ~GmshScope() {
+  ~KeptGmshState() {
     try {
       for (const auto& [name, value] : saved_) gmsh::option::setNumber(name, value);
       std::vector<std::string> models;
@@ -40,8 +35,8 @@ class GmshScope {
     } catch (...) {
     }
   }
-  GmshScope(const GmshScope&) = delete;
-  GmshScope& operator=(const GmshScope&) = delete;
+  KeptGmshState(const KeptGmshState&) = delete;
+  KeptGmshState& operator=(const KeptGmshState&) = delete;
 
  private:
   static double get(const char* name) {
@@ -121,14 +116,17 @@ void write_field_msh_2d(const std::string& path, const FieldView2D& view) {
     std::ofstream probe = open_output_file(path);
     close_output_file(probe, path);
   }
+  GmshSession session;  // quiet gmsh, errors logged rather than thrown
   try {
-    GmshScope scope;
+    KeptGmshState kept;
     write_msh(path, view);
   } catch (const std::exception& e) {
     throw OutputError(path, std::string("gmsh: ") + e.what());
-  } catch (...) {  // gmsh 4.8 throws non-standard values on errors
+  } catch (...) {  // gmsh may throw non-standard values
     throw OutputError(path, "gmsh failed to write the file");
   }
+  const std::vector<std::string> errors = session.errors();
+  if (!errors.empty()) throw OutputError(path, "gmsh: " + errors.front());
 }
 
 }  // namespace skewframe
