@@ -75,6 +75,7 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   R.initial_energy = E;
   const double E0 = E;
   double tau = opt.tau;
+  int accepted_run = 0;
   DiffusionObjective obj{energy, bslots, free_idx, X, {}, opt.b, tau, {}, INFINITY, {}};
   LBFGSpp::LBFGSParam<double> param;
   param.epsilon = 1e-12;
@@ -116,6 +117,7 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
         if (Enew <= E * (1 + 1e-12)) break;
         ++R.rejected_steps;
         tau *= 2;
+        accepted_run = 0;
       }
       if (Enew > E * (1 + 1e-12)) { R.stop_reason = "no descent"; break; }
       X = Xnew;
@@ -127,7 +129,8 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
         opt.on_iteration(it, E, rel,
                          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       }
-      tau = std::max(opt.tau, 0.5 * tau);
+      // Relax tau back toward its nominal value after a run of accepted steps.
+      if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
       if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
       const int n = static_cast<int>(history.size()) - 1;
       if (n >= opt.window) {

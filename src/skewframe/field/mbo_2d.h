@@ -5,7 +5,7 @@
 //   2. renormalization of every free direction to unit length.
 // Step control (ours): if an iteration raises E_s (at unit vectors) by more than the
 // tolerance, it is undone and retried with tau doubled (a shorter step); after an
-// accepted step tau relaxes back toward its nominal value. So E_s never rises.
+// run of 5 accepted steps tau is halved back toward its nominal value. So E_s never rises.
 // Stop rule: the mean decrease over the last `window` iterations falls below
 // `tolerance * E + absolute_tolerance * E_0`, or E <= absolute_tolerance * E_0, or the
 // iteration cap. The window keeps the scheme going across plateaus where the
