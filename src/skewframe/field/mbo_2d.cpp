@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "skewframe/core/errors.h"
 
@@ -74,9 +76,7 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   if (!std::isfinite(E)) throw NumericalError("the initial field has a non-finite energy");
   R.initial_energy = E;
   const double E0 = E;
-  double tau = opt.tau;
-  int accepted_run = 0;
-  DiffusionObjective obj{energy, bslots, free_idx, X, {}, opt.b, tau, {}, INFINITY, {}};
+  DiffusionObjective obj{energy, bslots, free_idx, X, {}, opt.b, opt.tau, {}, INFINITY, {}};
   LBFGSpp::LBFGSParam<double> param;
   param.epsilon = 1e-12;
   param.epsilon_rel = opt.inner_tolerance;
@@ -84,60 +84,97 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   param.past = 1;
   param.delta = 1e-12;
   LBFGSpp::LBFGSSolver<double> solver(param);
-  std::vector<double> history{E};
+
+  // One MBO iteration from X at the given tau: diffusion (Eq. 6) then renormalization.
+  int inner = 0;
+  auto mbo_step = [&](const Eigen::VectorXd& Xc, double tau, int it) {
+    Eigen::VectorXd x(free_idx.size());
+    for (std::size_t k = 0; k < free_idx.size(); ++k) x[k] = Xc[free_idx[k]];
+    obj.X = Xc;
+    obj.x_prev = x;
+    obj.tau = tau;
+    obj.best_f = INFINITY;
+    obj.best_x.resize(0);
+    Eigen::VectorXd y = x;
+    double fy;
+    try {
+      inner = solver.minimize(obj, y, fy);
+    } catch (const std::runtime_error&) {
+      // The line search gave up near the minimum: keep the best point it evaluated.
+    } catch (const std::logic_error&) {
+    }
+    if (obj.best_x.size() == 0) throw NumericalError("MBO iteration " + std::to_string(it) + ": the diffusion energy is not finite");
+    Eigen::VectorXd Xn = Xc;
+    for (std::size_t k = 0; k < free_idx.size(); ++k) Xn[free_idx[k]] = obj.best_x[k];
+    renormalize(Xn, C);
+    const double En = energy.evaluate(Xn, nullptr);
+    if (!std::isfinite(En)) throw NumericalError("MBO iteration " + std::to_string(it) + ": the energy became non-finite");
+    return std::pair{Xn, En};
+  };
+  auto report = [&](int it, double e, double prev) {
+    if (opt.on_iteration) {
+      opt.on_iteration(it, e, prev > 0 ? (prev - e) / prev : 0.0,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+  };
+  // Mean decrease over the last `window` entries of h is below the tolerance.
+  auto stalled = [&](const std::vector<double>& h) {
+    const int n = static_cast<int>(h.size()) - 1;
+    if (n < opt.window) return false;
+    const double mean_dec = (h[n - opt.window] - h[n]) / opt.window;
+    return mean_dec <= opt.tolerance * h[n] + opt.absolute_tolerance * E0;
+  };
+
   R.stop_reason = "iteration cap";
+  int it = 0;
   if (free_idx.empty() || E <= 0) {
     R.stop_reason = free_idx.empty() ? "fully constrained" : "zero energy";
-  } else {
-    for (int it = 1; it <= opt.max_iterations; ++it) {
-      Eigen::VectorXd x(free_idx.size());
-      for (std::size_t k = 0; k < free_idx.size(); ++k) x[k] = X[free_idx[k]];
-      Eigen::VectorXd Xnew;
-      double Enew = E;
-      int inner = 0;
-      for (int attempt = 0; attempt < 30; ++attempt) {
-        obj.X = X;
-        obj.x_prev = x;
-        obj.tau = tau;
-        obj.best_f = INFINITY;
-        Eigen::VectorXd y = x;
-        double fy;
-        try {
-          inner = solver.minimize(obj, y, fy);
-        } catch (const std::runtime_error&) {
-          // Line search gave up near the minimum: keep the best point it evaluated.
-        } catch (const std::logic_error&) {
-        }
-        if (obj.best_x.size() == 0) throw NumericalError("MBO diffusion step: the energy is not finite");
-        Xnew = X;
-        for (std::size_t k = 0; k < free_idx.size(); ++k) Xnew[free_idx[k]] = obj.best_x[k];
-        renormalize(Xnew, C);
-        Enew = energy.evaluate(Xnew, nullptr);
-        if (!std::isfinite(Enew)) throw NumericalError("MBO iteration " + std::to_string(it) + ": the energy became non-finite");
-        if (Enew <= E * (1 + 1e-12)) break;
-        ++R.rejected_steps;
-        tau *= 2;
-        accepted_run = 0;
-      }
-      if (Enew > E * (1 + 1e-12)) { R.stop_reason = "no descent"; break; }
-      X = Xnew;
-      const double rel = E > 0 ? (E - Enew) / E : 0.0;
-      E = Enew;
-      history.push_back(E);
-      R.iterations.push_back({it, E, tau, inner});
-      if (opt.on_iteration) {
-        opt.on_iteration(it, E, rel,
-                         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      }
-      // Relax tau back toward its nominal value after a run of accepted steps.
-      if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
-      if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
-      const int n = static_cast<int>(history.size()) - 1;
-      if (n >= opt.window) {
-        const double mean_dec = (history[n - opt.window] - history[n]) / opt.window;
-        if (mean_dec <= opt.tolerance * E + opt.absolute_tolerance * E0) { R.stop_reason = "converged"; break; }
-      }
+    it = opt.max_iterations;  // nothing to do
+  }
+  // Phase 1, explore: the plain scheme at the nominal tau. Its steps may raise the
+  // energy for a while (they jump across barriers, e.g. to annihilate singularity
+  // pairs); the best iterate is kept.
+  Eigen::VectorXd Xbest = X;
+  double Ebest = E;
+  std::vector<double> hist{E};
+  for (int k = 0; k < opt.explore_iterations && it < opt.max_iterations; ++k) {
+    ++it;
+    auto [Xn, En] = mbo_step(X, opt.tau, it);
+    report(it, En, E);
+    X = std::move(Xn);
+    E = En;
+    R.iterations.push_back({it, E, opt.tau, inner, false});
+    hist.push_back(E);
+    if (E < Ebest) { Ebest = E; Xbest = X; }
+    if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
+    if (stalled(hist)) break;
+  }
+  X = Xbest;
+  E = Ebest;
+  // Phase 2, descend: steps that raise the energy are undone and retried with tau
+  // doubled; after a run of accepted steps tau is halved back toward the nominal value.
+  hist.assign(1, E);
+  double tau = opt.tau;
+  int accepted_run = 0;
+  while (R.stop_reason != "zero energy" && it < opt.max_iterations) {
+    ++it;
+    Eigen::VectorXd Xn;
+    double En = E;
+    bool accepted = false;
+    for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
+      std::tie(Xn, En) = mbo_step(X, tau, it);
+      accepted = En <= E * (1 + 1e-12);
+      if (!accepted) { ++R.rejected_steps; tau *= 2; accepted_run = 0; }
     }
+    if (!accepted) { R.stop_reason = "no descent"; break; }
+    report(it, En, E);
+    X = std::move(Xn);
+    E = En;
+    R.iterations.push_back({it, E, tau, inner, true});
+    hist.push_back(E);
+    if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
+    if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
+    if (stalled(hist)) { R.stop_reason = "converged"; break; }
   }
   R.field = unpack_field_2d(X);
   R.final_energy = E;

@@ -1,0 +1,218 @@
+// The 2D pipeline against ground truth: Poincare-Hopf on domains of known topology,
+// constant skewed optima, exact constraints, monotone MBO, the lambda effect (Fig. 3),
+// random starts (Fig. 13) and invariance under rotation, translation and scaling.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "skewframe/field/pipeline_2d.h"
+#include "support/test_domains.h"
+
+using namespace skewframe;
+
+namespace {
+
+FieldResult2D run(const RawMesh& raw, FieldOptions2D opt = {}) {
+  return compute_field_2d(planar_tri_mesh(raw), opt);
+}
+
+FieldOptions2D with_lambda(double lambda) {
+  FieldOptions2D o;
+  o.lambda = lambda;
+  return o;
+}
+
+int index_sum_quarters(const FieldResult2D& R) {
+  int q = 0;
+  for (const auto& s : R.singularities) q += static_cast<int>(std::lround(4 * s.index));
+  return q;
+}
+
+// Poincare-Hopf for boundary-aligned frames: sum of interior indices = chi - sum of the
+// corner terms (2 - n) / 4, where a sharp corner is filled by n = 1 quad when convex and
+// n = 3 when reflex (its two fixed lines split a reflex wedge in three sectors).
+int expected_index_sum_quarters(const FieldResult2D& R) {
+  int corners = 0;
+  for (int c : R.constraints.corner_vertices) {
+    for (const auto& loop : R.topo.boundary_loops) {
+      const int n = static_cast<int>(loop.size());
+      for (int i = 0; i < n; ++i) {
+        if (loop[i] != c) continue;
+        const Vec2 a = R.mesh.vertices[loop[(i + n - 1) % n]], b = R.mesh.vertices[c],
+                   d = R.mesh.vertices[loop[(i + 1) % n]];
+        const Vec2 t1 = b - a, t2 = d - b;
+        corners += (t1.x() * t2.y() - t1.y() * t2.x()) > 0 ? 1 : -1;
+      }
+    }
+  }
+  return 4 * R.topo.euler_characteristic() - corners;
+}
+
+void expect_common_facts(const FieldResult2D& R) {
+  EXPECT_EQ(R.stats.max_residual, 0.0);  // fixed directions are held exactly
+  // The descend phase never raises the energy; it starts from the best explored field,
+  // so the result is at most every energy seen.
+  const auto& its = R.mbo.iterations;
+  for (std::size_t k = 1; k < its.size(); ++k) {
+    if (its[k].descend && its[k - 1].descend) EXPECT_LE(its[k].energy, its[k - 1].energy * (1 + 1e-12));
+  }
+  EXPECT_LE(R.mbo.final_energy, R.mbo.initial_energy * (1 + 1e-12));
+  for (const auto& it : its) EXPECT_LE(R.mbo.final_energy, it.energy * (1 + 1e-12));
+  for (int t = 0; t < R.field.size(); ++t) {
+    EXPECT_NEAR(R.field.ub[t].norm(), 1.0, 1e-12);
+    EXPECT_NEAR(R.field.vb[t].norm(), 1.0, 1e-12);
+  }
+  EXPECT_EQ(index_sum_quarters(R), expected_index_sum_quarters(R));
+}
+
+RawMesh transformed(RawMesh m, double angle, double scale, Vec3 shift, bool tilt = false) {
+  Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Vec3::UnitZ()).toRotationMatrix();
+  if (tilt) R = Eigen::AngleAxisd(0.7, Vec3(1, 2, 0.5).normalized()).toRotationMatrix() * R;
+  for (auto& p : m.points) p = scale * (R * p) + shift;
+  return m;
+}
+
+}  // namespace
+
+TEST(Pipeline2D, SquareHasNoSingularityAndZeroEnergy) {
+  const auto R = run(test::unit_square(0.08));
+  expect_common_facts(R);
+  EXPECT_TRUE(R.singularities.empty());
+  EXPECT_LT(R.mbo.final_energy, 1e-20);
+  EXPECT_EQ(R.constraints.corner_vertices.size(), 4u);
+  EXPECT_NEAR(R.stats.mean_angle_deg, 90.0, 1e-9);
+}
+
+TEST(Pipeline2D, LShapeHasNoInteriorSingularity) {
+  const auto R = run(test::l_shape(0.06));
+  expect_common_facts(R);
+  EXPECT_TRUE(R.singularities.empty());
+  EXPECT_EQ(R.constraints.corner_vertices.size(), 6u);
+}
+
+TEST(Pipeline2D, DiskAtLargeLambdaHasFourQuarterSingularities) {
+  const auto R = run(test::disk(1.0, 0.1), with_lambda(10));
+  expect_common_facts(R);
+  ASSERT_EQ(R.singularities.size(), 4u);
+  for (const auto& s : R.singularities) EXPECT_DOUBLE_EQ(s.index, 0.25);
+  EXPECT_TRUE(R.constraints.corner_vertices.empty());
+}
+
+TEST(Pipeline2D, AnnulusIndicesSumToZero) {
+  const auto R = run(test::annulus(0.5, 1.0, 0.08));
+  expect_common_facts(R);
+  EXPECT_EQ(R.topo.euler_characteristic(), 0);
+  EXPECT_EQ(index_sum_quarters(R), 0);
+}
+
+TEST(Pipeline2D, EquilateralTriangleHasOneQuarterSingularity) {
+  const auto R = run(test::equilateral_triangle(0.05));
+  expect_common_facts(R);
+  ASSERT_EQ(R.singularities.size(), 1u);
+  EXPECT_DOUBLE_EQ(R.singularities[0].index, 0.25);
+}
+
+TEST(Pipeline2D, SixtyDegreeParallelogramReachesTheConstantSkewedField) {
+  const auto R = run(test::parallelogram(60, 0.07));
+  expect_common_facts(R);
+  EXPECT_TRUE(R.singularities.empty());
+  EXPECT_LT(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy);
+  EXPECT_NEAR(R.stats.min_angle_deg, 60.0, 0.5);
+  EXPECT_NEAR(R.stats.mean_angle_deg, 60.0, 0.1);
+  EXPECT_NEAR(R.stats.max_angle_deg, 60.0, 0.5);
+}
+
+TEST(Pipeline2D, ThirtyDegreeRhombusLeavesThePlateauForTheConstantField) {
+  // MATH.md sec. 7: the field sits on a plateau with two singularity pairs before they
+  // annihilate; the stop rule must not mistake the plateau for convergence.
+  const auto R = run(test::rhombus(30, 0.07));
+  expect_common_facts(R);
+  EXPECT_TRUE(R.singularities.empty());
+  EXPECT_LT(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy);
+  EXPECT_NEAR(R.stats.mean_angle_deg, 30.0, 0.1);
+}
+
+TEST(Pipeline2D, CadPlateSatisfiesPoincareHopfAndHasNoDegenerateFrame) {
+  const auto R = run(test::cad_plate(0.3));
+  expect_common_facts(R);
+  EXPECT_EQ(R.stats.degenerate, 0);
+  EXPECT_EQ(R.topo.euler_characteristic(), 0);
+  EXPECT_EQ(R.constraints.corner_vertices.size(), 8u);
+  EXPECT_LT(R.mbo.final_energy, R.mbo.initial_energy);
+}
+
+TEST(Pipeline2D, DescendOnlyMboNeverRaisesTheEnergy) {
+  FieldOptions2D o;
+  o.mbo.explore_iterations = 0;
+  const auto R = run(test::cad_plate(0.3), o);
+  ASSERT_GT(R.mbo.iterations.size(), 5u);
+  double prev = R.mbo.initial_energy;
+  for (const auto& it : R.mbo.iterations) {
+    EXPECT_TRUE(it.descend);
+    EXPECT_LE(it.energy, prev * (1 + 1e-12));
+    prev = it.energy;
+  }
+  EXPECT_LT(R.mbo.final_energy, 0.9 * R.mbo.initial_energy);
+}
+
+TEST(Pipeline2D, LambdaMovesTheMeanAngleTowardNinetyDegrees) {
+  // Fig. 3: low lambda lets frames skew; the mean acute angle grows with lambda.
+  const RawMesh plate = test::cad_plate(0.3);
+  const double a01 = run(plate, with_lambda(0.1)).stats.mean_angle_deg;
+  const double a05 = run(plate, with_lambda(0.5)).stats.mean_angle_deg;
+  const double a15 = run(plate, with_lambda(1.5)).stats.mean_angle_deg;
+  EXPECT_LT(a01, a05);
+  EXPECT_LT(a05, a15);
+  EXPECT_LT(a15, 90.0);
+}
+
+TEST(Pipeline2D, RandomStartsFigure13) {
+  // Fig. 13: an orthogonal start, smooth or random, reaches a minimum as good as the
+  // smooth start's (on this plate random crosses even find slightly lower local minima
+  // of the singularity placement: 1.7% and 6% lower for seeds 1 and 2), while a random
+  // start with nearly flat frames stays trapped higher.
+  const RawMesh plate = test::cad_plate(0.3);
+  const auto smooth = run(plate);
+  for (std::uint64_t seed : {1, 2}) {
+    FieldOptions2D ro;
+    ro.init.kind = InitKind::RandomOrthogonal;
+    ro.init.seed = seed;
+    const auto random_orthogonal = run(plate, ro);
+    expect_common_facts(random_orthogonal);
+    EXPECT_LE(random_orthogonal.mbo.final_energy, 1.01 * smooth.mbo.final_energy) << "seed " << seed;
+    FieldOptions2D rf;
+    rf.init.kind = InitKind::Random;
+    rf.init.seed = seed;
+    const auto flat = run(plate, rf);
+    EXPECT_TRUE(flat.mbo.final_energy > 1.01 * smooth.mbo.final_energy || flat.stats.degenerate > 0)
+        << "seed " << seed << ": flat random start E = " << flat.mbo.final_energy
+        << ", smooth start E = " << smooth.mbo.final_energy;
+  }
+}
+
+TEST(Pipeline2D, InvariantUnderRotationTranslationAndScaling) {
+  const RawMesh plate = test::cad_plate(0.3);
+  const auto ref = run(plate);
+  for (const RawMesh& m : {transformed(plate, 0.65, 1000.0, Vec3(-3e3, 7e2, 0)),
+                           transformed(plate, -2.1, 1e-3, Vec3(1e-3, 0, 5)),
+                           transformed(plate, 0.3, 2.0, Vec3(1, 2, 3), /*tilt=*/true)}) {
+    const auto R = run(m);
+    EXPECT_NEAR(R.mbo.initial_energy, ref.mbo.initial_energy, 1e-8 * ref.mbo.initial_energy);
+    EXPECT_NEAR(R.mbo.final_energy, ref.mbo.final_energy, 1e-4 * ref.mbo.final_energy);
+    EXPECT_EQ(R.singularities.size(), ref.singularities.size());
+    EXPECT_NEAR(R.stats.mean_angle_deg, ref.stats.mean_angle_deg, 1e-3);
+  }
+}
+
+TEST(Pipeline2D, PaperC4FormIsNotRotationInvariant) {
+  // The paper's Eq. 5 c4 depends on the x axis once the diffusion step relaxes |ub|:
+  // the same domain rotated ends at another energy.
+  const RawMesh plate = test::cad_plate(0.3);
+  FieldOptions2D o;
+  o.fourier.c4 = C4Form::Paper;
+  const auto a = run(plate, o);
+  const auto b = run(transformed(plate, 0.65, 1.0, Vec3::Zero()), o);
+  EXPECT_NEAR(a.mbo.initial_energy, b.mbo.initial_energy, 1e-8 * a.mbo.initial_energy);  // unit vectors
+  EXPECT_GT(std::abs(a.mbo.final_energy - b.mbo.final_energy), 1e-3 * a.mbo.final_energy);
+}
