@@ -127,7 +127,7 @@ int run_field(FieldArgs& a) {
       {"weights", a.weights}, {"init", a.init}, {"seed", a.seed},
       {"feature_angle_deg", o.constraints.feature_angle_deg}, {"constraints", a.constraints},
       {"max_iterations", o.mbo.max_iterations}, {"tolerance", o.mbo.tolerance},
-      {"window", o.mbo.window}, {"inner_iterations", o.mbo.inner_max_iterations}};
+      {"window", o.mbo.window}, {"explore_iterations", o.mbo.explore_iterations}, {"inner_iterations", o.mbo.inner_max_iterations}};
   {
     std::ofstream js = open_output_file(out.path("report.json"));
     js << report_2d(R, params).dump(2) << "\n";
@@ -169,6 +169,7 @@ int main(int argc, char** argv) {
   field->add_option("--max-iterations", a.opt.mbo.max_iterations, "MBO iteration cap")->capture_default_str();
   field->add_option("--tolerance", a.opt.mbo.tolerance, "Stop when the mean relative energy decrease over the window falls below this")->capture_default_str();
   field->add_option("--window", a.opt.mbo.window, "Iterations the stop rule averages over")->capture_default_str();
+  field->add_option("--explore-iterations", a.opt.mbo.explore_iterations, "Cap of the explore phase (plain MBO steps, may raise the energy); 0: descend only")->capture_default_str();
   field->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step")->capture_default_str();
   field->add_option("--png-size", a.png_px, "Long side of field.png in pixels")->capture_default_str();
   field->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
@@ -186,6 +187,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (a.opt.mbo.window < 1) throw UsageError("--window must be >= 1");
+    if (a.opt.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
     if (a.opt.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
     return run_field(a);
   } catch (const UsageError& e) {

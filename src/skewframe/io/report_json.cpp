@@ -22,7 +22,8 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   json its = json::array();
   for (const auto& it : R.mbo.iterations) {
     its.push_back({{"iteration", it.iteration}, {"energy", it.energy}, {"tau", it.tau},
-                   {"inner_iterations", it.inner_iterations}});
+                   {"inner_iterations", it.inner_iterations},
+                   {"phase", it.descend ? "descend" : "explore"}});
   }
   j["iterations"] = its;
   j["mbo"] = {{"iterations", R.mbo.iterations.size()},
