@@ -36,4 +36,58 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt);
 RawMesh mesh_geo_source(const std::string& geo_source, const ReadOptions& opt,
                         const std::string& name = "<geo>");
 
+// Throws InputError "FILE: problem" unless `path` names a readable, non-empty regular
+// file; read_file_contents also returns its bytes.
+void check_input_file(const std::string& path);
+std::string read_file_contents(const std::string& path);
+
+namespace detail {
+
+// Token cursor shared by the hand-written parsers (implemented in read_mesh.cpp).
+// Tokens are runs of non-blank bytes; with `hash_comments`, '#' starts a comment that
+// runs to the end of the line. Every error is an InputError "NAME: line N: problem".
+class TextCursor {
+ public:
+  TextCursor(std::string_view data, const std::string& name, bool hash_comments);
+  // True when only blanks and comments are left.
+  bool at_end();
+  // Next token (InputError "unexpected end of file" if none); `what` names it in errors.
+  std::string_view next(const char* what);
+  // The next token without consuming it (empty at the end of the data).
+  std::string_view peek();
+  // Next token on the current line, false at the end of the line (not consumed).
+  bool next_in_line(std::string_view& token);
+  // Moves past the end of the current line.
+  void skip_line();
+  long long next_int(const char* what) { return to_int(next(what), what); }
+  double next_real(const char* what) { return to_real(next(what), what); }
+  // Number parsing with errors at the line of the last token; to_real rejects NaN / Inf.
+  long long to_int(std::string_view token, const char* what) const;
+  double to_real(std::string_view token, const char* what) const;
+  // Throws unless `count` items of at least `min_bytes` each fit in what is left.
+  void check_count(long long count, std::size_t min_bytes, const char* what);
+  // Raw access for binary blocks; `take` throws if fewer than n bytes are left.
+  std::string_view take(std::size_t n, const char* what);
+  std::size_t remaining() const { return data_.size() - pos_; }
+  int line() const { return token_line_; }
+  const std::string& name() const { return name_; }
+  [[noreturn]] void fail(const std::string& problem) const;
+  [[noreturn]] void fail_at(int line, const std::string& problem) const;
+
+ private:
+  void skip_blanks(bool cross_lines);
+  std::string_view data_;
+  std::string name_;
+  bool hash_comments_;
+  std::size_t pos_ = 0;
+  int line_ = 1;
+  int token_line_ = 1;
+};
+
+// A token made safe to quote in a one-line message (control / non-ASCII bytes -> '?',
+// shortened to 24 characters).
+std::string printable(std::string_view token);
+
+}  // namespace detail
+
 }  // namespace skewframe

@@ -1,0 +1,350 @@
+// gmsh SDK based readers: .msh files (every version gmsh reads) and .geo / CAD files
+// (STEP, BREP, IGES through OpenCASCADE) meshed by gmsh. Nodes are renumbered 0-based;
+// elements are taken per geometric entity, whose tag becomes the triangle / line tag.
+// Points -> corners, lines -> lines, triangles, tets (high-order elements keep their
+// corner nodes); other kinds are counted as ignored. gmsh's errors become InputError.
+#include <gmsh.h>
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <functional>
+#include <iostream>
+#include <new>
+#include <optional>
+#include <sstream>
+#include <unordered_map>
+
+#include "skewframe/core/errors.h"
+#include "skewframe/io/gmsh_session.h"
+#include "skewframe/io/read_mesh.h"
+
+namespace skewframe {
+
+namespace {
+
+// Runs gmsh calls; any exception or logged error becomes an InputError.
+void run_gmsh(const GmshSession& session, const std::string& file, const char* verb,
+              const std::function<void()>& calls) {
+  try {
+    calls();
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::bad_alloc&) {
+    session.fail(file, verb, "out of memory (does the file declare more data than it holds?)");
+  } catch (const std::exception& e) {
+    session.fail(file, verb, e.what());
+  } catch (...) {
+    session.fail(file, verb, "");
+  }
+  session.throw_on_error(file, verb);
+}
+
+struct ElementKind {
+  int dim = -1;
+  int corners = 0;  // primary nodes we keep
+  int nodes = 0;    // nodes per element in gmsh's arrays
+};
+
+ElementKind element_kind(int type) {
+  std::string name;
+  int dim = 0, order = 0, nodes = 0, primary = 0;
+  std::vector<double> local;
+  gmsh::model::mesh::getElementProperties(type, name, dim, order, nodes, local, primary);
+  const bool kept = (dim == 0 && primary == 1) || (dim == 1 && primary == 2) ||
+                    (dim == 2 && primary == 3) || (dim == 3 && primary == 4);
+  return {kept ? dim : -1, primary, nodes};
+}
+
+// Copies the mesh of gmsh's current model.
+RawMesh extract_mesh(const std::string& file) {
+  RawMesh mesh;
+  mesh.source = file;
+  std::vector<std::size_t> tags;
+  std::vector<double> xyz, param;
+  gmsh::model::mesh::getNodes(tags, xyz, param, -1, -1, false, false);
+  std::unordered_map<std::size_t, int> index;
+  index.reserve(tags.size());
+  for (std::size_t i = 0; i < tags.size() && 3 * i + 2 < xyz.size(); ++i) {
+    const Vec3 p(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+    if (!p.allFinite())
+      throw InputError(file + ": node " + std::to_string(tags[i]) + " has a non-finite coordinate (NaN or Inf)");
+    if (index.emplace(tags[i], static_cast<int>(mesh.points.size())).second) mesh.points.push_back(p);
+  }
+
+  gmsh::vectorpair entities;
+  gmsh::model::getEntities(entities);
+  for (const auto& [dim, tag] : entities) {
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> elems, nodes;
+    gmsh::model::mesh::getElements(types, elems, nodes, dim, tag);
+    for (std::size_t t = 0; t < types.size(); ++t) {
+      const ElementKind kind = element_kind(types[t]);
+      const std::size_t count = elems[t].size();
+      if (kind.dim < 0 || nodes[t].size() != count * kind.nodes) {
+        mesh.ignored_elements += count;
+        continue;
+      }
+      for (std::size_t e = 0; e < count; ++e) {
+        int v[4] = {0, 0, 0, 0};
+        for (int k = 0; k < kind.corners; ++k) {
+          const auto it = index.find(nodes[t][e * kind.nodes + k]);
+          if (it == index.end())
+            throw InputError(file + ": element " + std::to_string(elems[t][e]) + " uses unknown node " +
+                             std::to_string(nodes[t][e * kind.nodes + k]));
+          v[k] = it->second;
+        }
+        if (kind.dim == 0) {
+          mesh.corners.push_back(v[0]);
+        } else if (kind.dim == 1) {
+          mesh.lines.push_back({v[0], v[1]});
+          mesh.line_tags.push_back(tag);
+        } else if (kind.dim == 2) {
+          mesh.triangles.push_back({v[0], v[1], v[2]});
+          mesh.triangle_tags.push_back(tag);
+        } else {
+          mesh.tets.push_back({v[0], v[1], v[2], v[3]});
+        }
+      }
+    }
+  }
+  return mesh;
+}
+
+// A model of its own for one read (the current one while it lives), removed afterwards with any view the file created,
+// so that a caller's enclosing GmshSession keeps its current model and views.
+class ScopedModel {
+ public:
+  ScopedModel() {
+    gmsh::model::getCurrent(previous_);
+    gmsh::view::getTags(views_);
+    gmsh::model::add(kName);
+  }
+  ~ScopedModel() {
+    try {
+      // gmsh::open() renames the current, empty model after the file: still ours.
+      gmsh::model::remove();
+      std::vector<int> views;
+      gmsh::view::getTags(views);
+      for (int v : views)
+        if (std::find(views_.begin(), views_.end(), v) == views_.end()) gmsh::view::remove(v);
+      std::vector<std::string> models;
+      gmsh::model::list(models);
+      if (std::find(models.begin(), models.end(), previous_) != models.end())
+        gmsh::model::setCurrent(previous_);
+    } catch (...) {
+    }
+  }
+  ScopedModel(const ScopedModel&) = delete;
+  ScopedModel& operator=(const ScopedModel&) = delete;
+
+ private:
+  static constexpr const char* kName = "skewframe_reader";
+  std::string previous_;
+  std::vector<int> views_;
+};
+
+// Restores the size options a read changes (matters inside a caller's session only:
+// the outermost session resets every option anyway).
+class ScopedOptions {
+ public:
+  ScopedOptions() {
+    for (const char* name : kNames) gmsh::option::getNumber(name, values_.emplace_back());
+  }
+  ~ScopedOptions() {
+    try {
+      for (std::size_t i = 0; i < values_.size(); ++i) gmsh::option::setNumber(kNames[i], values_[i]);
+    } catch (...) {
+    }
+  }
+  ScopedOptions(const ScopedOptions&) = delete;
+  ScopedOptions& operator=(const ScopedOptions&) = delete;
+
+ private:
+  static constexpr const char* kNames[] = {"Mesh.MeshSizeMax", "Mesh.MeshSizeMin",
+                                           "Mesh.MeshSizeFromPoints"};
+  std::vector<double> values_;
+};
+
+// OpenCASCADE (gmsh's CAD kernel) prints its own messages on stdout, out of reach of
+// gmsh's options: while a CAD read runs, file descriptor 1 goes to a temporary file whose
+// text then serves as the error message if the import fails. (Other threads' stdout
+// output is diverted too during that time.)
+class StdoutCapture {
+ public:
+  StdoutCapture() {
+    std::fflush(stdout);
+    std::cout.flush();
+    file_ = std::tmpfile();
+    saved_ = file_ ? ::dup(1) : -1;
+    if (saved_ >= 0 && ::dup2(::fileno(file_), 1) < 0) {
+      ::close(saved_);
+      saved_ = -1;
+    }
+  }
+  ~StdoutCapture() { finish(); }
+  StdoutCapture(const StdoutCapture&) = delete;
+  StdoutCapture& operator=(const StdoutCapture&) = delete;
+
+  // Restores stdout; returns the first line worth quoting of what was printed.
+  std::string finish() {
+    std::string text;
+    if (saved_ >= 0) {
+      std::fflush(stdout);
+      std::cout.flush();
+      ::dup2(saved_, 1);
+      ::close(saved_);
+      saved_ = -1;
+      std::rewind(file_);
+      char buf[4096];
+      text.assign(buf, std::fread(buf, 1, sizeof buf, file_));
+    }
+    if (file_) std::fclose(file_);
+    file_ = nullptr;
+    return first_message(text);
+  }
+
+ private:
+  static std::string first_message(const std::string& text) {
+    std::string plain;  // without terminal colour sequences
+    for (std::size_t i = 0; i < text.size(); ++i) {
+      if (text[i] == '\x1b' && i + 1 < text.size() && text[i + 1] == '[') {
+        i += 2;  // ESC [ parameters letter
+        while (i < text.size() && !std::isalpha(static_cast<unsigned char>(text[i]))) ++i;
+        continue;
+      }
+      plain += text[i];
+    }
+    std::istringstream lines(plain);
+    std::string line, first;
+    while (std::getline(lines, line)) {
+      const std::size_t b = line.find_first_not_of("* \t\r"), e = line.find_last_not_of("* \t\r");
+      if (b == std::string::npos) continue;
+      line = line.substr(b, e - b + 1);
+      if (line.find("ERR") != std::string::npos) return line;
+      if (first.empty()) first = line;
+    }
+    return first;
+  }
+
+  std::FILE* file_ = nullptr;
+  int saved_ = -1;
+};
+
+bool is_cad_file(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (const char* e : {".step", ".stp", ".brep", ".iges", ".igs"})
+    if (ext == e) return true;
+  return false;
+}
+
+// A uniquely named temporary file, removed when it goes out of scope.
+class TempGeoFile {
+ public:
+  explicit TempGeoFile(const std::string& content) {
+    std::string templ = (std::filesystem::temp_directory_path() / "skewframe-XXXXXX.geo").string();
+    const int fd = mkstemps(templ.data(), 4);
+    if (fd < 0) throw InputError("cannot create a temporary .geo file in " + templ);
+    path_ = templ;
+    const char* p = content.data();
+    std::size_t left = content.size();
+    while (left > 0) {
+      const ssize_t n = ::write(fd, p, left);
+      if (n <= 0) break;
+      p += n;
+      left -= static_cast<std::size_t>(n);
+    }
+    ::close(fd);
+    if (left > 0) throw InputError(path_ + ": cannot write the temporary .geo file");
+  }
+  ~TempGeoFile() {
+    std::error_code ec;
+    std::filesystem::remove(path_, ec);
+  }
+  TempGeoFile(const TempGeoFile&) = delete;
+  TempGeoFile& operator=(const TempGeoFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+void replace_all(std::string& s, const std::string& from, const std::string& to) {
+  if (from.empty()) return;
+  for (std::size_t pos = s.find(from); pos != std::string::npos; pos = s.find(from, pos + to.size()))
+    s.replace(pos, from.size(), to);
+}
+
+}  // namespace
+
+RawMesh read_msh(const std::string& path) {
+  check_input_file(path);
+  GmshSession session;
+  RawMesh mesh;
+  run_gmsh(session, path, "read", [&] {
+    const ScopedModel model;
+    gmsh::open(path);
+    mesh = extract_mesh(path);
+  });
+  return mesh;
+}
+
+RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
+  if (opt.dim != 2 && opt.dim != 3)
+    throw UsageError("mesh dimension must be 2 or 3, got " + std::to_string(opt.dim));
+  if (!std::isfinite(opt.size)) throw UsageError("mesh size must be a finite number");
+  check_input_file(path);
+  GmshSession session;
+  std::optional<ScopedModel> model;
+  StdoutCapture capture;
+  run_gmsh(session, path, "read", [&] {
+    model.emplace();
+    gmsh::open(path);
+    if (!is_cad_file(path)) return;
+    // OpenCASCADE may reject a file without gmsh logging an error.
+    gmsh::vectorpair entities;
+    gmsh::model::getEntities(entities);
+    if (entities.empty()) {
+      const std::string why = capture.finish();
+      session.fail(path, "read", why.empty() ? "no geometry found" : why + " (no geometry found)");
+    }
+  });
+  RawMesh mesh;
+  run_gmsh(session, path, "mesh", [&] {
+    const ScopedOptions sizes;
+    if (opt.size > 0) {
+      // Set after open() so that they win over the file's own Mesh.* settings. Point
+      // sizes are switched off too: otherwise a size larger than the file's could not
+      // coarsen the mesh. Size fields in the file may still refine down to size / 4.
+      gmsh::option::setNumber("Mesh.MeshSizeMax", opt.size);
+      gmsh::option::setNumber("Mesh.MeshSizeMin", opt.size / 4);
+      gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+    }
+    gmsh::model::mesh::generate(opt.dim);
+    mesh = extract_mesh(path);
+  });
+  return mesh;
+}
+
+RawMesh mesh_geo_source(const std::string& geo_source, const ReadOptions& opt,
+                        const std::string& name) {
+  const TempGeoFile file(geo_source);
+  try {
+    RawMesh mesh = mesh_geo_file(file.path(), opt);
+    mesh.source = name;
+    return mesh;
+  } catch (const InputError& e) {
+    // Name the source, not the temporary file, in the message.
+    std::string msg = e.what();
+    replace_all(msg, file.path(), name);
+    replace_all(msg, std::filesystem::path(file.path()).filename().string(), name);
+    throw InputError(msg);
+  }
+}
+
+}  // namespace skewframe
