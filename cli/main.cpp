@@ -152,7 +152,7 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "skewframe 0.1.0");
   FieldArgs a;
   auto* field = app.add_subcommand("field", "Compute a 2D frame field on a planar triangle mesh and write report.json, field.vtu, singularities.vtu, field.msh, field.txt, field.png");
-  field->add_option("input", a.input, "Mesh (.msh .mesh .obj .off .vtk) or gmsh .geo model")->required();
+  field->add_option("input", a.input, "Triangle mesh (.msh .mesh .obj .off .vtk) or a model gmsh meshes (.geo; .step .stp .brep .iges)")->required();
   field->add_option("-o,--output", a.output, "Output folder (created; existing result files are replaced)")->capture_default_str();
   field->add_option("--dim", a.dim, "Dimension: 2 (default: inferred from the mesh)");
   field->add_option("--size", a.size, "Target edge length when meshing .geo input (default: the file's own sizes)");
