@@ -216,3 +216,35 @@ TEST(Pipeline2D, PaperC4FormIsNotRotationInvariant) {
   EXPECT_NEAR(a.mbo.initial_energy, b.mbo.initial_energy, 1e-8 * a.mbo.initial_energy);  // unit vectors
   EXPECT_GT(std::abs(a.mbo.final_energy - b.mbo.final_energy), 1e-3 * a.mbo.final_energy);
 }
+
+TEST(Pipeline2D, SeveralComponentsAreEachSolved) {
+  // A square and, beside it, a 60 deg parallelogram: two components, each reaching its
+  // own optimum (the square's cross, the parallelogram's constant skewed frame).
+  RawMesh a = test::unit_square(0.1);
+  const RawMesh b = transformed(test::parallelogram(60, 0.1), 0.0, 1.0, Vec3(3, 0, 0));
+  const int offset = static_cast<int>(a.points.size());
+  const int square_facets = static_cast<int>(a.triangles.size());
+  a.points.insert(a.points.end(), b.points.begin(), b.points.end());
+  for (auto f : b.triangles) a.triangles.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  const auto R = run(a);
+  expect_common_facts(R);
+  EXPECT_EQ(R.topo.num_components, 2);
+  EXPECT_TRUE(R.singularities.empty());
+  EXPECT_LT(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy);
+  for (int t = 0; t < R.field.size(); ++t) {
+    const double angle = rad2deg(frame_acute_angle(R.field.ub[t], R.field.vb[t]));
+    EXPECT_NEAR(angle, t < square_facets ? 90.0 : 60.0, 0.5) << "facet " << t;
+  }
+}
+
+TEST(Pipeline2D, DeterministicForTheSameInputAndOptions) {
+  const RawMesh plate = test::cad_plate(0.4);
+  const auto a = run(plate), b = run(plate);
+  ASSERT_EQ(a.field.size(), b.field.size());
+  for (int t = 0; t < a.field.size(); ++t) {
+    EXPECT_EQ(a.field.ub[t], b.field.ub[t]);
+    EXPECT_EQ(a.field.vb[t], b.field.vb[t]);
+  }
+  EXPECT_EQ(a.mbo.final_energy, b.mbo.final_energy);
+  EXPECT_EQ(a.mbo.iterations.size(), b.mbo.iterations.size());
+}
