@@ -12,18 +12,6 @@ using namespace skewframe;
 
 namespace {
 
-// A fan of n triangles around a centre vertex 0.
-TriMesh2D fan(int n) {
-  RawMesh raw;
-  raw.source = "fan";
-  raw.points.emplace_back(0, 0, 0);
-  for (int k = 0; k < n; ++k) {
-    raw.points.emplace_back(std::cos(2 * kPi * k / n), std::sin(2 * kPi * k / n), 0);
-  }
-  for (int k = 0; k < n; ++k) raw.triangles.push_back({0, 1 + k, 1 + (k + 1) % n});
-  return planar_tri_mesh(raw);
-}
-
 // Frames given by their two line angles as functions of the polar angle of the centroid.
 template <class A, class B>
 FrameField2D field_on(const TriMesh2D& m, A ua, B va) {
@@ -56,7 +44,7 @@ double winding_index(const TriMesh2D& m, const FrameField2D& F) {
 }  // namespace
 
 TEST(Singularities2D, ConstantFieldIsRegular) {
-  const TriMesh2D m = fan(24);
+  const TriMesh2D m = test::polygon_fan(24);
   const TriTopology T = build_tri_topology(m);
   const auto F = field_on(m, [](double) { return 0.2; }, [](double) { return 1.0; });
   EXPECT_EQ(vertex_index_quarters_2d(m, T, F, 0), 0);
@@ -64,7 +52,7 @@ TEST(Singularities2D, ConstantFieldIsRegular) {
 }
 
 TEST(Singularities2D, OrthogonalCrossIndices) {
-  const TriMesh2D m = fan(40);
+  const TriMesh2D m = test::polygon_fan(40);
   const TriTopology T = build_tri_topology(m);
   for (int k = -3; k <= 3; ++k) {
     // Cross field turning by k pi/2 around the loop: index k/4.
@@ -80,7 +68,7 @@ TEST(Singularities2D, SkewedFrameWhoseDirectionsSwapHasAQuarterIndex) {
   // u turns from 0 to 60 deg while v turns from 60 to 180 deg: after the loop the two
   // directions have swapped. Neither rotation alone (60 or 120 deg) is a multiple of
   // 90 deg, but their average is 90 deg: index +1/4.
-  const TriMesh2D m = fan(60);
+  const TriMesh2D m = test::polygon_fan(60);
   const TriTopology T = build_tri_topology(m);
   const double s = kPi / 3;
   auto u = [s](double phi) { return s * phi / (2 * kPi); };
@@ -99,7 +87,7 @@ TEST(Singularities2D, SkewedFrameWhoseDirectionsSwapHasAQuarterIndex) {
 }
 
 TEST(Singularities2D, HalfIndexWhenBothLinesTurnByPiWithoutSwap) {
-  const TriMesh2D m = fan(60);
+  const TriMesh2D m = test::polygon_fan(60);
   const TriTopology T = build_tri_topology(m);
   const auto F = field_on(m, [](double phi) { return phi / 2; }, [](double phi) { return phi / 2 + 1.0; });
   EXPECT_EQ(vertex_index_quarters_2d(m, T, F, 0), 2);
@@ -108,16 +96,7 @@ TEST(Singularities2D, HalfIndexWhenBothLinesTurnByPiWithoutSwap) {
 TEST(Singularities2D, IndexDoesNotDependOnWhereTheLoopStarts) {
   // Skewed swap field with the fan's triangle order rotated: same index.
   for (int shift : {0, 7, 23}) {
-    RawMesh raw;
-    raw.source = "fan";
-    const int n = 36;
-    raw.points.emplace_back(0, 0, 0);
-    for (int k = 0; k < n; ++k) raw.points.emplace_back(std::cos(2 * kPi * k / n), std::sin(2 * kPi * k / n), 0);
-    for (int k = 0; k < n; ++k) {
-      const int j = (k + shift) % n;
-      raw.triangles.push_back({0, 1 + j, 1 + (j + 1) % n});
-    }
-    const TriMesh2D m = planar_tri_mesh(raw);
+    const TriMesh2D m = test::polygon_fan(36, shift);
     const TriTopology T = build_tri_topology(m);
     const double s = 0.4;
     const auto F = field_on(m, [s](double phi) { return s * phi / (2 * kPi); },

@@ -13,15 +13,6 @@ using namespace skewframe;
 
 namespace {
 
-TriMesh2D polygon_fan(int n) {
-  RawMesh raw;
-  raw.source = "polygon";
-  raw.points.emplace_back(0, 0, 0);
-  for (int k = 0; k < n; ++k) raw.points.emplace_back(std::cos(2 * kPi * k / n), std::sin(2 * kPi * k / n), 0);
-  for (int k = 0; k < n; ++k) raw.triangles.push_back({0, 1 + k, 1 + (k + 1) % n});
-  return planar_tri_mesh(raw);
-}
-
 double line_gap_deg(const Vec2& a, const Vec2& b) {
   return rad2deg(std::acos(std::min(1.0, std::abs(a.normalized().dot(b.normalized())))));
 }
@@ -77,18 +68,18 @@ TEST(Constraints2D, RhombusCornersTurningExactlyTheFeatureAngleAreCorners) {
 TEST(Constraints2D, UniformlyTurningPolylineIsNotAChainOfCorners) {
   // A circle with 12 segments turns by exactly 30 deg at every vertex: no corner.
   {
-    const TriMesh2D m = polygon_fan(12);
+    const TriMesh2D m = test::polygon_fan(12);
     const TriTopology T = build_tri_topology(m);
     EXPECT_TRUE(detect_corners_2d(m, T, {}).empty());
   }
   // A coarser polygon with larger turning (hexagon: 60 deg) and a triangle are corners.
   for (int n : {6, 3}) {
-    const TriMesh2D m = polygon_fan(n);
+    const TriMesh2D m = test::polygon_fan(n);
     const TriTopology T = build_tri_topology(m);
     EXPECT_EQ(detect_corners_2d(m, T, {}).size(), std::size_t(n));
   }
   // A lower feature angle does not make the 12-gon a chain of corners either...
-  const TriMesh2D m = polygon_fan(12);
+  const TriMesh2D m = test::polygon_fan(12);
   const TriTopology T = build_tri_topology(m);
   ConstraintOptions2D low;
   low.feature_angle_deg = 20;
@@ -98,7 +89,7 @@ TEST(Constraints2D, UniformlyTurningPolylineIsNotAChainOfCorners) {
   ConstraintOptions2D lower;
   lower.feature_angle_deg = 15;
   EXPECT_TRUE(detect_corners_2d(m, T, lower).empty());
-  const TriMesh2D hex = polygon_fan(6);
+  const TriMesh2D hex = test::polygon_fan(6);
   const TriTopology HT = build_tri_topology(hex);
   ConstraintOptions2D high;
   high.feature_angle_deg = 35;

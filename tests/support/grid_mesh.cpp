@@ -1,5 +1,7 @@
 #include "support/grid_mesh.h"
 
+#include <cmath>
+
 namespace skewframe::test {
 
 TriMesh2D grid_mesh(int nx, int ny, Vec2 e1, Vec2 e2) {
@@ -23,6 +25,18 @@ TriMesh2D grid_mesh(int nx, int ny, Vec2 e1, Vec2 e2) {
         raw.triangles.push_back({b, c, d});
       }
     }
+  }
+  return planar_tri_mesh(raw);
+}
+
+TriMesh2D polygon_fan(int n, int shift) {
+  RawMesh raw;
+  raw.source = "polygon";
+  raw.points.emplace_back(0, 0, 0);
+  for (int k = 0; k < n; ++k) raw.points.emplace_back(std::cos(2 * kPi * k / n), std::sin(2 * kPi * k / n), 0);
+  for (int k = 0; k < n; ++k) {
+    const int j = (k + shift) % n;
+    raw.triangles.push_back({0, 1 + j, 1 + (j + 1) % n});
   }
   return planar_tri_mesh(raw);
 }

@@ -8,4 +8,9 @@ namespace skewframe::test {
 
 TriMesh2D grid_mesh(int nx, int ny, Vec2 e1 = Vec2(1, 0), Vec2 e2 = Vec2(0, 1));
 
+// A regular n-gon inscribed in the unit circle, as a fan of n triangles around a centre
+// vertex 0; triangle k spans polygon vertices k and k+1 (counter-clockwise). `shift`
+// rotates the order in which the triangles are listed.
+TriMesh2D polygon_fan(int n, int shift = 0);
+
 }  // namespace skewframe::test
