@@ -2,6 +2,7 @@
 // Sec. 2.4 "boundary alignment" and "sharp features"; MATH.md sec. 5).
 #include "skewframe/field/constraints_2d.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
