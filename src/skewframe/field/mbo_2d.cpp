@@ -29,12 +29,7 @@ struct DiffusionObjective {
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     for (std::size_t k = 0; k < free_idx.size(); ++k) X[free_idx[k]] = x[k];
     gX.setZero(X.size());
-    double f = energy.evaluate(X, &gX) + b * [&] {
-      Eigen::VectorXd gb = Eigen::VectorXd::Zero(X.size());
-      const double e = unit_norm_energy(X, bslots, &gb);
-      gX += b * gb;
-      return e;
-    }();
+    double f = energy.evaluate(X, &gX) + unit_norm_energy(X, bslots, &gX, b);
     const Eigen::VectorXd d = x - x_prev;
     f += tau * d.squaredNorm();
     g.resize(x.size());
