@@ -1,0 +1,21 @@
+// Frame statistics of a 3D field (MATH.md sec. 6): the three pairwise acute angles per
+// tet, degenerate frames (smallest angle under 10 deg), constraint residuals.
+#pragma once
+#include "skewframe/field/constraints_3d.h"
+#include "skewframe/field/frame_field_3d.h"
+
+namespace skewframe {
+
+struct FrameStats3D {
+  double min_angle_deg = 0;       // smallest pairwise angle over all tets
+  double mean_min_angle_deg = 0;  // mean over tets of each tet's smallest angle
+  double max_min_angle_deg = 0;
+  int degenerate = 0;             // tets whose smallest angle is under degenerate_deg
+  double max_residual = 0;        // largest 1 - |<fixed, field dir>| over fixed directions
+  int fixed_directions = 0;
+};
+
+FrameStats3D frame_stats_3d(const FrameField3D& field, const Constraints3D& constraints,
+                            double degenerate_deg = 10.0);
+
+}  // namespace skewframe

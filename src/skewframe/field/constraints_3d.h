@@ -1,0 +1,50 @@
+// Constraints of a 3D frame field (MATH.md sec. 5; Desobry et al. Sec. 3):
+//  - a tet with boundary triangles fixes one direction per distinct normal: normals
+//    closer than the feature angle are merged (their area-weighted mean);
+//  - tets incident to a sharp feature edge (dihedral angle between the boundary
+//    normals across the edge at least the feature angle) take both face normals;
+//    tets at a sharp corner (a vertex where three or more distinct normals meet) all
+//    three (the three most distinct);
+//  - user constraints (a file, see apply_user_constraints_3d) win over boundary ones.
+// Linearly dependent fixed directions in one tet (three nearly coplanar, or two
+// parallel) are an InputError naming the tet.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "skewframe/core/types.h"
+#include "skewframe/field/constraints_2d.h"  // ConstraintSource
+#include "skewframe/mesh/tet_mesh.h"
+#include "skewframe/mesh/tet_topology.h"
+
+namespace skewframe {
+
+struct FacetConstraint3D {
+  int count = 0;              // 0..3 fixed directions
+  std::array<Vec3, 3> dir{};  // unit
+  ConstraintSource source = ConstraintSource::None;
+};
+
+struct Constraints3D {
+  std::vector<FacetConstraint3D> facets;  // #K
+  std::vector<int> feature_edges;         // edge ids of sharp feature edges
+  std::vector<int> corner_vertices;       // sharp corners
+  int fixed_directions() const;
+  int constrained_facets() const;
+};
+
+struct ConstraintOptions3D {
+  double feature_angle_deg = 30.0;
+};
+
+Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& topo,
+                                      const ConstraintOptions3D& opt);
+
+// User constraints file: one line per tet, `facet_id x y z [x y z [x y z]]` (directions,
+// any length > 0), '#' comments. Same errors as in 2D, plus zero vectors and linearly
+// dependent directions (line names the tet).
+void apply_user_constraints_3d(const std::string& path, const TetMesh& mesh,
+                               Constraints3D& constraints);
+
+}  // namespace skewframe

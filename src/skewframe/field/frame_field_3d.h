@@ -1,0 +1,29 @@
+// FrameField3D: three unit directions {+-u, +-v, +-w} per tet, unordered and sign-free,
+// not necessarily orthogonal (Desobry et al. Sec. 3). In hex meshing they are the
+// normals of the hexes' faces (gradients of a parametrization).
+#pragma once
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "skewframe/core/types.h"
+
+namespace skewframe {
+
+struct FrameField3D {
+  std::vector<std::array<Vec3, 3>> dirs;  // #K x 3 unit vectors
+  int size() const { return static_cast<int>(dirs.size()); }
+};
+
+// Acute angle in [0, pi/2] between two lines.
+inline double line_angle_3d(const Vec3& a, const Vec3& b) {
+  const double c = std::abs(a.normalized().dot(b.normalized()));
+  return std::acos(std::min(1.0, c));
+}
+
+// The three pairwise acute angles of a frame; the smallest is its skew measure.
+inline std::array<double, 3> frame_angles_3d(const std::array<Vec3, 3>& f) {
+  return {line_angle_3d(f[0], f[1]), line_angle_3d(f[0], f[2]), line_angle_3d(f[1], f[2])};
+}
+
+}  // namespace skewframe
