@@ -114,13 +114,13 @@ std::vector<int> boundary_free_slots_2d(const TriTopology& topo, const Constrain
 }
 
 double unit_norm_energy(const Eigen::VectorXd& X, const std::vector<int>& slots,
-                        Eigen::VectorXd* grad, double weight) {
+                        Eigen::VectorXd* grad, double weight, int dim) {
   double E = 0;
   for (int s : slots) {
-    const Vec2 x = X.segment<2>(2 * s);
+    const auto x = X.segment(dim * s, dim);
     const double r = x.squaredNorm() - 1;
     E += r * r;
-    if (grad) grad->segment<2>(2 * s) += weight * ((4 * r) * x);
+    if (grad) grad->segment(dim * s, dim) += weight * ((4 * r) * x);
   }
   return weight * E;
 }

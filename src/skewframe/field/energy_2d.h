@@ -60,8 +60,9 @@ class SmoothnessEnergy2D {
 // of boundary facets (facets with a boundary edge): slot 2t is ub of facet t, 2t+1 vb.
 std::vector<int> boundary_free_slots_2d(const TriTopology& topo, const Constraints2D& cons);
 
-// weight * E_b over the given slots; adds its gradient to *grad if non-null.
+// weight * E_b over the given direction slots (slot s = X[dim*s .. dim*s+dim-1]), in
+// 2D or 3D; adds its gradient to *grad if non-null.
 double unit_norm_energy(const Eigen::VectorXd& X, const std::vector<int>& slots,
-                        Eigen::VectorXd* grad, double weight = 1.0);
+                        Eigen::VectorXd* grad, double weight = 1.0, int dim = 2);
 
 }  // namespace skewframe

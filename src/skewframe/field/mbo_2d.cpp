@@ -1,178 +1,26 @@
-// MBO scheme of Desobry et al., Eq. 6, with a monotone step control (see mbo_2d.h).
+// 2D entry point of the MBO scheme (field/mbo.h): slots from the constraints.
 #include "skewframe/field/mbo_2d.h"
 
-#include <LBFGS.h>
-
-#include <chrono>
-#include <cmath>
-#include <tuple>
-#include <utility>
-
-#include "skewframe/core/errors.h"
-
 namespace skewframe {
-
-namespace {
-
-// The diffusion objective over the free entries of X.
-struct DiffusionObjective {
-  const SmoothnessEnergy2D& energy;
-  const std::vector<int>& bslots;
-  const std::vector<int>& free_idx;  // indices into X
-  Eigen::VectorXd X;                  // full state (fixed entries never change)
-  Eigen::VectorXd x_prev;             // free entries at the start of the step
-  double b, tau;
-  Eigen::VectorXd gX;
-  double best_f = INFINITY;
-  Eigen::VectorXd best_x;
-
-  double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
-    for (std::size_t k = 0; k < free_idx.size(); ++k) X[free_idx[k]] = x[k];
-    gX.setZero(X.size());
-    double f = energy.evaluate(X, &gX) + unit_norm_energy(X, bslots, &gX, b);
-    const Eigen::VectorXd d = x - x_prev;
-    f += tau * d.squaredNorm();
-    g.resize(x.size());
-    for (std::size_t k = 0; k < free_idx.size(); ++k) g[k] = gX[free_idx[k]];
-    g += 2 * tau * d;
-    if (std::isfinite(f) && f < best_f) { best_f = f; best_x = x; }
-    return f;
-  }
-};
-
-void renormalize(Eigen::VectorXd& X, const Constraints2D& C) {
-  for (int t = 0; t < static_cast<int>(C.facets.size()); ++t) {
-    for (int s = C.facets[t].count; s < 2; ++s) {
-      auto x = X.segment<2>(4 * t + 2 * s);
-      const double n = x.norm();
-      if (n > 1e-300) x /= n; else x = Vec2(1, 0);
-    }
-  }
-}
-
-}  // namespace
 
 MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D& energy,
                             const std::vector<int>& bslots, const Constraints2D& C,
                             const MboOptions2D& opt) {
-  if (!(opt.tau > 0)) throw UsageError("tau must be positive");
-  const auto t0 = std::chrono::steady_clock::now();
-  Eigen::VectorXd X = pack_field_2d(start);
-  renormalize(X, C);
-  std::vector<int> free_idx;
+  MboProblem P;
+  P.dim = 2;
   for (int t = 0; t < static_cast<int>(C.facets.size()); ++t) {
-    for (int s = C.facets[t].count; s < 2; ++s) {
-      free_idx.push_back(4 * t + 2 * s);
-      free_idx.push_back(4 * t + 2 * s + 1);
-    }
+    for (int s = C.facets[t].count; s < 2; ++s) P.free_slots.push_back(2 * t + s);
   }
+  P.boundary_slots = bslots;
+  P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
+  MboResult r = optimize_mbo(pack_field_2d(start), P, opt);
   MboResult2D R;
-  double E = energy.evaluate(X, nullptr);
-  if (!std::isfinite(E)) throw NumericalError("the initial field has a non-finite energy");
-  R.initial_energy = E;
-  const double E0 = E;
-  DiffusionObjective obj{energy, bslots, free_idx, X, {}, opt.b, opt.tau, {}, INFINITY, {}};
-  LBFGSpp::LBFGSParam<double> param;
-  param.epsilon = 1e-12;
-  param.epsilon_rel = opt.inner_tolerance;
-  param.max_iterations = opt.inner_max_iterations;
-  param.past = 1;
-  param.delta = 1e-12;
-  LBFGSpp::LBFGSSolver<double> solver(param);
-
-  // One MBO iteration from X at the given tau: diffusion (Eq. 6) then renormalization.
-  int inner = 0;
-  auto mbo_step = [&](const Eigen::VectorXd& Xc, double tau, int it) {
-    Eigen::VectorXd x(free_idx.size());
-    for (std::size_t k = 0; k < free_idx.size(); ++k) x[k] = Xc[free_idx[k]];
-    obj.X = Xc;
-    obj.x_prev = x;
-    obj.tau = tau;
-    obj.best_f = INFINITY;
-    obj.best_x.resize(0);
-    Eigen::VectorXd y = x;
-    double fy;
-    try {
-      inner = solver.minimize(obj, y, fy);
-    } catch (const std::runtime_error&) {
-      // The line search gave up near the minimum: keep the best point it evaluated.
-    } catch (const std::logic_error&) {
-    }
-    if (obj.best_x.size() == 0) throw NumericalError("MBO iteration " + std::to_string(it) + ": the diffusion energy is not finite");
-    Eigen::VectorXd Xn = Xc;
-    for (std::size_t k = 0; k < free_idx.size(); ++k) Xn[free_idx[k]] = obj.best_x[k];
-    renormalize(Xn, C);
-    const double En = energy.evaluate(Xn, nullptr);
-    if (!std::isfinite(En)) throw NumericalError("MBO iteration " + std::to_string(it) + ": the energy became non-finite");
-    return std::pair{Xn, En};
-  };
-  auto report = [&](int it, double e, double prev) {
-    if (opt.on_iteration) {
-      opt.on_iteration(it, e, prev > 0 ? (prev - e) / prev : 0.0,
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-  };
-  // Mean decrease over the last `window` entries of h is below the tolerance.
-  auto stalled = [&](const std::vector<double>& h) {
-    const int n = static_cast<int>(h.size()) - 1;
-    if (n < opt.window) return false;
-    const double mean_dec = (h[n - opt.window] - h[n]) / opt.window;
-    return mean_dec <= opt.tolerance * h[n] + opt.absolute_tolerance * E0;
-  };
-
-  R.stop_reason = "iteration cap";
-  int it = 0;
-  if (free_idx.empty() || E <= 0) {
-    R.stop_reason = free_idx.empty() ? "fully constrained" : "zero energy";
-    it = opt.max_iterations;  // nothing to do
-  }
-  // Phase 1, explore: the plain scheme at the nominal tau. Its steps may raise the
-  // energy for a while (they jump across barriers, e.g. to annihilate singularity
-  // pairs); the best iterate is kept.
-  Eigen::VectorXd Xbest = X;
-  double Ebest = E;
-  std::vector<double> hist{E};
-  for (int k = 0; k < opt.explore_iterations && it < opt.max_iterations; ++k) {
-    ++it;
-    auto [Xn, En] = mbo_step(X, opt.tau, it);
-    report(it, En, E);
-    X = std::move(Xn);
-    E = En;
-    R.iterations.push_back({it, E, opt.tau, inner, false});
-    hist.push_back(E);
-    if (E < Ebest) { Ebest = E; Xbest = X; }
-    if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
-    if (stalled(hist)) break;
-  }
-  X = Xbest;
-  E = Ebest;
-  // Phase 2, descend: steps that raise the energy are undone and retried with tau
-  // doubled; after a run of accepted steps tau is halved back toward the nominal value.
-  hist.assign(1, E);
-  double tau = opt.tau;
-  int accepted_run = 0;
-  while (R.stop_reason != "zero energy" && it < opt.max_iterations) {
-    ++it;
-    Eigen::VectorXd Xn;
-    double En = E;
-    bool accepted = false;
-    for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
-      std::tie(Xn, En) = mbo_step(X, tau, it);
-      accepted = En <= E * (1 + 1e-12);
-      if (!accepted) { ++R.rejected_steps; tau *= 2; accepted_run = 0; }
-    }
-    if (!accepted) { R.stop_reason = "no descent"; break; }
-    report(it, En, E);
-    X = std::move(Xn);
-    E = En;
-    R.iterations.push_back({it, E, tau, inner, true});
-    hist.push_back(E);
-    if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
-    if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
-    if (stalled(hist)) { R.stop_reason = "converged"; break; }
-  }
-  R.field = unpack_field_2d(X);
-  R.final_energy = E;
+  R.field = unpack_field_2d(r.X);
+  R.initial_energy = r.initial_energy;
+  R.final_energy = r.final_energy;
+  R.iterations = std::move(r.iterations);
+  R.rejected_steps = r.rejected_steps;
+  R.stop_reason = std::move(r.stop_reason);
   return R;
 }
 
