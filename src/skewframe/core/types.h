@@ -1,6 +1,7 @@
 // Small shared vocabulary types.
 #pragma once
 #include <Eigen/Core>
+#include <Eigen/Geometry>  // cross products of Vec3
 #include <array>
 #include <vector>
 
