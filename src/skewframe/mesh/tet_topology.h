@@ -8,6 +8,10 @@
 //    (for an interior edge, consecutive tets share a face and the last shares a face
 //    with the first; for a boundary edge the cycle is open and starts and ends at
 //    tets with a boundary face on the edge); edge_boundary[e] = 1 when on the boundary
+//    (some boundary face contains the edge). Rings run counter-clockwise about
+//    a -> b (right-hand rule); an interior ring starts at its tet of smallest id. An
+//    edge where the domain pinches (several fans) lists the fans one after another.
+//  - ids (faces, edges) are numbered in order of first occurrence over the tets.
 #pragma once
 #include <vector>
 
@@ -36,7 +40,8 @@ struct TetTopology {
   int euler_characteristic() const;
 };
 
-// Throws InputError on non-manifold faces (shared by more than two tets).
+// Throws InputError on non-manifold faces (shared by more than two tets) and on two
+// tets lying on the same side of their common face (the mesh folds over itself).
 TetTopology build_tet_topology(const TetMesh& mesh);
 
 }  // namespace skewframe

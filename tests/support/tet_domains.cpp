@@ -1,0 +1,169 @@
+// 3D test domains: gmsh .geo text (built-in kernel for prisms, OpenCASCADE for the
+// ball, the twisted bar and the fillet) meshed into tets with mesh_geo_source; plus
+// structured tet meshes built directly and an affine map.
+#include "support/tet_domains.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <charconv>
+#include <cmath>
+#include <sstream>
+#include <utility>
+#include <vector>
+
+#include "skewframe/io/read_mesh.h"
+
+namespace skewframe::test {
+
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+RawMesh mesh3d(const std::string& geo, double h, const std::string& name) {
+  return mesh_geo_source(geo, ReadOptions{h, 3}, name);
+}
+
+// A planar polygon (corners in order) extruded along `v`, built-in kernel.
+RawMesh extruded_polygon(const std::vector<Vec3>& corners, const Vec3& v, double h, const std::string& name) {
+  std::ostringstream g;
+  const int n = static_cast<int>(corners.size());
+  for (int i = 0; i < n; ++i) {
+    g << "Point(" << i + 1 << ") = {" << num(corners[i].x()) << ", " << num(corners[i].y()) << ", "
+      << num(corners[i].z()) << "};\n";
+  }
+  for (int i = 0; i < n; ++i) g << "Line(" << i + 1 << ") = {" << i + 1 << ", " << (i + 1) % n + 1 << "};\n";
+  g << "Curve Loop(1) = {";
+  for (int i = 0; i < n; ++i) g << (i ? ", " : "") << i + 1;
+  g << "};\nPlane Surface(1) = {1};\n";
+  g << "Extrude {" << num(v.x()) << ", " << num(v.y()) << ", " << num(v.z()) << "} { Surface{1}; }\n";
+  return mesh3d(g.str(), h, name);
+}
+
+void push_positive(RawMesh& m, Tet t) {
+  const Vec3& a = m.points[t[0]];
+  if ((m.points[t[1]] - a).dot((m.points[t[2]] - a).cross(m.points[t[3]] - a)) < 0) std::swap(t[2], t[3]);
+  m.tets.push_back(t);
+}
+
+}  // namespace
+
+RawMesh unit_box(double h) { return box(1, 1, 1, h); }
+
+RawMesh box(double lx, double ly, double lz, double h) {
+  return extruded_polygon({Vec3(0, 0, 0), Vec3(lx, 0, 0), Vec3(lx, ly, 0), Vec3(0, ly, 0)}, Vec3(0, 0, lz), h, "box");
+}
+
+RawMesh parallelepiped(const Eigen::Matrix3d& e, double h) {
+  const Vec3 e1 = e.col(0), e2 = e.col(1), e3 = e.col(2);
+  return extruded_polygon({Vec3::Zero(), e1, Vec3(e1 + e2), e2}, e3, h, "parallelepiped");
+}
+
+Eigen::Matrix3d parallelepiped_normals(double normal_angle_deg) {
+  const double c = std::cos(deg2rad(normal_angle_deg));
+  Eigen::Matrix3d G;
+  G << 1, c, c, c, 1, c, c, c, 1;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(G);
+  return es.operatorSqrt();  // symmetric, rows of unit length with pairwise dots c
+}
+
+RawMesh sheared_box(double normal_angle_deg, double h) {
+  // Edges e_j with n_i . e_j = delta_ij: opposite faces one unit apart.
+  return parallelepiped(parallelepiped_normals(normal_angle_deg).inverse(), h);
+}
+
+RawMesh extruded_rhombus(double angle_deg, double h, double thickness) {
+  const double c = std::cos(deg2rad(angle_deg)), s = std::sin(deg2rad(angle_deg));
+  return extruded_polygon({Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(1 + c, s, 0), Vec3(c, s, 0)}, Vec3(0, 0, thickness), h,
+                          "extruded_rhombus");
+}
+
+RawMesh ball(double r, double h) {
+  return mesh3d("SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, " + num(r) + "};\n", h, "ball");
+}
+
+RawMesh twisted_bar(double h) {
+  // Nine square sections, each rotated by a further 90 / 8 deg, lofted by OpenCASCADE.
+  const char* geo = R"(SetFactory("OpenCASCADE");
+n = 8;
+For i In {0:n}
+  For j In {0:3}
+    b = Pi / 2 * i / n + Pi / 4 + j * Pi / 2;
+    pt[j] = newp;
+    Point(pt[j]) = {Sqrt(0.5) * Cos(b), Sqrt(0.5) * Sin(b), 4 * i / n};
+  EndFor
+  For j In {0:3}
+    ln[j] = newl;
+    Line(ln[j]) = {pt[j], pt[(j + 1) % 4]};
+  EndFor
+  w[i] = newll;
+  Curve Loop(w[i]) = {ln[0], ln[1], ln[2], ln[3]};
+EndFor
+ThruSections(1) = {w[]};
+)";
+  return mesh3d(geo, h, "twisted_bar");
+}
+
+RawMesh box_with_filleted_edge(double h, double radius) {
+  const std::string geo = "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\n"
+                          "e() = Curve In BoundingBox {0.9, 0.9, -0.1, 1.1, 1.1, 1.1};\n"
+                          "Fillet {1} {e()} {" + num(radius) + "}\n";
+  return mesh3d(geo, h, "box_with_filleted_edge");
+}
+
+RawMesh grid_box(int nx, int ny, int nz, double lx, double ly, double lz) {
+  RawMesh m;
+  m.source = "grid_box";
+  auto id = [&](int i, int j, int k) { return (k * (ny + 1) + j) * (nx + 1) + i; };
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) m.points.emplace_back(lx * i / nx, ly * j / ny, lz * k / nz);
+  constexpr int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i)
+        for (const auto& p : perms) {
+          int c[3] = {i, j, k};
+          Tet t;
+          t[0] = id(c[0], c[1], c[2]);
+          for (int s = 0; s < 3; ++s) {
+            ++c[p[s]];
+            t[s + 1] = id(c[0], c[1], c[2]);
+          }
+          push_positive(m, t);
+        }
+  return m;
+}
+
+RawMesh prism_fan(int n, int layers, double radius, double height, int shift) {
+  RawMesh m;
+  m.source = "prism_fan";
+  for (int l = 0; l <= layers; ++l) m.points.emplace_back(0, 0, height * l / layers);
+  for (int l = 0; l <= layers; ++l)
+    for (int i = 0; i < n; ++i) {
+      const double a = 2 * kPi * i / n;
+      m.points.emplace_back(radius * std::cos(a), radius * std::sin(a), height * l / layers);
+    }
+  auto ring = [&](int l, int i) { return layers + 1 + l * n + (i % n); };
+  for (int l = 0; l < layers; ++l)
+    for (int idx = 0; idx < n; ++idx) {
+      const int i = ((idx + shift) % n + n) % n;
+      const int c0 = l, c1 = l + 1, p0 = ring(l, i), p1 = ring(l, i + 1), q0 = ring(l + 1, i), q1 = ring(l + 1, i + 1);
+      // Radial quads split along p - c1, outer quads along p1 - q0.
+      push_positive(m, {c0, p0, p1, c1});
+      push_positive(m, {p0, p1, c1, q0});
+      push_positive(m, {p1, c1, q0, q1});
+    }
+  return m;
+}
+
+RawMesh affine(const RawMesh& raw, const Eigen::Matrix3d& mat, const Eigen::Vector3d& shift) {
+  RawMesh m = raw;
+  for (auto& p : m.points) p = mat * p + shift;
+  return m;
+}
+
+}  // namespace skewframe::test
