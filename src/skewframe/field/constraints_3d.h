@@ -7,7 +7,10 @@
 //    three (the three most distinct);
 //  - user constraints (a file, see apply_user_constraints_3d) win over boundary ones.
 // Linearly dependent fixed directions in one tet (three nearly coplanar, or two
-// parallel) are an InputError naming the tet.
+// parallel) are an InputError naming the tet when they come from the user file;
+// boundary-derived ones never are (a direction within the feature angle of a kept one
+// is merged into it, a third nearly coplanar with the first two, |det| < sin 5 deg,
+// is dropped). source is Corner for tets at a sharp corner or feature edge.
 #pragma once
 #include <array>
 #include <string>

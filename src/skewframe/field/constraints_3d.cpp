@@ -1,0 +1,299 @@
+// Boundary, sharp-feature and user constraints of 3D frame fields (Desobry et al.,
+// Sec. 3 "boundary alignment" and sharp features; MATH.md sec. 5). Frames are the
+// normals of the hexes' faces, so boundary tets fix directions to face normals.
+//
+// Feature detection from the feature angle:
+//  - a boundary edge is a sharp feature edge when the angle between the normals of its
+//    two boundary faces reaches the feature angle;
+//  - a boundary vertex is a sharp corner when the normals of its boundary faces fall
+//    into three or more clusters (greedy: each normal joins the nearest cluster whose
+//    mean is within the feature angle, else starts a new one).
+// Per tet, candidate directions in order of priority: the three most distinct cluster
+// normals of a corner it touches (the triple of largest |det|), the two face normals
+// of each sharp edge it contains, its own boundary normals (merged when closer than
+// the feature angle, area-weighted). A candidate within the feature angle (at least
+// 1 deg) of an accepted direction is absorbed; at most three are kept, and a third that
+// is nearly coplanar with the first two (|det| < sin 5 deg) is dropped: boundary data
+// never make a tet's constraints linearly dependent. Tets taking corner or sharp-edge
+// normals have source Corner (a sharp feature), the others Boundary.
+#include "skewframe/field/constraints_3d.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+
+#include "skewframe/core/errors.h"
+#include "skewframe/field/frame_field_3d.h"
+
+namespace skewframe {
+
+int Constraints3D::fixed_directions() const {
+  int n = 0;
+  for (const auto& f : facets) n += f.count;
+  return n;
+}
+
+int Constraints3D::constrained_facets() const {
+  int n = 0;
+  for (const auto& f : facets) n += f.count > 0;
+  return n;
+}
+
+namespace {
+
+// Angle in [0, pi] between two vectors.
+double vec_angle(const Vec3& a, const Vec3& b) {
+  return std::acos(std::clamp(a.normalized().dot(b.normalized()), -1.0, 1.0));
+}
+
+double abs_det(const Vec3& a, const Vec3& b, const Vec3& c) {
+  return std::abs(a.normalized().dot(b.normalized().cross(c.normalized())));
+}
+
+struct Cluster {
+  Vec3 sum = Vec3::Zero();
+  Vec3 mean() const { return sum.normalized(); }
+};
+
+// Greedy clustering of unit vectors: each joins the nearest cluster whose mean is
+// closer than `radius`, else starts a new one. Weights scale the contributions.
+std::vector<Cluster> cluster_normals(const std::vector<Vec3>& n, const std::vector<double>& w, double radius) {
+  std::vector<Cluster> cl;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    int best = -1;
+    double best_angle = radius;
+    for (std::size_t c = 0; c < cl.size(); ++c) {
+      const double a = vec_angle(cl[c].mean(), n[i]);
+      if (a < best_angle) { best_angle = a; best = static_cast<int>(c); }
+    }
+    if (best < 0) { cl.emplace_back(); best = static_cast<int>(cl.size()) - 1; }
+    cl[best].sum += w[i] * n[i];
+  }
+  return cl;
+}
+
+// A constraint with no fixed direction and zeroed (not indeterminate) vectors.
+FacetConstraint3D unconstrained() {
+  FacetConstraint3D fc;
+  fc.dir.fill(Vec3::Zero());
+  return fc;
+}
+
+struct Candidate {
+  Vec3 dir;
+  bool feature;  // from a corner or a sharp edge
+};
+
+}  // namespace
+
+Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& topo,
+                                      const ConstraintOptions3D& opt) {
+  Constraints3D C;
+  const int nk = mesh.num_facets(), nv = mesh.num_vertices(), ne = static_cast<int>(topo.edges.size());
+  C.facets.assign(nk, unconstrained());
+  const double fa = deg2rad(opt.feature_angle_deg);
+  const double sharp_angle = fa - 1e-9;
+  const double merge_angle = std::max(fa - 1e-9, deg2rad(1.0));
+  const double min_det = std::sin(deg2rad(5.0));
+  const int nb = static_cast<int>(topo.boundary_faces.size());
+
+  std::vector<double> area(nb);
+  for (int j = 0; j < nb; ++j) {
+    const auto& t = topo.boundary_tri[j];
+    area[j] = 0.5 * (mesh.vertices[t[1]] - mesh.vertices[t[0]]).cross(mesh.vertices[t[2]] - mesh.vertices[t[0]]).norm();
+  }
+
+  // Boundary faces around each boundary edge and vertex.
+  std::unordered_map<long long, int> edge_id;
+  edge_id.reserve(std::size_t(ne));
+  for (int e = 0; e < ne; ++e)
+    if (topo.edge_boundary[e]) edge_id.emplace((long long)topo.edges[e][0] * nv + topo.edges[e][1], e);
+  std::vector<std::vector<int>> edge_faces(ne), vertex_faces(nv);
+  for (int j = 0; j < nb; ++j) {
+    const auto& t = topo.boundary_tri[j];
+    for (int i = 0; i < 3; ++i) {
+      vertex_faces[t[i]].push_back(j);
+      const int a = std::min(t[i], t[(i + 1) % 3]), b = std::max(t[i], t[(i + 1) % 3]);
+      const auto it = edge_id.find((long long)a * nv + b);
+      SKEWFRAME_CHECK(it != edge_id.end());
+      edge_faces[it->second].push_back(j);
+    }
+  }
+
+  // Sharp feature edges: the two boundary faces' normals (on a non-manifold boundary
+  // edge, the most different pair).
+  std::vector<std::array<Vec3, 2>> edge_normals(ne);
+  for (int e = 0; e < ne; ++e) {
+    const auto& fs = edge_faces[e];
+    double best = -1;
+    for (std::size_t p = 0; p < fs.size(); ++p) {
+      for (std::size_t q = p + 1; q < fs.size(); ++q) {
+        const double a = vec_angle(topo.boundary_normal[fs[p]], topo.boundary_normal[fs[q]]);
+        if (a > best) {
+          best = a;
+          edge_normals[e] = {topo.boundary_normal[fs[p]], topo.boundary_normal[fs[q]]};
+        }
+      }
+    }
+    if (best >= sharp_angle) C.feature_edges.push_back(e);
+  }
+
+  // Sharp corners and their three most distinct cluster normals.
+  std::vector<std::array<Vec3, 3>> corner_normals;
+  for (int v = 0; v < nv; ++v) {
+    if (vertex_faces[v].size() < 3) continue;
+    std::vector<Vec3> n;
+    std::vector<double> w;
+    for (int j : vertex_faces[v]) { n.push_back(topo.boundary_normal[j]); w.push_back(area[j]); }
+    const auto cl = cluster_normals(n, w, sharp_angle);
+    if (cl.size() < 3) continue;
+    std::array<Vec3, 3> best_triple{cl[0].mean(), cl[1].mean(), cl[2].mean()};
+    double best = -1;
+    for (std::size_t a = 0; a < cl.size(); ++a)
+      for (std::size_t b = a + 1; b < cl.size(); ++b)
+        for (std::size_t c = b + 1; c < cl.size(); ++c) {
+          const double d = abs_det(cl[a].mean(), cl[b].mean(), cl[c].mean());
+          if (d > best + 1e-12) { best = d; best_triple = {cl[a].mean(), cl[b].mean(), cl[c].mean()}; }
+        }
+    C.corner_vertices.push_back(v);
+    corner_normals.push_back(best_triple);
+  }
+
+  // Per tet: the corner it touches first (in vertex order), its sharp edges, its faces.
+  std::vector<int> tet_corner(nk, -1);
+  {
+    std::vector<int> corner_index(nv, -1);
+    for (std::size_t c = 0; c < C.corner_vertices.size(); ++c) corner_index[C.corner_vertices[c]] = static_cast<int>(c);
+    for (int k = 0; k < nk; ++k) {
+      int best_v = nv;
+      for (int v : mesh.tets[k])
+        if (corner_index[v] >= 0 && v < best_v) best_v = v;
+      if (best_v < nv) tet_corner[k] = corner_index[best_v];
+    }
+  }
+  std::vector<std::vector<int>> tet_edges(nk), tet_bfaces(nk);
+  for (int e : C.feature_edges)
+    for (int k : topo.edge_tets[e]) tet_edges[k].push_back(e);
+  for (int j = 0; j < nb; ++j) tet_bfaces[topo.face_tets[topo.boundary_faces[j]][0]].push_back(j);
+
+  for (int k = 0; k < nk; ++k) {
+    if (tet_corner[k] < 0 && tet_edges[k].empty() && tet_bfaces[k].empty()) continue;
+    std::vector<Candidate> cand;
+    if (tet_corner[k] >= 0)
+      for (const Vec3& n : corner_normals[tet_corner[k]]) cand.push_back({n, true});
+    for (int e : tet_edges[k])
+      for (const Vec3& n : edge_normals[e]) cand.push_back({n, true});
+    {
+      // Own boundary normals, merged as lines (sign aligned), area-weighted.
+      std::vector<Vec3> merged;
+      for (int j : tet_bfaces[k]) {
+        const Vec3 n = topo.boundary_normal[j] * area[j];
+        bool done = false;
+        for (Vec3& m : merged) {
+          const double c = m.normalized().dot(n.normalized());
+          if (std::acos(std::min(1.0, std::abs(c))) < merge_angle) {
+            m += c >= 0 ? n : Vec3(-n);
+            done = true;
+            break;
+          }
+        }
+        if (!done) merged.push_back(n);
+      }
+      for (const Vec3& m : merged) cand.push_back({m.normalized(), false});
+    }
+    auto& fc = C.facets[k];
+    bool feature = false;
+    for (const Candidate& c : cand) {
+      bool absorbed = false;
+      for (int i = 0; i < fc.count && !absorbed; ++i) absorbed = line_angle_3d(fc.dir[i], c.dir) < merge_angle;
+      if (absorbed || fc.count == 3) continue;
+      if (fc.count == 2 && abs_det(fc.dir[0], fc.dir[1], c.dir) < min_det) continue;
+      fc.dir[fc.count++] = c.dir.normalized();
+      feature = feature || c.feature;
+    }
+    if (fc.count > 0) fc.source = feature ? ConstraintSource::Corner : ConstraintSource::Boundary;
+  }
+  return C;
+}
+
+void apply_user_constraints_3d(const std::string& path, const TetMesh& mesh, Constraints3D& C) {
+  const int nk = mesh.num_facets();
+  if (C.facets.empty()) C.facets.assign(nk, unconstrained());
+  SKEWFRAME_CHECK(static_cast<int>(C.facets.size()) == nk);
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open the constraints file");
+  std::vector<char> seen(nk, 0);
+  std::string line;
+  int lineno = 0;
+  auto fail = [&](const std::string& what) {
+    throw InputError(path + ": line " + std::to_string(lineno) + ": " + what);
+  };
+  while (std::getline(in, line)) {
+    ++lineno;
+    if (auto h = line.find('#'); h != std::string::npos) line.erase(h);
+    std::istringstream ls(line);
+    std::vector<std::string> tok;
+    for (std::string s; ls >> s;) tok.push_back(s);
+    if (tok.empty()) continue;
+    const std::size_t numbers = tok.size() - 1;
+    if (numbers != 3 && numbers != 6 && numbers != 9) {
+      fail("expected 'facet_id x y z [x y z [x y z]]' (3, 6 or 9 numbers after the id, got " +
+           std::to_string(numbers) + ")");
+    }
+    long long id = 0;
+    std::size_t used = 0;
+    try {
+      id = std::stoll(tok[0], &used);
+    } catch (...) {
+      used = 0;
+    }
+    if (used == 0 || used != tok[0].size()) fail("facet id '" + tok[0] + "' is not an integer");
+    if (id < 0 || id >= nk) {
+      fail("facet id " + tok[0] + " out of range (the mesh has " + std::to_string(nk) + " tets)");
+    }
+    const std::string tet = "tet " + std::to_string(id);
+    if (seen[id]) fail(tet + " is constrained twice");
+    seen[id] = 1;
+    FacetConstraint3D fc = unconstrained();
+    fc.source = ConstraintSource::User;
+    std::array<double, 9> x{};
+    for (std::size_t i = 0; i < numbers; ++i) {
+      const std::string& s = tok[i + 1];
+      try {
+        x[i] = std::stod(s, &used);
+      } catch (...) {
+        used = 0;
+      }
+      if (used == 0 || used != s.size()) fail("'" + s + "' is not a number");
+      if (!std::isfinite(x[i])) fail("'" + s + "' is not finite");
+    }
+    for (std::size_t d = 0; d < numbers / 3; ++d) {
+      const Vec3 v(x[3 * d], x[3 * d + 1], x[3 * d + 2]);
+      const double len = v.norm();
+      if (!(len > 0) || !std::isfinite(len)) {
+        fail("direction " + std::to_string(d + 1) + " of " + tet + " is the zero vector");
+      }
+      fc.dir[fc.count++] = v / len;
+    }
+    for (int a = 0; a < fc.count; ++a)
+      for (int b = a + 1; b < fc.count; ++b)
+        if (line_angle_3d(fc.dir[a], fc.dir[b]) < deg2rad(1.0)) {
+          fail("directions " + std::to_string(a + 1) + " and " + std::to_string(b + 1) + " of " + tet +
+               " are parallel (closer than 1 deg): linearly dependent");
+        }
+    if (fc.count == 3) {
+      const double d = abs_det(fc.dir[0], fc.dir[1], fc.dir[2]);
+      if (d < 1e-3) {
+        std::ostringstream os;
+        os << "the three directions of " << tet << " are linearly dependent (coplanar: |det| = " << d << ")";
+        fail(os.str());
+      }
+    }
+    C.facets[id] = fc;
+  }
+  if (in.bad()) throw InputError(path + ": read error");
+}
+
+}  // namespace skewframe
