@@ -39,4 +39,11 @@ EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo,
 SingularEdges3D singular_edges_3d(const TetMesh& mesh, const TetTopology& topo,
                                   const FrameField3D& field);
 
+// The polylines of SingularEdges3D for a given set of edges: maximal chains through
+// vertices of singular degree 2, each starting at a vertex of another degree, in the
+// order of `edges`; closed loops (every vertex of degree 2) repeat their first vertex
+// at the end.
+std::vector<std::vector<int>> singular_polylines(const TetTopology& topo,
+                                                 const std::vector<SingularEdge>& edges);
+
 }  // namespace skewframe

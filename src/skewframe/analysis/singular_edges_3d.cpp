@@ -1,0 +1,173 @@
+// Singular edges of 3D non-orthogonal frame fields by matching around each interior
+// edge's ring of tets (MATH.md sec. 6; the 3D counterpart of singularities_2d).
+//
+// Walk: start with the frame of edge_tets[e][0] as the tracked frame T; step to each
+// next tet of the ring and back to the start, each time replacing T by the next tet's
+// directions, re-ordered and sign-flipped by the matching (the permutation pi of
+// {0,1,2} maximizing sum_i |<T_i, B_pi(i)>|, signs of <T_i, B_pi(i)>; ties go to the
+// first permutation in lexicographic order). At the end T_i = s_i A_pi(i) for the start
+// frame A: the composed signed permutation P (column i = s_i e_pi(i)).
+//
+// Classification:
+//  - P = I: regular;
+//  - P a proper quarter turn (det P = +1, one fixed direction kept with sign +1, the two
+//    others exchanged with opposite signs, so P^2 != I = P^4): the angles by which the
+//    two exchanged directions turn about the edge (their projections onto the plane
+//    normal to edges[e][0] -> edges[e][1]) are summed along the walk and averaged, a
+//    multiple of pi/2 (as in 2D, the average of the two is quantized whatever the skew).
+//    Measured in the sense of the walk (right-hand rule about a -> b; the walk's own
+//    sense is read from the winding of the tets' centroids about the edge), +pi/2 is
+//    index +1/4: valence 3; -pi/2 is index -1/4: valence 5; any other multiple
+//    (e.g. 3/4 turns) is "other";
+//  - anything else (half turns, three-cycles, improper P from a field that jumps): other.
+// Boundary edges are not classified (classify_edge_3d returns Regular for them).
+#include "skewframe/analysis/singular_edges_3d.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "skewframe/core/errors.h"
+
+namespace skewframe {
+
+namespace {
+
+constexpr int kPerms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+
+struct Match {
+  std::array<int, 3> pi;
+  std::array<int, 3> sign;
+};
+
+Match best_match(const std::array<Vec3, 3>& A, const std::array<Vec3, 3>& B) {
+  Match m{{0, 1, 2}, {1, 1, 1}};
+  double best = -1;
+  for (const auto& p : kPerms) {
+    double s = 0;
+    for (int i = 0; i < 3; ++i) s += std::abs(A[i].dot(B[p[i]]));
+    if (s > best + 1e-12) {
+      best = s;
+      for (int i = 0; i < 3; ++i) {
+        m.pi[i] = p[i];
+        m.sign[i] = A[i].dot(B[p[i]]) >= 0 ? 1 : -1;
+      }
+    }
+  }
+  return m;
+}
+
+// Signed angle from p to q about the unit axis t (both projected onto the plane normal
+// to t); 0 when a projection vanishes.
+double angle_about(const Vec3& t, const Vec3& p, const Vec3& q) {
+  const Vec3 pp = p - t * t.dot(p), qq = q - t * t.dot(q);
+  if (pp.squaredNorm() < 1e-24 || qq.squaredNorm() < 1e-24) return 0;
+  return std::atan2(t.dot(pp.cross(qq)), pp.dot(qq));
+}
+
+std::array<Vec3, 3> unit_frame(const FrameField3D& F, int k) {
+  return {F.dirs[k][0].normalized(), F.dirs[k][1].normalized(), F.dirs[k][2].normalized()};
+}
+
+}  // namespace
+
+EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field, int edge) {
+  if (topo.edge_boundary[edge]) return EdgeKind::Regular;
+  const auto& ring = topo.edge_tets[edge];
+  const int n = static_cast<int>(ring.size());
+  SKEWFRAME_CHECK(n >= 1);
+  const Vec3& xa = mesh.vertices[topo.edges[edge][0]];
+  const Vec3 t = (mesh.vertices[topo.edges[edge][1]] - xa).normalized();
+
+  // Sense of the walk about a -> b: +1 counter-clockwise (right-hand rule).
+  double winding = 0;
+  for (int s = 0; s < n; ++s) {
+    winding += angle_about(t, mesh.centroid(ring[s]) - xa, mesh.centroid(ring[(s + 1) % n]) - xa);
+  }
+  const int sense = winding >= 0 ? 1 : -1;
+
+  const std::array<Vec3, 3> start = unit_frame(field, ring[0]);
+  std::array<Vec3, 3> T = start;
+  std::array<double, 3> rot{0, 0, 0};
+  Match m{};
+  for (int s = 1; s <= n; ++s) {
+    const std::array<Vec3, 3> B = unit_frame(field, ring[s % n]);
+    m = best_match(T, B);
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 next = double(m.sign[i]) * B[m.pi[i]];
+      rot[i] += angle_about(t, T[i], next);
+      T[i] = next;
+    }
+  }
+  // The last step matched T against the start frame itself: T_i = sign_i start_pi(i).
+  const auto& pi = m.pi;
+  const auto& sg = m.sign;
+  if (pi[0] == 0 && pi[1] == 1 && pi[2] == 2 && sg[0] > 0 && sg[1] > 0 && sg[2] > 0) return EdgeKind::Regular;
+  int fixed = -1, nfixed = 0;
+  for (int i = 0; i < 3; ++i)
+    if (pi[i] == i) { fixed = i; ++nfixed; }
+  if (nfixed != 1 || sg[fixed] < 0) return EdgeKind::Other;
+  const int i = (fixed + 1) % 3, j = (fixed + 2) % 3;  // exchanged: pi[i] = j, pi[j] = i
+  if (sg[i] * sg[j] > 0) return EdgeKind::Other;       // P^2 = I: a half turn, not a quarter
+  const double quarters = (rot[i] + rot[j]) / 2 / (kPi / 2);
+  const long q = std::lround(quarters) * sense;
+  if (q == 1) return EdgeKind::Valence3;
+  if (q == -1) return EdgeKind::Valence5;
+  return EdgeKind::Other;
+}
+
+// Polylines: from every vertex of singular degree other than 2 (in the order of the
+// edges), along each of its singular edges while the path runs through degree-2
+// vertices; what is left are closed loops, listed with their first vertex repeated at
+// the end.
+std::vector<std::vector<int>> singular_polylines(const TetTopology& topo, const std::vector<SingularEdge>& edges) {
+  std::vector<std::vector<int>> polylines;
+  const int ns = static_cast<int>(edges.size());
+  std::vector<std::vector<int>> at(topo.boundary_vertex.size());
+  for (int s = 0; s < ns; ++s)
+    for (int v : topo.edges[edges[s].edge]) at[v].push_back(s);
+  std::vector<char> used(ns, 0);
+  auto other_end = [&](int s, int v) {
+    const auto& ab = topo.edges[edges[s].edge];
+    return ab[0] == v ? ab[1] : ab[0];
+  };
+  auto walk = [&](int v0, int s) {
+    std::vector<int> line{v0};
+    int v = v0;
+    while (true) {
+      used[s] = 1;
+      v = other_end(s, v);
+      line.push_back(v);
+      if (at[v].size() != 2 || v == v0) break;
+      const int next = used[at[v][0]] ? at[v][1] : at[v][0];
+      if (used[next]) break;
+      s = next;
+    }
+    polylines.push_back(std::move(line));
+  };
+  for (int s = 0; s < ns; ++s)
+    for (int v : topo.edges[edges[s].edge])
+      if (!used[s] && at[v].size() != 2) walk(v, s);
+  for (int s = 0; s < ns; ++s)
+    if (!used[s]) walk(topo.edges[edges[s].edge][0], s);
+  return polylines;
+}
+
+SingularEdges3D singular_edges_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field) {
+  SKEWFRAME_CHECK(field.size() == mesh.num_facets());
+  SingularEdges3D out;
+  const int ne = static_cast<int>(topo.edges.size());
+  for (int e = 0; e < ne; ++e) {
+    if (topo.edge_boundary[e]) continue;
+    const EdgeKind kind = classify_edge_3d(mesh, topo, field, e);
+    if (kind == EdgeKind::Regular) continue;
+    out.edges.push_back({e, kind});
+    if (kind == EdgeKind::Valence3) ++out.valence3;
+    else if (kind == EdgeKind::Valence5) ++out.valence5;
+    else ++out.other;
+  }
+
+  out.polylines = singular_polylines(topo, out.edges);
+  return out;
+}
+
+}  // namespace skewframe

@@ -1,0 +1,282 @@
+// Singular edges by matching around edge rings (MATH.md sec. 6) on synthetic fields
+// whose type is known by construction: frames turning by k quarter turns about the
+// axis of a fan of prisms (k = 1: valence 3, k = -1: valence 5, k = 0: regular,
+// k = 2, 3: other), orthogonal and skewed, under rigid motions, reflections, ring
+// starts and edge orientations. Also the polylines of the singular graph and the frame
+// statistics.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <functional>
+
+#include "skewframe/analysis/frame_stats_3d.h"
+#include "skewframe/analysis/singular_edges_3d.h"
+#include "support/tet_domains.h"
+
+using namespace skewframe;
+
+namespace {
+
+struct Fan {
+  TetMesh mesh;
+  TetTopology topo;
+  std::vector<int> axis_edges;  // edges between axis vertices, bottom to top
+};
+
+Fan make_fan(const RawMesh& raw, int layers) {
+  Fan f{build_tet_mesh(raw), {}, {}};
+  f.topo = build_tet_topology(f.mesh);
+  for (int l = 0; l < layers; ++l)
+    for (std::size_t e = 0; e < f.topo.edges.size(); ++e) {
+      const int a = f.mesh.raw_vertex[f.topo.edges[e][0]], b = f.mesh.raw_vertex[f.topo.edges[e][1]];
+      if (std::min(a, b) == l && std::max(a, b) == l + 1) f.axis_edges.push_back(static_cast<int>(e));
+    }
+  return f;
+}
+
+// Frame at polar angle phi in [0, 2 pi) of the centroid (in the fan's own coordinates).
+using FrameOf = std::function<std::array<Vec3, 3>(double phi)>;
+
+// The field on a mesh that is the fan moved by p -> motion p + shift: each tet takes the
+// frame of its preimage, moved by the linear part (directions renormalized).
+FrameField3D field_on(const TetMesh& m, const FrameOf& frame,
+                      const Eigen::Matrix3d& motion = Eigen::Matrix3d::Identity(), const Vec3& shift = Vec3::Zero()) {
+  const Eigen::Matrix3d inv = motion.inverse();
+  FrameField3D F;
+  for (int k = 0; k < m.num_facets(); ++k) {
+    const Vec3 c = inv * (m.centroid(k) - shift);
+    double phi = std::atan2(c.y(), c.x());
+    if (phi < 0) phi += 2 * kPi;
+    auto f = frame(phi);
+    for (auto& d : f) d = (motion * d).normalized();
+    F.dirs.push_back(f);
+  }
+  return F;
+}
+
+// Orthogonal frame turning by k quarter turns about z over a full loop.
+FrameOf quarter_turns(int k) {
+  return [k](double phi) {
+    const double a = k * phi / 4;
+    return std::array<Vec3, 3>{Vec3(std::cos(a), std::sin(a), 0), Vec3(-std::sin(a), std::cos(a), 0), Vec3(0, 0, 1)};
+  };
+}
+
+// The same frames through a fixed linear map (then normalized): u and v 60 deg apart
+// at phi = 0, between 60 and 90 deg elsewhere, w tilted off the axis by about 13 deg.
+FrameOf sheared(const FrameOf& f) {
+  Eigen::Matrix3d M;
+  M << 1, std::cos(kPi / 3), 0.2, 0, std::sin(kPi / 3), -0.1, 0, 0, 1;
+  return [f, M](double phi) {
+    auto d = f(phi);
+    for (auto& x : d) x = (M * x).normalized();
+    return d;
+  };
+}
+
+// u and v exactly 60 deg apart at the start, turning by different amounts so that the
+// loop ends with u on v's line and v on u's: u by 60 deg, v by 120 deg (k = 1), or u by
+// -120, v by -60 (k = -1). Their average turns by +-90 deg.
+FrameOf skew_swap(int k) {
+  return [k](double phi) {
+    const double f = phi / (2 * kPi);
+    const double a = k > 0 ? deg2rad(60) * f : -deg2rad(120) * f;
+    const double b = deg2rad(60) + (k > 0 ? deg2rad(120) * f : -deg2rad(60) * f);
+    return std::array<Vec3, 3>{Vec3(std::cos(a), std::sin(a), 0), Vec3(std::cos(b), std::sin(b), 0), Vec3(0, 0, 1)};
+  };
+}
+
+// Kind of every axis edge; every other interior edge must be regular.
+std::vector<EdgeKind> axis_kinds(const Fan& f, const FrameField3D& F) {
+  std::vector<EdgeKind> kinds;
+  for (int e : f.axis_edges) kinds.push_back(classify_edge_3d(f.mesh, f.topo, F, e));
+  const SingularEdges3D S = singular_edges_3d(f.mesh, f.topo, F);
+  for (const auto& s : S.edges) {
+    EXPECT_NE(std::find(f.axis_edges.begin(), f.axis_edges.end(), s.edge), f.axis_edges.end())
+        << "edge " << s.edge << " off the axis is singular";
+    EXPECT_FALSE(f.topo.edge_boundary[s.edge]);
+  }
+  return kinds;
+}
+
+EdgeKind axis_kind(const Fan& f, const FrameField3D& F) {
+  const auto kinds = axis_kinds(f, F);
+  for (EdgeKind k : kinds) EXPECT_EQ(k, kinds[0]);
+  return kinds.at(0);
+}
+
+}  // namespace
+
+TEST(SingularEdges3D, QuarterTurnsAboutTheAxis) {
+  const Fan f = make_fan(test::prism_fan(16), 1);
+  ASSERT_EQ(f.axis_edges.size(), 1u);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(0))), EdgeKind::Regular);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(1))), EdgeKind::Valence3);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(-1))), EdgeKind::Valence5);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(2))), EdgeKind::Other);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(-2))), EdgeKind::Other);
+  // Three quarter turns: the same permutation as -1, but index 3/4: not valence 3 or 5.
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(3))), EdgeKind::Other);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(-3))), EdgeKind::Other);
+}
+
+TEST(SingularEdges3D, SkewedFramesClassifyTheSame) {
+  const Fan f = make_fan(test::prism_fan(16), 1);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, sheared(quarter_turns(0)))), EdgeKind::Regular);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, sheared(quarter_turns(1)))), EdgeKind::Valence3);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, sheared(quarter_turns(-1)))), EdgeKind::Valence5);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, sheared(quarter_turns(2)))), EdgeKind::Other);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, skew_swap(1))), EdgeKind::Valence3);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, skew_swap(-1))), EdgeKind::Valence5);
+}
+
+TEST(SingularEdges3D, IndependentOfRingStartListingAndRigidMotion) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(2.0, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+  for (int shift : {0, 5, 11}) {
+    const Fan f = make_fan(test::prism_fan(12, 1, 1, 1, shift), 1);
+    EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(1))), EdgeKind::Valence3) << shift;
+    EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(-1))), EdgeKind::Valence5) << shift;
+    const Vec3 shift3(1, 2, 3);
+    const Fan g = make_fan(test::affine(test::prism_fan(12, 1, 1, 1, shift), 3 * R, shift3), 1);
+    EXPECT_EQ(axis_kind(g, field_on(g.mesh, sheared(quarter_turns(1)), 3 * R, shift3)), EdgeKind::Valence3) << shift;
+    EXPECT_EQ(axis_kind(g, field_on(g.mesh, sheared(quarter_turns(-1)), 3 * R, shift3)), EdgeKind::Valence5) << shift;
+  }
+}
+
+TEST(SingularEdges3D, ReflectionsKeepTheValence) {
+  // A mirrored hex mesh has the same valences: mirroring the fan and its field keeps
+  // the type. Mirror z -> -z also flips the axis edge's orientation (it now points
+  // down); mirror x -> -x reverses the sense of the ring about the edge.
+  for (int axis : {2, 0}) {
+    Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
+    mirror(axis, axis) = -1;
+    const Fan f = make_fan(test::affine(test::prism_fan(16), mirror), 1);
+    EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(1), mirror)), EdgeKind::Valence3) << axis;
+    EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(-1), mirror)), EdgeKind::Valence5) << axis;
+    EXPECT_EQ(axis_kind(f, field_on(f.mesh, skew_swap(1), mirror)), EdgeKind::Valence3) << axis;
+    EXPECT_EQ(axis_kind(f, field_on(f.mesh, sheared(quarter_turns(-1)), mirror)), EdgeKind::Valence5) << axis;
+  }
+  // The unmirrored field on the z-mirrored fan is the same field (w is a line), on an
+  // edge that points the other way: still valence 3.
+  Eigen::Matrix3d flip = Eigen::Matrix3d::Identity();
+  flip(2, 2) = -1;
+  const Fan f = make_fan(test::affine(test::prism_fan(16), flip), 1);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(1))), EdgeKind::Valence3);
+}
+
+TEST(SingularEdges3D, CountsAndPolylineAlongTheAxis) {
+  const int layers = 3;
+  const Fan f = make_fan(test::prism_fan(12, layers), layers);
+  ASSERT_EQ(f.axis_edges.size(), std::size_t(layers));
+  for (int k : {1, -1}) {
+    const FrameField3D F = field_on(f.mesh, quarter_turns(k));
+    const SingularEdges3D S = singular_edges_3d(f.mesh, f.topo, F);
+    EXPECT_EQ(S.edges.size(), std::size_t(layers));
+    EXPECT_EQ(S.valence3, k > 0 ? layers : 0);
+    EXPECT_EQ(S.valence5, k < 0 ? layers : 0);
+    EXPECT_EQ(S.other, 0);
+    ASSERT_EQ(S.polylines.size(), 1u);
+    std::vector<int> raw;
+    for (int v : S.polylines[0]) raw.push_back(f.mesh.raw_vertex[v]);
+    if (raw.front() > raw.back()) std::reverse(raw.begin(), raw.end());
+    EXPECT_EQ(raw, (std::vector<int>{0, 1, 2, 3}));
+    // Deterministic.
+    const SingularEdges3D again = singular_edges_3d(f.mesh, f.topo, F);
+    EXPECT_EQ(again.polylines, S.polylines);
+  }
+}
+
+TEST(SingularEdges3D, PolylinesOfLoopsChainsAndJunctions) {
+  const RawMesh raw = test::grid_box(4, 4, 4, 4, 4, 4);  // integer coordinates 0..4
+  const TetMesh m = build_tet_mesh(raw);
+  const TetTopology T = build_tet_topology(m);
+  auto vid = [&](int x, int y, int z) {
+    for (int v = 0; v < m.num_vertices(); ++v)
+      if ((m.vertices[v] - Vec3(x, y, z)).norm() < 1e-12) return v;
+    return -1;
+  };
+  auto edge = [&](std::array<int, 3> p, std::array<int, 3> q) {
+    const int a = vid(p[0], p[1], p[2]), b = vid(q[0], q[1], q[2]);
+    for (std::size_t e = 0; e < T.edges.size(); ++e)
+      if (T.edges[e] == Seg{std::min(a, b), std::max(a, b)}) return static_cast<int>(e);
+    ADD_FAILURE() << "no edge";
+    return -1;
+  };
+  std::vector<SingularEdge> edges;
+  // A closed square at z = 1 (listed out of order) ...
+  for (int e : {edge({1, 1, 1}, {2, 1, 1}), edge({2, 2, 1}, {1, 2, 1}), edge({2, 1, 1}, {2, 2, 1}),
+                edge({1, 2, 1}, {1, 1, 1})})
+    edges.push_back({e, EdgeKind::Valence3});
+  // ... and at z = 3 a chain 0-1-2 along x meeting a junction at (2, 1, 3) with two
+  // more branches.
+  for (int e : {edge({1, 1, 3}, {2, 1, 3}), edge({0, 1, 3}, {1, 1, 3}), edge({2, 1, 3}, {3, 1, 3}),
+                edge({2, 1, 3}, {2, 2, 3})})
+    edges.push_back({e, EdgeKind::Valence5});
+  const auto lines = singular_polylines(T, edges);
+  ASSERT_EQ(lines.size(), 4u);
+  auto same = [](std::vector<int> a, std::vector<int> b) {
+    if (a == b) return true;
+    std::reverse(b.begin(), b.end());
+    return a == b;
+  };
+  const int j = vid(2, 1, 3);
+  int loops = 0, found_chain = 0, branches = 0;
+  for (const auto& l : lines) {
+    if (l.front() == l.back()) {
+      ++loops;
+      EXPECT_EQ(l.size(), 5u);
+      for (std::size_t i = 0; i + 1 < l.size(); ++i) EXPECT_NEAR(m.vertices[l[i]].z(), 1.0, 1e-12);
+    } else if (same(l, {vid(0, 1, 3), vid(1, 1, 3), j})) {
+      ++found_chain;
+    } else if (same(l, {j, vid(3, 1, 3)}) || same(l, {j, vid(2, 2, 3)})) {
+      ++branches;
+    } else {
+      ADD_FAILURE() << "unexpected polyline of " << l.size() << " vertices";
+    }
+  }
+  EXPECT_EQ(loops, 1);
+  EXPECT_EQ(found_chain, 1);
+  EXPECT_EQ(branches, 2);
+  EXPECT_EQ(singular_polylines(T, edges), lines);
+}
+
+TEST(SingularEdges3D, SmoothFieldsOnABoxHaveNoSingularEdges) {
+  const TetMesh m = build_tet_mesh(test::grid_box(3, 3, 3));
+  const TetTopology T = build_tet_topology(m);
+  FrameField3D F;
+  for (int k = 0; k < m.num_facets(); ++k) {
+    const Vec3 c = m.centroid(k);
+    // Skewed frame slowly rotating about a tilted axis.
+    const double angle = 0.8 * c.x() + 0.3 * c.y();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(angle, Vec3(0.2, 0.3, 1).normalized()).toRotationMatrix();
+    F.dirs.push_back({R * Vec3(1, 0, 0), (R * Vec3(0.5, 0.8, 0.1)).normalized(), (R * Vec3(0.1, 0.2, 1)).normalized()});
+  }
+  const SingularEdges3D S = singular_edges_3d(m, T, F);
+  EXPECT_TRUE(S.edges.empty());
+  EXPECT_TRUE(S.polylines.empty());
+  // Boundary edges are not classified.
+  for (std::size_t e = 0; e < T.edges.size(); ++e)
+    if (T.edge_boundary[e]) EXPECT_EQ(classify_edge_3d(m, T, F, static_cast<int>(e)), EdgeKind::Regular);
+}
+
+TEST(FrameStats3D, AnglesDegenerateFramesAndResiduals) {
+  FrameField3D F;
+  F.dirs.push_back({Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});
+  F.dirs.push_back({Vec3(1, 0, 0), Vec3(std::cos(deg2rad(60)), std::sin(deg2rad(60)), 0), Vec3(0, 0, 1)});
+  F.dirs.push_back({Vec3(1, 0, 0), Vec3(std::cos(deg2rad(5)), -std::sin(deg2rad(5)), 0), Vec3(0, 0, 1)});
+  Constraints3D C;
+  C.facets.resize(3);
+  for (auto& c : C.facets) c.dir.fill(Vec3::Zero());
+  C.facets[0].count = 2;
+  C.facets[0].dir[0] = Vec3(-2, 0, 0);  // same line as the field's first direction
+  C.facets[0].dir[1] = Vec3(0, std::cos(0.01), std::sin(0.01));
+  const FrameStats3D s = frame_stats_3d(F, C);
+  EXPECT_NEAR(s.min_angle_deg, 5, 1e-9);
+  EXPECT_NEAR(s.max_min_angle_deg, 90, 1e-9);
+  EXPECT_NEAR(s.mean_min_angle_deg, (90 + 60 + 5) / 3.0, 1e-9);
+  EXPECT_EQ(s.degenerate, 1);
+  EXPECT_EQ(s.fixed_directions, 2);
+  EXPECT_NEAR(s.max_residual, 1 - std::cos(0.01), 1e-12);
+  EXPECT_EQ(frame_stats_3d(F, C, 4.0).degenerate, 0);
+}
