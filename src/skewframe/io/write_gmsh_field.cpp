@@ -1,13 +1,16 @@
-// gmsh .msh (4.1, ASCII) field file written through the gmsh SDK: the triangles as one
-// discrete surface, followed by element data views u, v (3D vectors) and angle_deg,
-// so that gmsh opens the mesh with the three views. The work happens in a GmshSession,
-// in a temporary model; models, views and the options touched are restored afterwards.
+// gmsh .msh (4.1, ASCII) field files written through the gmsh SDK: the elements as one
+// discrete entity, followed by element data views, so that gmsh opens the mesh with its
+// views. Here: the shared writer (gmsh_field_writer.h) and the 2D field (triangles as
+// one discrete surface, views u, v as 3D vectors and angle_deg). The work happens in a
+// GmshSession, in a temporary model; models, views and the options touched are
+// restored afterwards.
 #include <gmsh.h>
 
 #include <map>
 
 #include "skewframe/core/errors.h"
 #include "skewframe/io/field_outputs_2d.h"
+#include "skewframe/io/gmsh_field_writer.h"
 #include "skewframe/io/gmsh_session.h"
 #include "skewframe/io/output_error.h"
 
@@ -61,45 +64,27 @@ struct TemporaryModel {
   }
 };
 
-void write_msh(const std::string& path, const FieldView2D& view) {
-  const TriMesh2D& mesh = view.mesh;
-  const int nv = mesh.num_vertices(), nf = mesh.num_facets();
+void write_msh(const std::string& path, const detail::MshField& field) {
+  const std::size_t nv = field.coords.size() / 3;
+  const int ne = field.num_elements;
   TemporaryModel model;
 
-  const int surface = gmsh::model::addDiscreteEntity(2);
+  const int entity = gmsh::model::addDiscreteEntity(field.dim);
   std::vector<std::size_t> node_tags(nv);
-  std::vector<double> coords;
-  coords.reserve(3 * std::size_t(nv));
-  for (int i = 0; i < nv; ++i) {
-    node_tags[i] = i + 1;
-    const Vec3 p = mesh.plane.to3d(mesh.vertices[i]);
-    coords.insert(coords.end(), {p.x(), p.y(), p.z()});
-  }
-  gmsh::model::mesh::addNodes(2, surface, node_tags, coords);
-  std::vector<std::size_t> elem_tags(nf), elem_nodes;
-  elem_nodes.reserve(3 * std::size_t(nf));
-  for (int t = 0; t < nf; ++t) {
-    elem_tags[t] = t + 1;
-    for (int v : mesh.triangles[t]) elem_nodes.push_back(v + 1);
-  }
-  gmsh::model::mesh::addElementsByType(surface, 2, elem_tags, elem_nodes);
+  for (std::size_t i = 0; i < nv; ++i) node_tags[i] = i + 1;
+  gmsh::model::mesh::addNodes(field.dim, entity, node_tags, field.coords);
+  std::vector<std::size_t> elem_tags(ne);
+  for (int t = 0; t < ne; ++t) elem_tags[t] = t + 1;
+  gmsh::model::mesh::addElementsByType(entity, field.element_type, elem_tags,
+                                       field.element_nodes);
 
-  auto add_view = [&](const char* name, int components, auto value_of) {
-    std::vector<std::vector<double>> data(nf);
-    for (int t = 0; t < nf; ++t) data[t] = value_of(t);
-    const int tag = gmsh::view::add(name);
+  for (const detail::MshElementView& v : field.views) {
+    std::vector<std::vector<double>> data(ne);
+    for (int t = 0; t < ne; ++t) data[t] = v.value_of(t);
+    const int tag = gmsh::view::add(v.name);
     model.views.push_back(tag);
-    gmsh::view::addModelData(tag, 0, kModel, "ElementData", elem_tags, data, 0.0, components);
-  };
-  auto direction = [&](const Vec2& xb) {
-    const Vec3 d = mesh.plane.dir3d(line_direction(xb));
-    return std::vector<double>{d.x(), d.y(), d.z()};
-  };
-  add_view("u", 3, [&](int t) { return direction(view.field.ub[t]); });
-  add_view("v", 3, [&](int t) { return direction(view.field.vb[t]); });
-  add_view("angle_deg", 1, [&](int t) {
-    return std::vector<double>{rad2deg(frame_acute_angle(view.field.ub[t], view.field.vb[t]))};
-  });
+    gmsh::view::addModelData(tag, 0, kModel, "ElementData", elem_tags, data, 0.0, v.components);
+  }
 
   gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
   gmsh::option::setNumber("Mesh.Binary", 0);
@@ -110,8 +95,10 @@ void write_msh(const std::string& path, const FieldView2D& view) {
 
 }  // namespace
 
-void write_field_msh_2d(const std::string& path, const FieldView2D& view) {
-  SKEWFRAME_CHECK(view.field.size() == view.mesh.num_facets());
+void detail::write_field_msh(const std::string& path, const MshField& field) {
+  SKEWFRAME_CHECK(field.coords.size() % 3 == 0);
+  SKEWFRAME_CHECK(field.num_elements == 0 ||
+                  field.element_nodes.size() % std::size_t(field.num_elements) == 0);
   {  // Fail early, with the system's reason, when the file cannot be created.
     std::ofstream probe = open_output_file(path);
     close_output_file(probe, path);
@@ -119,7 +106,7 @@ void write_field_msh_2d(const std::string& path, const FieldView2D& view) {
   GmshSession session;  // quiet gmsh, errors logged rather than thrown
   try {
     KeptGmshState kept;
-    write_msh(path, view);
+    write_msh(path, field);
   } catch (const std::exception& e) {
     throw OutputError(path, std::string("gmsh: ") + e.what());
   } catch (...) {  // gmsh may throw non-standard values
@@ -127,6 +114,34 @@ void write_field_msh_2d(const std::string& path, const FieldView2D& view) {
   }
   const std::vector<std::string> errors = session.errors();
   if (!errors.empty()) throw OutputError(path, "gmsh: " + errors.front());
+}
+
+void write_field_msh_2d(const std::string& path, const FieldView2D& view) {
+  const TriMesh2D& mesh = view.mesh;
+  const int nv = mesh.num_vertices(), nf = mesh.num_facets();
+  SKEWFRAME_CHECK(view.field.size() == nf);
+  detail::MshField msh;
+  msh.dim = 2;
+  msh.element_type = 2;  // 3-node triangle
+  msh.coords.reserve(3 * std::size_t(nv));
+  for (const Vec2& q : mesh.vertices) {
+    const Vec3 p = mesh.plane.to3d(q);
+    msh.coords.insert(msh.coords.end(), {p.x(), p.y(), p.z()});
+  }
+  msh.num_elements = nf;
+  msh.element_nodes.reserve(3 * std::size_t(nf));
+  for (const Tri& t : mesh.triangles)
+    for (int v : t) msh.element_nodes.push_back(v + 1);
+  auto direction = [&](const Vec2& xb) {
+    const Vec3 d = mesh.plane.dir3d(line_direction(xb));
+    return std::vector<double>{d.x(), d.y(), d.z()};
+  };
+  msh.views.push_back({"u", 3, [&](int t) { return direction(view.field.ub[t]); }});
+  msh.views.push_back({"v", 3, [&](int t) { return direction(view.field.vb[t]); }});
+  msh.views.push_back({"angle_deg", 1, [&](int t) {
+    return std::vector<double>{rad2deg(frame_acute_angle(view.field.ub[t], view.field.vb[t]))};
+  }});
+  detail::write_field_msh(path, msh);
 }
 
 }  // namespace skewframe

@@ -1,16 +1,15 @@
 // VTK XML UnstructuredGrid writers (ASCII, readable by ParaView): the field as triangle
 // cells with cell data, and the singularities as vertex cells with point data.
-#include <ostream>
-
 #include "skewframe/core/errors.h"
 #include "skewframe/io/field_outputs_2d.h"
 #include "skewframe/io/output_error.h"
+#include "skewframe/io/vtu_writer.h"
 
 namespace skewframe {
-namespace {
 
-constexpr int kVtkVertex = 1;
-constexpr int kVtkTriangle = 5;
+using namespace vtu;
+
+namespace {
 
 void check_sizes(const FieldView2D& view) {
   const int nf = view.mesh.num_facets();
@@ -19,50 +18,6 @@ void check_sizes(const FieldView2D& view) {
                   static_cast<int>(view.constraints.facets.size()) == nf);
   SKEWFRAME_CHECK(view.energy_density.empty() ||
                   static_cast<int>(view.energy_density.size()) == nf);
-}
-
-void write_header(std::ostream& out, int points, int cells) {
-  out << "<?xml version=\"1.0\"?>\n"
-      << "<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n"
-      << "  <UnstructuredGrid>\n"
-      << "    <Piece NumberOfPoints=\"" << points << "\" NumberOfCells=\"" << cells << "\">\n";
-}
-
-void write_footer(std::ostream& out) {
-  out << "    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
-}
-
-void open_array(std::ostream& out, const char* type, const char* name, int components) {
-  out << "        <DataArray type=\"" << type << "\"";
-  if (name) out << " Name=\"" << name << "\"";
-  if (components > 1) out << " NumberOfComponents=\"" << components << "\"";
-  out << " format=\"ascii\">\n";
-}
-
-void close_array(std::ostream& out) { out << "        </DataArray>\n"; }
-
-void write_vec3(std::ostream& out, const Vec3& p) {
-  out << "          " << p.x() << ' ' << p.y() << ' ' << p.z() << '\n';
-}
-
-// The cells' connectivity, offsets and types sections, for cells of `n` vertices each.
-template <class VertexOf>
-void write_cells(std::ostream& out, int cells, int n, int vtk_type, VertexOf vertex_of) {
-  out << "      <Cells>\n";
-  open_array(out, "Int64", "connectivity", 1);
-  for (int c = 0; c < cells; ++c) {
-    out << "         ";
-    for (int k = 0; k < n; ++k) out << ' ' << vertex_of(c, k);
-    out << '\n';
-  }
-  close_array(out);
-  open_array(out, "Int64", "offsets", 1);
-  for (int c = 0; c < cells; ++c) out << "          " << (c + 1) * n << '\n';
-  close_array(out);
-  open_array(out, "UInt8", "types", 1);
-  for (int c = 0; c < cells; ++c) out << "          " << vtk_type << '\n';
-  close_array(out);
-  out << "      </Cells>\n";
 }
 
 }  // namespace
@@ -80,7 +35,7 @@ void write_field_vtu_2d(const std::string& path, const FieldView2D& view) {
   for (const Vec2& p : mesh.vertices) write_vec3(out, mesh.plane.to3d(p));
   close_array(out);
   out << "      </Points>\n";
-  write_cells(out, nf, 3, kVtkTriangle, [&](int t, int k) { return mesh.triangles[t][k]; });
+  write_cells(out, nf, 3, kTriangle, [&](int t, int k) { return mesh.triangles[t][k]; });
 
   out << "      <CellData Vectors=\"u\" Scalars=\"angle_deg\">\n";
   open_array(out, "Float64", "u", 3);
@@ -120,7 +75,7 @@ void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view
   for (const Singularity2D& s : sings) write_vec3(out, mesh.plane.to3d(s.position));
   close_array(out);
   out << "      </Points>\n";
-  write_cells(out, n, 1, kVtkVertex, [](int c, int) { return c; });
+  write_cells(out, n, 1, kVertex, [](int c, int) { return c; });
 
   out << "      <PointData Scalars=\"index\">\n";
   open_array(out, "Float64", "index", 1);
