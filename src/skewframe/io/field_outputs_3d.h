@@ -1,7 +1,11 @@
 // Writers of a 3D field result: VTU for ParaView (tets, singular edges, feature edges),
 // a gmsh .msh with element data views, a plain text field file, and PNG pictures drawn
 // with cairo from a fixed view.
+// All writers throw OutputError (io/output_error.h) when the file cannot be written.
+// Empty constraints.facets / energy_density are written as zeros.
 #pragma once
+#include <algorithm>
+#include <array>
 #include <string>
 #include <vector>
 
@@ -22,17 +26,29 @@ struct FieldView3D {
   const std::vector<double>& energy_density;  // #K
 };
 
-// VTK XML unstructured grid (ASCII): tets with cell data u, v, w (unit vectors),
-// min_angle_deg (smallest pairwise acute angle), energy_density, fixed.
+// VTK XML unstructured grid (ASCII, full precision): tets (VTK_TETRA) with cell data
+// u, v, w (unit vectors), min_angle_deg (smallest pairwise acute angle),
+// energy_density, fixed (number of fixed directions).
 void write_field_vtu_3d(const std::string& path, const FieldView3D& view);
-// Singular edges as VTK lines with cell data `valence` (3, 5, or -1 for other).
+// Singular edges as VTK lines, in the order of singular.edges, with cell data `valence`
+// (Int32: 3, 5, or -1 for other) and `edge` (the edge id). Only the vertices used are
+// written, with point data `vertex` (the mesh vertex id).
 void write_singular_edges_vtu_3d(const std::string& path, const FieldView3D& view);
-// Sharp feature edges (constraints.feature_edges) as VTK lines and corners as vertices.
+// Sharp feature edges (constraints.feature_edges) as VTK lines, then the corners
+// (constraints.corner_vertices) as VTK vertices, with cell data `kind` (1 feature edge,
+// 2 corner) and `id` (edge or vertex id); point data `vertex` as above.
 void write_features_vtu_3d(const std::string& path, const FieldView3D& view);
 // gmsh .msh (4.1) with the tets and element data views u, v, w, min_angle_deg.
 void write_field_msh_3d(const std::string& path, const FieldView3D& view);
 // Plain text, one line per tet: `facet ux uy uz vx vy vz wx wy wz min_angle_deg fixed`.
 void write_field_txt_3d(const std::string& path, const FieldView3D& view);
+
+// The smallest of the three pairwise acute angles of a frame, in degrees (the
+// min_angle_deg the writers output).
+inline double min_frame_angle_deg_3d(const std::array<Vec3, 3>& frame) {
+  const std::array<double, 3> a = frame_angles_3d(frame);
+  return rad2deg(std::min({a[0], a[1], a[2]}));
+}
 
 struct RenderOptions3D {
   int long_side_px = 1600;
@@ -41,7 +57,12 @@ struct RenderOptions3D {
 // oblique view, feature edges dark, singular edges drawn on top (valence 3 red,
 // 5 blue, other green), with a legend. A second panel beside it colours the boundary
 // triangles by the smallest frame angle of their tet (a colour bar 0-90 deg).
+// The picture is long_side_px (clamped to [1000, 16384]) pixels wide, the two panels
+// side by side; its height follows the view of the domain, at most the width.
 void render_field_png_3d(const std::string& path, const FieldView3D& view,
                          const RenderOptions3D& opt = {});
+// The colour (RGB in [0, 1]) of a smallest frame angle in that second panel and its
+// colour bar: dark red at 0 deg through light tones to light blue at 90 deg (clamped).
+std::array<double, 3> angle_colour_3d(double angle_deg);
 
 }  // namespace skewframe
