@@ -8,10 +8,14 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <optional>
 #include <unistd.h>
 
 #include "skewframe/core/errors.h"
 #include "skewframe/field/pipeline_2d.h"
+#include "skewframe/field/pipeline_3d.h"
+#include "skewframe/io/field_outputs_3d.h"
+#include "skewframe/representation/sh_3d.h"
 #include "skewframe/io/field_outputs_2d.h"
 #include "skewframe/io/output_error.h"
 #include "skewframe/io/read_mesh.h"
@@ -31,6 +35,9 @@ struct FieldArgs {
   std::uint64_t seed = 1;
   int png_px = 1600;
   bool quiet = false;
+  // Unset: the dimension's default (2D: lambda 1.5, tau 0.5, b 10; 3D: 1, 1, 100).
+  std::optional<double> lambda, tau, b;
+  double continuation = 0.3;
   FieldOptions2D opt;
 };
 
@@ -75,32 +82,36 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
-int run_field(FieldArgs& a) {
-  const auto t_start = std::chrono::steady_clock::now();
+nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const MboOptions& mbo,
+                               double feature_angle) {
+  nlohmann::json p = {
+      {"input", a.input}, {"dim", dim}, {"size", a.size}, {"lambda", lambda},
+      {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init},
+      {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
+      {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
+      {"explore_iterations", mbo.explore_iterations}, {"inner_iterations", mbo.inner_max_iterations}};
+  if (dim == 2) {
+    p["c4"] = a.c4;
+    p["energy"] = a.energy;
+  } else {
+    p["printed_lambda"] = kGeometricBand2Weight * lambda;  // the paper's Eq. 9 convention
+  }
+  return p;
+}
+
+void write_report(const StagedOutput& out, const nlohmann::json& report) {
+  std::ofstream js = open_output_file(out.path("report.json"));
+  js << report.dump(2) << "\n";
+  close_output_file(js, out.path("report.json"));
+}
+
+int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_point t_start) {
   auto& o = a.opt;
   o.fourier.c4 = parse_choice<C4Form>(a.c4, {{"paper", C4Form::Paper}, {"equivariant", C4Form::Equivariant}}, "--c4 form");
   o.fourier.kind = parse_choice<Coefficients2D>(a.energy, {{"ours", Coefficients2D::Ours}, {"polyvector", Coefficients2D::PolyVector}}, "--energy");
-  o.weights = parse_choice<PairWeighting>(a.weights, {{"uniform", PairWeighting::Uniform}, {"geometric", PairWeighting::Geometric}}, "--weights");
-  o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
-  o.init.seed = a.seed;
-  o.constraints_file = a.constraints;
-  if (a.dim == 3) throw UsageError("--dim 3: 3D fields are not implemented yet");
-  if (a.dim != 0 && a.dim != 2) throw UsageError("--dim must be 2 or 3");
-  if (a.size < 0 || !std::isfinite(a.size)) throw UsageError("--size must be a positive length");
-  if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
-  if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
-  if (a.png_px < 200 || a.png_px > 20000) throw UsageError("--png-size must be in [200, 20000]");
-  if (!a.quiet) {
-    o.mbo.on_iteration = [](int it, double e, double rel, double s) {
-      std::fprintf(stderr, "mbo %4d  E_s = %.6e  decrease = %.3e  %.2f s\n", it, e, rel, s);
-    };
-  }
-
-  ReadOptions ro;
-  ro.size = a.size;
-  ro.dim = 2;
-  RawMesh raw = read_mesh(a.input, ro);
-  if (!raw.tets.empty() && a.dim != 2) throw UsageError(a.input + ": the mesh has tetrahedra; 3D fields are not implemented yet (use --dim 2 to work on its triangles)");
+  if (a.lambda) o.lambda = *a.lambda;
+  if (a.tau) o.mbo.tau = *a.tau;
+  if (a.b) o.mbo.b = *a.b;
   TriMesh2D mesh = planar_tri_mesh(raw);
   const double t_read = seconds_since(t_start);
   if (!a.quiet) std::fprintf(stderr, "skewframe: %s: %d triangles, %d vertices\n", a.input.c_str(), mesh.num_facets(), mesh.num_vertices());
@@ -120,19 +131,7 @@ int run_field(FieldArgs& a) {
   render_field_png_2d(out.path("field.png"), view, ropt);
   R.timings_s["write"] = seconds_since(t_write);
   R.timings_s["total"] = seconds_since(t_start);
-
-  nlohmann::json params = {
-      {"input", a.input}, {"dim", 2}, {"size", a.size}, {"lambda", o.lambda},
-      {"tau", o.mbo.tau}, {"boundary_weight", o.mbo.b}, {"c4", a.c4}, {"energy", a.energy},
-      {"weights", a.weights}, {"init", a.init}, {"seed", a.seed},
-      {"feature_angle_deg", o.constraints.feature_angle_deg}, {"constraints", a.constraints},
-      {"max_iterations", o.mbo.max_iterations}, {"tolerance", o.mbo.tolerance},
-      {"window", o.mbo.window}, {"explore_iterations", o.mbo.explore_iterations}, {"inner_iterations", o.mbo.inner_max_iterations}};
-  {
-    std::ofstream js = open_output_file(out.path("report.json"));
-    js << report_2d(R, params).dump(2) << "\n";
-    close_output_file(js, out.path("report.json"));
-  }
+  write_report(out, report_2d(R, parameters_json(a, 2, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
   out.commit();
   if (!a.quiet) {
     std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), %zu singularities, %.2f s\n",
@@ -144,21 +143,93 @@ int run_field(FieldArgs& a) {
   return kExitOk;
 }
 
+int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_point t_start) {
+  FieldOptions3D o;
+  o.weights = a.opt.weights;
+  o.constraints.feature_angle_deg = a.opt.constraints.feature_angle_deg;
+  o.constraints_file = a.constraints;
+  o.init = a.opt.init;
+  const MboOptions defaults = default_mbo_options_3d();
+  o.mbo = a.opt.mbo;  // iteration controls and progress from the command line
+  o.mbo.tau = a.tau ? *a.tau : defaults.tau;
+  o.mbo.b = a.b ? *a.b : defaults.b;
+  if (a.lambda) o.lambda = *a.lambda;
+  o.continuation = a.continuation;
+  TetMesh mesh = build_tet_mesh(raw);
+  const double t_read = seconds_since(t_start);
+  if (!a.quiet) {
+    std::fprintf(stderr, "skewframe: %s: %d tetrahedra, %d vertices\n", a.input.c_str(), mesh.num_facets(), mesh.num_vertices());
+    if (mesh.reoriented > 0) std::fprintf(stderr, "skewframe: warning: %d inverted tetrahedra were reoriented\n", mesh.reoriented);
+  }
+  FieldResult3D R = compute_field_3d(std::move(mesh), o);
+  R.timings_s["read"] = t_read;
+
+  const auto t_write = std::chrono::steady_clock::now();
+  StagedOutput out(a.output);
+  FieldView3D view{R.mesh, R.topo, R.field, R.constraints, R.singular, R.energy_density};
+  write_field_vtu_3d(out.path("field.vtu"), view);
+  write_singular_edges_vtu_3d(out.path("singular_edges.vtu"), view);
+  write_features_vtu_3d(out.path("features.vtu"), view);
+  write_field_msh_3d(out.path("field.msh"), view);
+  write_field_txt_3d(out.path("field.txt"), view);
+  RenderOptions3D ropt;
+  ropt.long_side_px = a.png_px;
+  render_field_png_3d(out.path("field.png"), view, ropt);
+  R.timings_s["write"] = seconds_since(t_write);
+  R.timings_s["total"] = seconds_since(t_start);
+  write_report(out, report_3d(R, parameters_json(a, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
+  out.commit();
+  if (!a.quiet) {
+    std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), singular edges: %d valence 3, %d valence 5, %d other, %.2f s\n",
+                 R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
+                 R.singular.valence3, R.singular.valence5, R.singular.other, R.timings_s["total"]);
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.vtu, singular_edges.vtu, features.vtu, field.msh, field.txt, field.png)\n",
+                 a.output.c_str());
+  }
+  return kExitOk;
+}
+
+int run_field(FieldArgs& a) {
+  const auto t_start = std::chrono::steady_clock::now();
+  auto& o = a.opt;
+  o.weights = parse_choice<PairWeighting>(a.weights, {{"uniform", PairWeighting::Uniform}, {"geometric", PairWeighting::Geometric}}, "--weights");
+  o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
+  o.init.seed = a.seed;
+  o.constraints_file = a.constraints;
+  if (a.dim != 0 && a.dim != 2 && a.dim != 3) throw UsageError("--dim must be 2 or 3");
+  if (a.size < 0 || !std::isfinite(a.size)) throw UsageError("--size must be a positive length");
+  if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
+  if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
+  if (a.png_px < 200 || a.png_px > 20000) throw UsageError("--png-size must be in [200, 20000]");
+  if (!a.quiet) {
+    o.mbo.on_iteration = [](int it, double e, double rel, double s) {
+      std::fprintf(stderr, "mbo %4d  E_s = %.6e  decrease = %.3e  %.2f s\n", it, e, rel, s);
+    };
+  }
+  ReadOptions ro;
+  ro.size = a.size;
+  ro.dim = a.dim == 2 ? 2 : 3;  // a model without volumes meshes to triangles only
+  RawMesh raw = read_mesh(a.input, ro);
+  const bool three_d = a.dim == 3 || (a.dim == 0 && !raw.tets.empty());
+  return three_d ? run_field_3d(a, std::move(raw), t_start) : run_field_2d(a, std::move(raw), t_start);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"skewframe: smooth non-orthogonal frame fields on triangle meshes (Desobry et al.)"};
+  CLI::App app{"skewframe: smooth non-orthogonal frame fields on triangle and tetrahedral meshes (Desobry et al.)"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "skewframe 0.1.0");
   FieldArgs a;
-  auto* field = app.add_subcommand("field", "Compute a 2D frame field on a planar triangle mesh and write report.json, field.vtu, singularities.vtu, field.msh, field.txt, field.png");
-  field->add_option("input", a.input, "Triangle mesh (.msh .mesh .obj .off .vtk) or a model gmsh meshes (.geo; .step .stp .brep .iges)")->required();
+  auto* field = app.add_subcommand("field", "Compute a frame field (2D: planar triangle mesh; 3D: tet mesh) and write report.json, field.vtu, field.msh, field.txt, field.png and singularities.vtu (2D) / singular_edges.vtu, features.vtu (3D)");
+  field->add_option("input", a.input, "Triangle or tet mesh (.msh .mesh .obj .off .vtk) or a model gmsh meshes (.geo; .step .stp .brep .iges)")->required();
   field->add_option("-o,--output", a.output, "Output folder (created; existing result files are replaced)")->capture_default_str();
-  field->add_option("--dim", a.dim, "Dimension: 2 (default: inferred from the mesh)");
+  field->add_option("--dim", a.dim, "Dimension 2 or 3 (default: 3 when the mesh or model has volumes, else 2)");
   field->add_option("--size", a.size, "Target edge length when meshing .geo input (default: the file's own sizes)");
-  field->add_option("--lambda", a.opt.lambda, "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew")->capture_default_str();
-  field->add_option("--tau", a.opt.mbo.tau, "MBO proximal weight (diffusion step 1/tau)")->capture_default_str();
-  field->add_option("--boundary-weight", a.opt.mbo.b, "Weight b of the unit-norm term on boundary facets")->capture_default_str();
+  field->add_option("--lambda", a.lambda, "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5 in 2D, 1 in 3D; the paper's 3D convention is 20.25 x this)");
+  field->add_option("--continuation", a.continuation, "3D: first run the MBO at this fraction of lambda, then at lambda (0: off)")->capture_default_str();
+  field->add_option("--tau", a.tau, "MBO proximal weight, diffusion step 1/tau (default 0.5 in 2D, 1 in 3D)");
+  field->add_option("--boundary-weight", a.b, "Weight b of the unit-norm term on boundary facets (default 10 in 2D, 100 in 3D)");
   field->add_option("--c4", a.c4, "c4 coefficient form: equivariant | paper (Eq. 5)")->capture_default_str();
   field->add_option("--energy", a.energy, "Coefficients: ours | polyvector (Eqs. 7-8)")->capture_default_str();
   field->add_option("--weights", a.weights, "Pair weights: uniform (Eq. 2) | geometric (edge length / centroid distance)")->capture_default_str();
@@ -186,6 +257,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
+    if (!(a.continuation >= 0 && a.continuation < 1)) throw UsageError("--continuation must be in [0, 1)");
     if (a.opt.mbo.window < 1) throw UsageError("--window must be >= 1");
     if (a.opt.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
     if (a.opt.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");

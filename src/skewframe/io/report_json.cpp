@@ -1,7 +1,37 @@
 // Builds the JSON report of a 2D field run.
 #include "skewframe/io/report_json.h"
 
+#include <map>
+#include <string>
+#include <vector>
+
 namespace skewframe {
+
+namespace {
+
+// Energies, iterations and timings: the same keys in 2D and 3D.
+nlohmann::json energy_json(double initial, double final, const EnergyBands& ib, const EnergyBands& fb) {
+  return {{"initial", initial}, {"final", final}, {"band2", fb.band2}, {"band4", fb.band4},
+          {"initial_band2", ib.band2}, {"initial_band4", ib.band4}};
+}
+
+nlohmann::json iterations_json(const std::vector<MboIteration>& iterations) {
+  nlohmann::json its = nlohmann::json::array();
+  for (const auto& it : iterations) {
+    its.push_back({{"iteration", it.iteration}, {"energy", it.energy}, {"tau", it.tau},
+                   {"inner_iterations", it.inner_iterations},
+                   {"phase", it.descend ? "descend" : "explore"}});
+  }
+  return its;
+}
+
+nlohmann::json timings_json(const std::map<std::string, double>& t) {
+  nlohmann::json tm = nlohmann::json::object();
+  for (const auto& [k, v] : t) tm[k] = v;
+  return tm;
+}
+
+}  // namespace
 
 nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameters) {
   using nlohmann::json;
@@ -13,25 +43,12 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   j["components"] = R.topo.num_components;
   j["boundary_loops"] = R.topo.boundary_loops.size();
   j["parameters"] = parameters;
-  j["energy"] = {{"initial", R.mbo.initial_energy},
-                 {"final", R.mbo.final_energy},
-                 {"band2", R.final_bands.band2},
-                 {"band4", R.final_bands.band4},
-                 {"initial_band2", R.initial_bands.band2},
-                 {"initial_band4", R.initial_bands.band4}};
-  json its = json::array();
-  for (const auto& it : R.mbo.iterations) {
-    its.push_back({{"iteration", it.iteration}, {"energy", it.energy}, {"tau", it.tau},
-                   {"inner_iterations", it.inner_iterations},
-                   {"phase", it.descend ? "descend" : "explore"}});
-  }
-  j["iterations"] = its;
+  j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
+  j["iterations"] = iterations_json(R.mbo.iterations);
   j["mbo"] = {{"iterations", R.mbo.iterations.size()},
               {"rejected_steps", R.mbo.rejected_steps},
               {"stop_reason", R.mbo.stop_reason}};
-  json tm = json::object();
-  for (const auto& [k, v] : R.timings_s) tm[k] = v;
-  j["timings_s"] = tm;
+  j["timings_s"] = timings_json(R.timings_s);
   j["frames"] = {{"min_angle_deg", R.stats.min_angle_deg},
                  {"mean_angle_deg", R.stats.mean_angle_deg},
                  {"max_angle_deg", R.stats.max_angle_deg},
@@ -54,6 +71,52 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   j["singularity_summary"] = {{"count", R.singularities.size()}, {"positive", pos},
                               {"negative", neg}, {"index_sum", sum},
                               {"euler_characteristic", R.topo.euler_characteristic()}};
+  return j;
+}
+
+nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameters) {
+  using nlohmann::json;
+  json j;
+  j["dim"] = 3;
+  j["input"] = R.mesh.source;
+  j["facets"] = R.mesh.num_facets();
+  j["vertices"] = R.mesh.num_vertices();
+  j["components"] = R.topo.num_components;
+  j["boundary_faces"] = R.topo.boundary_faces.size();
+  j["reoriented_tets"] = R.mesh.reoriented;
+  j["parameters"] = parameters;
+  j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
+  j["iterations"] = iterations_json(R.mbo.iterations);
+  j["mbo"] = {{"iterations", R.mbo.iterations.size()},
+              {"rejected_steps", R.mbo.rejected_steps},
+              {"stop_reason", R.mbo.stop_reason}};
+  j["timings_s"] = timings_json(R.timings_s);
+  j["continuation"] = {{"lambda", R.continuation_lambda},
+                       {"iterations", iterations_json(R.continuation_mbo.iterations)},
+                       {"final_energy_at_its_lambda", R.continuation_mbo.final_energy}};
+  j["frames"] = {{"min_angle_deg", R.stats.min_angle_deg},
+                 {"mean_min_angle_deg", R.stats.mean_min_angle_deg},
+                 {"max_min_angle_deg", R.stats.max_min_angle_deg},
+                 {"degenerate", R.stats.degenerate}};
+  j["constraints"] = {{"fixed_directions", R.stats.fixed_directions},
+                      {"constrained_facets", R.constraints.constrained_facets()},
+                      {"feature_edges", R.constraints.feature_edges.size()},
+                      {"sharp_corners", R.constraints.corner_vertices.size()},
+                      {"max_residual", R.stats.max_residual}};
+  json list = json::array();
+  for (const auto& s : R.singular.edges) {
+    const auto& e = R.topo.edges[s.edge];
+    list.push_back({{"vertices", {R.mesh.raw_vertex[e[0]], R.mesh.raw_vertex[e[1]]}},
+                    {"valence", static_cast<int>(s.kind)}});
+  }
+  json lines = json::array();
+  for (const auto& pl : R.singular.polylines) {
+    json pts = json::array();
+    for (int v : pl) pts.push_back({R.mesh.vertices[v].x(), R.mesh.vertices[v].y(), R.mesh.vertices[v].z()});
+    lines.push_back(pts);
+  }
+  j["singular_edges"] = {{"valence3", R.singular.valence3}, {"valence5", R.singular.valence5},
+                         {"other", R.singular.other}, {"edges", list}, {"polylines", lines}};
   return j;
 }
 

@@ -4,10 +4,12 @@
 #include <nlohmann/json.hpp>
 
 #include "skewframe/field/pipeline_2d.h"
+#include "skewframe/field/pipeline_3d.h"
 
 namespace skewframe {
 
 // `parameters` is stored as given (every option used, filled by the caller).
 nlohmann::json report_2d(const FieldResult2D& result, const nlohmann::json& parameters);
+nlohmann::json report_3d(const FieldResult3D& result, const nlohmann::json& parameters);
 
 }  // namespace skewframe

@@ -1,0 +1,60 @@
+// The 3D pipeline as one library call: topology, constraints, octahedral start, MBO
+// optimization and analysis of a tetrahedral mesh (Desobry et al. Sec. 3).
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "skewframe/analysis/frame_stats_3d.h"
+#include "skewframe/analysis/singular_edges_3d.h"
+#include "skewframe/field/constraints_3d.h"
+#include "skewframe/field/energy_3d.h"
+#include "skewframe/field/init_3d.h"
+#include "skewframe/field/mbo.h"
+#include "skewframe/mesh/tet_mesh.h"
+#include "skewframe/mesh/tet_topology.h"
+
+namespace skewframe {
+
+inline MboOptions default_mbo_options_3d() {
+  MboOptions o;
+  o.tau = 1;    // paper, 3D
+  o.b = 100;    // paper, 3D
+  return o;
+}
+
+struct FieldOptions3D {
+  // Band-2 weight, geometric units (lambda = 1: the L2 distance of the polynomials;
+  // printed_lambda = 20.25 lambda in the paper's Eq. 9 convention).
+  double lambda = 1.0;
+  PairWeighting weights = PairWeighting::Uniform;
+  ConstraintOptions3D constraints;
+  std::string constraints_file;
+  InitOptions2D init;
+  MboOptions mbo = default_mbo_options_3d();
+  // Continuation in lambda (MATH.md sec. 7: the 3D energy has real local minima). The
+  // MBO first runs at continuation * lambda, where skewing the frames costs less, then
+  // at lambda from that result. 0 disables it. 0.3 was chosen by measurement (see
+  // docs/design-3d.md): on the extruded 30 deg rhombus the direct run stalls at E = 353
+  // with 7 singular edges, the continued one reaches the constant skewed field.
+  double continuation = 0.3;
+};
+
+struct FieldResult3D {
+  TetMesh mesh;
+  TetTopology topo;
+  Constraints3D constraints;
+  FrameField3D initial, field;
+  MboResult mbo;  // the final stage at lambda; mbo.X is cleared (the field is in `field`)
+  MboResult continuation_mbo;  // the stage at continuation * lambda (empty when disabled)
+  double continuation_lambda = 0;
+  EnergyBands initial_bands, final_bands;
+  std::vector<double> energy_density;
+  SingularEdges3D singular;
+  FrameStats3D stats;
+  std::map<std::string, double> timings_s;
+};
+
+FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt);
+
+}  // namespace skewframe
