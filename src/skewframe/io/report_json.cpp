@@ -31,6 +31,14 @@ nlohmann::json timings_json(const std::map<std::string, double>& t) {
   return tm;
 }
 
+// iterations, mbo and timings_s: the same keys in 2D and 3D.
+void add_run(nlohmann::json& j, const std::vector<MboIteration>& iterations, int rejected,
+             const std::string& stop_reason, const std::map<std::string, double>& timings) {
+  j["iterations"] = iterations_json(iterations);
+  j["mbo"] = {{"iterations", iterations.size()}, {"rejected_steps", rejected}, {"stop_reason", stop_reason}};
+  j["timings_s"] = timings_json(timings);
+}
+
 }  // namespace
 
 nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameters) {
@@ -44,11 +52,7 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   j["boundary_loops"] = R.topo.boundary_loops.size();
   j["parameters"] = parameters;
   j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
-  j["iterations"] = iterations_json(R.mbo.iterations);
-  j["mbo"] = {{"iterations", R.mbo.iterations.size()},
-              {"rejected_steps", R.mbo.rejected_steps},
-              {"stop_reason", R.mbo.stop_reason}};
-  j["timings_s"] = timings_json(R.timings_s);
+  add_run(j, R.mbo.iterations, R.mbo.rejected_steps, R.mbo.stop_reason, R.timings_s);
   j["frames"] = {{"min_angle_deg", R.stats.min_angle_deg},
                  {"mean_angle_deg", R.stats.mean_angle_deg},
                  {"max_angle_deg", R.stats.max_angle_deg},
@@ -86,11 +90,7 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
   j["reoriented_tets"] = R.mesh.reoriented;
   j["parameters"] = parameters;
   j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
-  j["iterations"] = iterations_json(R.mbo.iterations);
-  j["mbo"] = {{"iterations", R.mbo.iterations.size()},
-              {"rejected_steps", R.mbo.rejected_steps},
-              {"stop_reason", R.mbo.stop_reason}};
-  j["timings_s"] = timings_json(R.timings_s);
+  add_run(j, R.mbo.iterations, R.mbo.rejected_steps, R.mbo.stop_reason, R.timings_s);
   j["continuation"] = {{"lambda", R.continuation_lambda},
                        {"iterations", iterations_json(R.continuation_mbo.iterations)},
                        {"final_energy_at_its_lambda", R.continuation_mbo.final_energy}};
