@@ -26,7 +26,9 @@ target_link_libraries(skewframe_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann
 target_compile_options(skewframe_lib PRIVATE -Wall -Wextra)
 set_target_properties(skewframe_lib PROPERTIES OUTPUT_NAME skewframe)
 
-add_executable(skewframe cli/main.cpp)
+file(GLOB SKEWFRAME_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(skewframe ${SKEWFRAME_CLI_SOURCES})
+target_include_directories(skewframe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skewframe PRIVATE skewframe_lib CLI11::CLI11)
 set_target_properties(skewframe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

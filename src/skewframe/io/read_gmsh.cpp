@@ -317,12 +317,20 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
   RawMesh mesh;
   run_gmsh(session, path, "mesh", [&] {
     const ScopedOptions sizes;
-    if (opt.size > 0) {
+    double size = opt.size;
+    double relative = opt.size_relative;
+    if (!(size > 0) && !(relative > 0) && is_cad_file(path)) relative = 1.0 / 40;  // CAD default
+    if (!(size > 0) && relative > 0) {
+      double x0, y0, z0, x1, y1, z1;
+      gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
+      size = relative * std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+    }
+    if (size > 0) {
       // Set after open() so that they win over the file's own Mesh.* settings. Point
       // sizes are switched off too: otherwise a size larger than the file's could not
       // coarsen the mesh. Size fields in the file may still refine down to size / 4.
-      gmsh::option::setNumber("Mesh.MeshSizeMax", opt.size);
-      gmsh::option::setNumber("Mesh.MeshSizeMin", opt.size / 4);
+      gmsh::option::setNumber("Mesh.MeshSizeMax", size);
+      gmsh::option::setNumber("Mesh.MeshSizeMin", size / 4);
       gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
     }
     gmsh::model::mesh::generate(opt.dim);

@@ -1,0 +1,41 @@
+// The `skewframe field` command: its options, their checks, and the run (read, compute
+// in 2D or 3D, write every output through a staging folder). Shared by `batch`.
+#pragma once
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <exception>
+#include <optional>
+#include <string>
+
+#include "skewframe/field/pipeline_2d.h"
+
+namespace skewframe::cli {
+
+struct FieldArgs {
+  std::string input, output = "out";
+  int dim = 0;
+  std::string size;  // "" (default), an absolute length, or "P%" of the bounding box diagonal
+  std::string c4 = "equivariant", energy = "ours", weights = "uniform", init = "smooth";
+  std::string constraints;
+  std::uint64_t seed = 1;
+  int png_px = 1600;
+  bool quiet = false;
+  // Unset: the dimension's default (2D: lambda 1.5, tau 0.5, b 10; 3D: 1, 1, 100).
+  std::optional<double> lambda, tau, b;
+  double continuation = 0.3;
+  FieldOptions2D opt;
+};
+
+// Registers the field options on a (sub)command; `with_input` adds the positional input
+// and -o (batch supplies them itself).
+void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input);
+
+// Checks the option values (UsageError), reads, computes and writes; returns 0. Throws
+// the library's errors.
+int run_field(FieldArgs a);
+
+// Prints the one-line message of the exception being handled and returns its exit code
+// (README "Exit codes").
+int report_exception(std::exception_ptr e);
+
+}  // namespace skewframe::cli
