@@ -1,9 +1,10 @@
-// The skewframe command: parse, dispatch to a subcommand, exit with a documented code
-// (README "Exit codes"): 0 ok, 2 bad usage or parameter, 3 bad input (or unwritable
-// output), 4 numerical failure, 1 internal error.
+// The skewframe command: parse, dispatch to a subcommand (field, batch), exit with a
+// documented code (README "Exit codes"): 0 ok, 2 bad usage or parameter, 3 bad input (or
+// unwritable output; batch: a model failed), 4 numerical failure, 1 internal error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
 
+#include "cli/batch_command.h"
 #include "cli/field_command.h"
 #include "skewframe/core/errors.h"
 
@@ -16,6 +17,9 @@ int main(int argc, char** argv) {
   cli::FieldArgs a;
   auto* field = app.add_subcommand("field", "Compute a frame field (2D: planar triangle mesh; 3D: tet mesh) and write report.json, field.vtu, field.msh, field.txt, field.png and singularities.vtu (2D) / singular_edges.vtu, features.vtu (3D)");
   cli::add_field_options(field, a, true);
+  cli::BatchArgs batch_args;
+  auto* batch = app.add_subcommand("batch", "Compute the field of every mesh and model file in a folder, each into OUT/<name>/, and write OUT/summary.csv and OUT/summary.md; exit 3 when a model failed");
+  cli::add_batch_options(batch, batch_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -29,7 +33,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
-    return cli::run_field(a);
+    return batch->parsed() ? cli::run_batch(batch_args) : cli::run_field(a);
   } catch (...) {
     return cli::report_exception(std::current_exception());
   }

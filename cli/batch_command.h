@@ -1,0 +1,27 @@
+// The `skewframe batch` command: the field of every mesh or model file directly in a
+// folder, each into its own output folder, then summary.csv and summary.md (README
+// "skewframe batch").
+#pragma once
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "cli/field_command.h"
+
+namespace skewframe::cli {
+
+struct BatchArgs {
+  std::string dir, output;
+  FieldArgs field;  // every field option; input, output and quiet are set per model
+};
+
+// Registers DIR, -o OUT and every field option on a subcommand.
+void add_batch_options(CLI::App* cmd, BatchArgs& a);
+
+// Runs the field on each model of a.dir (sorted by name), keeping going past failures,
+// and writes the summaries. Returns 0 when every model succeeded, 3 when one failed.
+// Throws InputError (DIR missing, not a folder, without model files), OutputError (OUT
+// or a summary cannot be written) and UsageError (a bad field option: the first model
+// that reaches the check stops the batch).
+int run_batch(const BatchArgs& a);
+
+}  // namespace skewframe::cli
