@@ -22,6 +22,7 @@
 #include "skewframe/io/output_error.h"
 #include "skewframe/io/read_mesh.h"
 #include "skewframe/io/report_json.h"
+#include "skewframe/io/write_mesh_msh.h"
 
 namespace fs = std::filesystem;
 
@@ -132,6 +133,8 @@ int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   FieldView2D view{R.mesh, R.topo, R.field, R.constraints, R.singularities, R.energy_density};
   write_field_vtu_2d(out.path("field.vtu"), view);
   write_singularities_vtu_2d(out.path("singularities.vtu"), view);
+  write_features_vtu_2d(out.path("features.vtu"), view);
+  write_mesh_msh_2d(out.path("mesh.msh"), R.mesh);
   write_field_msh_2d(out.path("field.msh"), view);
   write_field_txt_2d(out.path("field.txt"), view);
   RenderOptions2D ropt;
@@ -145,7 +148,7 @@ int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
     std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), %zu singularities, %.2f s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
                  R.singularities.size(), R.timings_s["total"]);
-    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.vtu, singularities.vtu, field.msh, field.txt, field.png)\n",
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, field.vtu, singularities.vtu, features.vtu, field.msh, mesh.msh, field.txt)\n",
                  a.output.c_str());
   }
   return kExitOk;
@@ -178,6 +181,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   write_field_vtu_3d(out.path("field.vtu"), view);
   write_singular_edges_vtu_3d(out.path("singular_edges.vtu"), view);
   write_features_vtu_3d(out.path("features.vtu"), view);
+  write_mesh_msh_3d(out.path("mesh.msh"), R.mesh);
   write_field_msh_3d(out.path("field.msh"), view);
   write_field_txt_3d(out.path("field.txt"), view);
   RenderOptions3D ropt;
@@ -191,7 +195,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
     std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), singular edges: %d valence 3, %d valence 5, %d other, %.2f s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
                  R.singular.valence3, R.singular.valence5, R.singular.other, R.timings_s["total"]);
-    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.vtu, singular_edges.vtu, features.vtu, field.msh, field.txt, field.png)\n",
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, field.vtu, singular_edges.vtu, features.vtu, field.msh, mesh.msh, field.txt)\n",
                  a.output.c_str());
   }
   return kExitOk;

@@ -48,6 +48,9 @@ std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& top
   const double fa = deg2rad(opt.feature_angle_deg);
   const double run_threshold = std::max(2 * fa, deg2rad(60.0));
   std::vector<int> corners;
+  std::vector<char> hinted(mesh.num_vertices(), 0);
+  for (int v : mesh.corner_hints) hinted[v] = 1;
+  const bool cad = !mesh.corner_hints.empty();
   for (const auto& loop : topo.boundary_loops) {
     const int n = static_cast<int>(loop.size());
     std::vector<double> th(n);
@@ -58,6 +61,10 @@ std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& top
     for (int i = 0; i < n; ++i) {
       const double a = std::abs(th[i]);
       if (a < fa - 1e-9) continue;
+      if (cad) {
+        if (hinted[loop[i]]) corners.push_back(loop[i]);
+        continue;
+      }
       const double p = th[(i + n - 1) % n], q = th[(i + 1) % n];
       const bool uniform_run = p * th[i] > 0 && q * th[i] > 0 && std::abs(p) >= 0.5 * a &&
                                std::abs(q) >= 0.5 * a;
@@ -109,6 +116,7 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
   }
   // Sharp corners: every incident triangle takes both corner tangents.
   C.corner_vertices = detect_corners_2d(mesh, topo, opt);
+  C.from_cad = !mesh.corner_hints.empty();
   std::vector<char> taken(mesh.num_facets(), 0);
   for (const auto& loop : topo.boundary_loops) {
     const int n = static_cast<int>(loop.size());

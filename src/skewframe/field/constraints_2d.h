@@ -27,6 +27,7 @@ struct FacetConstraint2D {
 struct Constraints2D {
   std::vector<FacetConstraint2D> facets;  // #F
   std::vector<int> corner_vertices;       // sharp corners found (vertex ids)
+  bool from_cad = false;                  // corners were looked for at the model's points only
   int fixed_directions() const;
   int constrained_facets() const;
 };
@@ -41,6 +42,10 @@ struct ConstraintOptions2D {
 // turning of at least max(2 * feature angle, 60 deg) counts. So a circle meshed with
 // 12 segments (30 deg at every vertex) has no corner, while a rhombus's 150 deg corners
 // (30 deg turning between straight sides) are corners.
+// CAD corners: when the mesh carries the model's points (point elements, as gmsh writes
+// them; TriMesh2D::corner_hints), only they are candidates, and they are sharp where the
+// actual turning angle reaches the feature angle (no run rule: a tangent junction
+// between a line and an arc turns by about 0 and is not a corner).
 std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& topo,
                                    const ConstraintOptions2D& opt);
 

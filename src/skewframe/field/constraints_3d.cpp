@@ -122,6 +122,23 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
     }
   }
 
+  // Candidates: the model's curves and points when the mesh has them (CAD features).
+  std::vector<char> candidate_edge(ne, 1), candidate_vertex(nv, 1);
+  std::vector<int> edge_curve(ne, -1);
+  if (!mesh.line_hints.empty()) {
+    C.from_cad = true;
+    std::fill(candidate_edge.begin(), candidate_edge.end(), 0);
+    std::fill(candidate_vertex.begin(), candidate_vertex.end(), mesh.corner_hints.empty() ? 1 : 0);
+    for (std::size_t i = 0; i < mesh.line_hints.size(); ++i) {
+      const auto& l = mesh.line_hints[i];
+      const auto it = edge_id.find((long long)std::min(l[0], l[1]) * nv + std::max(l[0], l[1]));
+      if (it == edge_id.end()) continue;
+      candidate_edge[it->second] = 1;
+      edge_curve[it->second] = mesh.line_hint_tags[i];
+    }
+    for (int v : mesh.corner_hints) candidate_vertex[v] = 1;
+  }
+
   // Sharp feature edges: the two boundary faces' normals (on a non-manifold boundary
   // edge, the most different pair).
   std::vector<std::array<Vec3, 2>> edge_normals(ne);
@@ -137,13 +154,20 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
         }
       }
     }
-    if (best >= sharp_angle) C.feature_edges.push_back(e);
+    if (best >= sharp_angle && candidate_edge[e]) C.feature_edges.push_back(e);
+  }
+  if (C.from_cad) {
+    std::vector<int> tags;
+    for (int e : C.feature_edges) tags.push_back(edge_curve[e]);
+    std::sort(tags.begin(), tags.end());
+    tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+    C.feature_curves = (!tags.empty() && tags.front() < 0) ? -1 : static_cast<int>(tags.size());
   }
 
   // Sharp corners and their three most distinct cluster normals.
   std::vector<std::array<Vec3, 3>> corner_normals;
   for (int v = 0; v < nv; ++v) {
-    if (vertex_faces[v].size() < 3) continue;
+    if (vertex_faces[v].size() < 3 || !candidate_vertex[v]) continue;
     std::vector<Vec3> n;
     std::vector<double> w;
     for (int j : vertex_faces[v]) { n.push_back(topo.boundary_normal[j]); w.push_back(area[j]); }

@@ -6,6 +6,12 @@
 //    tets at a sharp corner (a vertex where three or more distinct normals meet) all
 //    three (the three most distinct);
 //  - user constraints (a file, see apply_user_constraints_3d) win over boundary ones.
+// CAD features (when the mesh carries the model's curves and points as line and point
+// elements, as gmsh writes them): only mesh edges on a model curve are candidate sharp
+// edges, and only model points candidate corners; they are sharp where the actual
+// dihedral angle reaches the feature angle, so tangent junctions (fillets) are not, and
+// a coarsely meshed curved surface has no false features. Without them, every boundary
+// edge and vertex is a candidate.
 // Linearly dependent fixed directions in one tet (three nearly coplanar, or two
 // parallel) are an InputError naming the tet when they come from the user file;
 // boundary-derived ones never are (a direction within the feature angle of a kept one
@@ -33,6 +39,8 @@ struct Constraints3D {
   std::vector<FacetConstraint3D> facets;  // #K
   std::vector<int> feature_edges;         // edge ids of sharp feature edges
   std::vector<int> corner_vertices;       // sharp corners
+  bool from_cad = false;  // features were looked for on the model's curves and points only
+  int feature_curves = 0; // distinct model curves holding a sharp edge (-1: curve tags unknown)
   int fixed_directions() const;
   int constrained_facets() const;
 };

@@ -29,6 +29,8 @@ struct FieldView2D {
 void write_field_vtu_2d(const std::string& path, const FieldView2D& view);
 // Singularities as VTK vertices with point data `index`.
 void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view);
+// Boundary edges as VTK lines (cell data kind = 1) and sharp corners as vertices (kind 2).
+void write_features_vtu_2d(const std::string& path, const FieldView2D& view);
 // gmsh .msh (4.1) with the mesh and element data views u, v, angle_deg.
 void write_field_msh_2d(const std::string& path, const FieldView2D& view);
 // Plain text, one line per facet (format in README "File formats").

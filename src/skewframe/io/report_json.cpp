@@ -60,6 +60,7 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   j["constraints"] = {{"fixed_directions", R.stats.fixed_directions},
                       {"constrained_facets", R.constraints.constrained_facets()},
                       {"sharp_corners", R.constraints.corner_vertices.size()},
+                      {"features_from", R.constraints.from_cad ? "cad" : "angle"},
                       {"max_residual", R.stats.max_residual}};
   json sing = json::array();
   double sum = 0;
@@ -101,6 +102,8 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
   j["constraints"] = {{"fixed_directions", R.stats.fixed_directions},
                       {"constrained_facets", R.constraints.constrained_facets()},
                       {"feature_edges", R.constraints.feature_edges.size()},
+                      {"feature_curves", R.constraints.feature_curves},
+                      {"features_from", R.constraints.from_cad ? "cad" : "angle"},
                       {"sharp_corners", R.constraints.corner_vertices.size()},
                       {"max_residual", R.stats.max_residual}};
   json list = json::array();

@@ -92,4 +92,30 @@ void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view
   close_output_file(out, path);
 }
 
+void write_features_vtu_2d(const std::string& path, const FieldView2D& view) {
+  // Points: the mesh vertices (simple, and ids stay the mesh's); cells: the boundary
+  // edges as lines (kind 1), then the sharp corners as vertices (kind 2).
+  const TriMesh2D& mesh = view.mesh;
+  const auto& bnd = view.topo.boundary_edges;
+  const auto& corners = view.constraints.corner_vertices;
+  const int nl = static_cast<int>(bnd.size()), nc = static_cast<int>(corners.size());
+  std::ofstream out = open_output_file(path);
+  out.precision(17);
+  write_header(out, mesh.num_vertices(), nl + nc);
+  out << "      <Points>\n";
+  open_array(out, "Float64", "Points", 3);
+  for (const Vec2& p : mesh.vertices) write_vec3(out, mesh.plane.to3d(p));
+  close_array(out);
+  out << "      </Points>\n";
+  write_cells(
+      out, nl + nc, [&](int c) { return c < nl ? 2 : 1; },
+      [&](int c) { return c < nl ? kLine : kVertex; },
+      [&](int c, int k) { return c < nl ? view.topo.edges[bnd[c]][k] : corners[c - nl]; });
+  out << "      <CellData Scalars=\"kind\">\n";
+  write_scalars(out, "Int32", "kind", nl + nc, [&](int c) { return c < nl ? 1 : 2; });
+  out << "      </CellData>\n";
+  write_footer(out);
+  close_output_file(out, path);
+}
+
 }  // namespace skewframe

@@ -95,6 +95,17 @@ TetMesh build_tet_mesh(const RawMesh& raw) {
     m.surface_hints.push_back({newid[f[0]], newid[f[1]], newid[f[2]]});
     if (tagged) m.surface_hint_tags.push_back(raw.triangle_tags[i]);
   }
+  auto mapped = [&](int v) { return v >= 0 && v < np && newid[v] >= 0; };
+  const bool lines_tagged = raw.line_tags.size() == raw.lines.size();
+  for (std::size_t i = 0; i < raw.lines.size(); ++i) {
+    const Seg& l = raw.lines[i];
+    if (!mapped(l[0]) || !mapped(l[1]) || l[0] == l[1]) continue;
+    m.line_hints.push_back({newid[l[0]], newid[l[1]]});
+    m.line_hint_tags.push_back(lines_tagged ? raw.line_tags[i] : -1);
+  }
+  for (int v : raw.corners) {
+    if (mapped(v)) m.corner_hints.push_back(newid[v]);
+  }
   return m;
 }
 

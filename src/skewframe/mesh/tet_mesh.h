@@ -22,6 +22,11 @@ struct TetMesh {
   // entity tags let CAD-based feature detection know the surface patches.
   std::vector<Tri> surface_hints;
   std::vector<int> surface_hint_tags;
+  // The model's curves (mesh line elements, with their curve tags when known) and points
+  // (point elements): where present, sharp feature detection only looks at them.
+  std::vector<Seg> line_hints;
+  std::vector<int> line_hint_tags;
+  std::vector<int> corner_hints;
 
   int num_vertices() const { return static_cast<int>(vertices.size()); }
   int num_facets() const { return static_cast<int>(tets.size()); }
