@@ -226,6 +226,7 @@ TEST(Pipeline2D, SeveralComponentsAreEachSolved) {
   const int square_facets = static_cast<int>(a.triangles.size());
   a.points.insert(a.points.end(), b.points.begin(), b.points.end());
   for (auto f : b.triangles) a.triangles.push_back({f[0] + offset, f[1] + offset, f[2] + offset});
+  for (int v : b.corners) a.corners.push_back(v + offset);  // both components' model points
   const auto R = run(a);
   expect_common_facts(R);
   EXPECT_EQ(R.topo.num_components, 2);

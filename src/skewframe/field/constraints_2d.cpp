@@ -60,11 +60,17 @@ std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& top
     }
     for (int i = 0; i < n; ++i) {
       const double a = std::abs(th[i]);
-      if (a < fa - 1e-9) continue;
       if (cad) {
-        if (hinted[loop[i]]) corners.push_back(loop[i]);
+        // The actual turning between the two model curves: each chord next to v is
+        // turned toward the curve's tangent at v by half the turning at its other end
+        // (exact for circular arcs; nothing for straight curves or one-chord curves).
+        if (!hinted[loop[i]]) continue;
+        const int ip = (i + n - 1) % n, in = (i + 1) % n;
+        const double actual = th[i] - (hinted[loop[ip]] ? 0.0 : 0.5 * th[ip]) - (hinted[loop[in]] ? 0.0 : 0.5 * th[in]);
+        if (std::abs(actual) >= fa - 1e-9) corners.push_back(loop[i]);
         continue;
       }
+      if (a < fa - 1e-9) continue;
       const double p = th[(i + n - 1) % n], q = th[(i + 1) % n];
       const bool uniform_run = p * th[i] > 0 && q * th[i] > 0 && std::abs(p) >= 0.5 * a &&
                                std::abs(q) >= 0.5 * a;

@@ -44,8 +44,10 @@ struct ConstraintOptions2D {
 // (30 deg turning between straight sides) are corners.
 // CAD corners: when the mesh carries the model's points (point elements, as gmsh writes
 // them; TriMesh2D::corner_hints), only they are candidates, and they are sharp where the
-// actual turning angle reaches the feature angle (no run rule: a tangent junction
-// between a line and an arc turns by about 0 and is not a corner).
+// actual turning angle between the two curves reaches the feature angle: the chords
+// next to the point are turned toward the curves' tangents by half the turning at their
+// other ends (exact for arcs), so a tangent line-arc junction turns by 0 at any mesh
+// size and is not a corner.
 std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& topo,
                                    const ConstraintOptions2D& opt);
 

@@ -22,6 +22,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <map>
 #include <unordered_map>
 
 #include "skewframe/core/errors.h"
@@ -137,6 +138,27 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
       edge_curve[it->second] = mesh.line_hint_tags[i];
     }
     for (int v : mesh.corner_hints) candidate_vertex[v] = 1;
+    // A curve inside one model surface (a seam, e.g. of a cylinder) separates nothing.
+    if (mesh.surface_hint_tags.size() == mesh.surface_hints.size() && !mesh.surface_hints.empty()) {
+      std::map<std::array<int, 3>, int> tag_of;
+      for (std::size_t i = 0; i < mesh.surface_hints.size(); ++i) {
+        std::array<int, 3> key = mesh.surface_hints[i];
+        std::sort(key.begin(), key.end());
+        tag_of.emplace(key, mesh.surface_hint_tags[i]);
+      }
+      std::vector<int> face_tag(nb, -1);
+      for (int j = 0; j < nb; ++j) {
+        std::array<int, 3> key = topo.boundary_tri[j];
+        std::sort(key.begin(), key.end());
+        const auto it = tag_of.find(key);
+        if (it != tag_of.end()) face_tag[j] = it->second;
+      }
+      for (int e = 0; e < ne; ++e) {
+        const auto& fs = edge_faces[e];
+        if (!candidate_edge[e] || fs.size() != 2) continue;
+        if (face_tag[fs[0]] >= 0 && face_tag[fs[0]] == face_tag[fs[1]]) candidate_edge[e] = 0;
+      }
+    }
   }
 
   // Sharp feature edges: the two boundary faces' normals (on a non-manifold boundary

@@ -10,7 +10,8 @@
 // elements, as gmsh writes them): only mesh edges on a model curve are candidate sharp
 // edges, and only model points candidate corners; they are sharp where the actual
 // dihedral angle reaches the feature angle, so tangent junctions (fillets) are not, and
-// a coarsely meshed curved surface has no false features. Without them, every boundary
+// a coarsely meshed curved surface has no false features; a curve with the same model
+// surface on both sides (a seam) is never sharp. Without them, every boundary
 // edge and vertex is a candidate.
 // Linearly dependent fixed directions in one tet (three nearly coplanar, or two
 // parallel) are an InputError naming the tet when they come from the user file;

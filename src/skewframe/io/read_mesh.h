@@ -16,11 +16,11 @@ struct ReadOptions {
   // Target edge length for meshing CAD / .geo input; <= 0 keeps the file's own sizes
   // (or gmsh's default).
   double size = 0;
+  // Dimension to mesh .geo input in (2 or 3).
+  int dim = 2;
   // Target edge length relative to the model's bounding box diagonal (used when size
   // is not set); <= 0: none. CAD files (.step .stp .brep .iges .igs) default to 1/40.
   double size_relative = 0;
-  // Dimension to mesh .geo input in (2 or 3).
-  int dim = 2;
 };
 
 // Dispatches on the extension (case-insensitive). Unknown extension: InputError.
