@@ -3,6 +3,8 @@
 // results, exit with a documented code (README "Exit codes"): 0 ok, 2 bad usage or
 // parameter, 3 bad input (or unwritable output), 4 numerical failure, 1 internal error.
 #include <CLI/CLI.hpp>
+#include <omp.h>
+#include <sys/resource.h>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -98,7 +100,8 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
       {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init},
       {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
       {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
-      {"explore_iterations", mbo.explore_iterations}, {"inner_iterations", mbo.inner_max_iterations}};
+      {"explore_iterations", mbo.explore_iterations}, {"inner_iterations", mbo.inner_max_iterations},
+      {"solver", solver_name(mbo.solver)}, {"threads", omp_get_max_threads()}};
   if (dim == 2) {
     p["c4"] = a.c4;
     p["energy"] = a.energy;
@@ -108,7 +111,16 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
   return p;
 }
 
-void write_report(const StagedOutput& out, const nlohmann::json& report) {
+// Peak resident memory of this process so far, in MB.
+double peak_rss_mb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KB on Linux
+}
+
+void write_report(const StagedOutput& out, nlohmann::json report) {
+  report["solver"] = report["parameters"]["solver"];
+  report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   std::ofstream js = open_output_file(out.path("report.json"));
   js << report.dump(2) << "\n";
   close_output_file(js, out.path("report.json"));
@@ -208,6 +220,9 @@ int run_field_impl(FieldArgs& a) {
   o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
   o.init.seed = a.seed;
   o.constraints_file = a.constraints;
+  o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
+  if (a.threads < 0) throw UsageError("--threads must be >= 0");
+  if (a.threads > 0) omp_set_num_threads(a.threads);
   if (a.dim != 0 && a.dim != 2 && a.dim != 3) throw UsageError("--dim must be 2 or 3");
   if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
   if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
@@ -249,7 +264,9 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
   cmd->add_option("--tolerance", a.opt.mbo.tolerance, "Stop when the mean relative energy decrease over the window falls below this")->capture_default_str();
   cmd->add_option("--window", a.opt.mbo.window, "Iterations the stop rule averages over")->capture_default_str();
   cmd->add_option("--explore-iterations", a.opt.mbo.explore_iterations, "Cap of the explore phase (plain MBO steps, may raise the energy); 0: descend only")->capture_default_str();
-  cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step")->capture_default_str();
+  cmd->add_option("--solver", a.solver, "Diffusion-step solver: gauss-newton (matrix-free Gauss-Newton + CG, fastest) | lbfgs (truncated L-BFGS) | paper (the paper's scheme: plain MBO, L-BFGS to convergence in every step; the reference)")->capture_default_str();
+  cmd->add_option("--threads", a.threads, "Threads for the solver (0: all cores); results do not depend on it")->capture_default_str();
+  cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step (--solver lbfgs)")->capture_default_str();
   cmd->add_option("--png-size", a.png_px, "Long side of field.png in pixels")->capture_default_str();
   cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
 }

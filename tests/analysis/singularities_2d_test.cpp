@@ -41,6 +41,13 @@ double winding_index(const TriMesh2D& m, const FrameField2D& F) {
   return w / (2 * kPi) / 4;
 }
 
+// The interior singularities only (the fans' boundaries carry fields that are not
+// aligned with them, so their boundary terms are arbitrary).
+std::vector<Singularity2D> interior(std::vector<Singularity2D> s) {
+  std::erase_if(s, [](const Singularity2D& x) { return x.boundary; });
+  return s;
+}
+
 }  // namespace
 
 TEST(Singularities2D, ConstantFieldIsRegular) {
@@ -48,7 +55,7 @@ TEST(Singularities2D, ConstantFieldIsRegular) {
   const TriTopology T = build_tri_topology(m);
   const auto F = field_on(m, [](double) { return 0.2; }, [](double) { return 1.0; });
   EXPECT_EQ(vertex_index_quarters_2d(m, T, F, 0), 0);
-  EXPECT_TRUE(singularities_2d(m, T, F).empty());
+  EXPECT_TRUE(interior(singularities_2d(m, T, F)).empty());
 }
 
 TEST(Singularities2D, OrthogonalCrossIndices) {
@@ -79,7 +86,7 @@ TEST(Singularities2D, SkewedFrameWhoseDirectionsSwapHasAQuarterIndex) {
   // The mirrored field has index -1/4.
   const auto G = field_on(m, [&](double phi) { return -u(phi); }, [&](double phi) { return -v(phi); });
   EXPECT_EQ(vertex_index_quarters_2d(m, T, G, 0), -1);
-  const auto sing = singularities_2d(m, T, G);
+  const auto sing = interior(singularities_2d(m, T, G));
   ASSERT_EQ(sing.size(), 1u);
   EXPECT_EQ(sing[0].vertex, 0);
   EXPECT_DOUBLE_EQ(sing[0].index, -0.25);
@@ -102,5 +109,97 @@ TEST(Singularities2D, IndexDoesNotDependOnWhereTheLoopStarts) {
     const auto F = field_on(m, [s](double phi) { return s * phi / (2 * kPi); },
                             [s](double phi) { return s + (kPi - s) * phi / (2 * kPi); });
     EXPECT_EQ(vertex_index_quarters_2d(m, T, F, 0), 1) << "shift " << shift;
+  }
+}
+
+namespace {
+
+// Frames on a grid mesh, given by two line angles as functions of the position.
+template <class A, class B>
+FrameField2D field_at(const TriMesh2D& m, A ua, B va) {
+  FrameField2D F;
+  F.resize(m.num_facets());
+  for (int t = 0; t < m.num_facets(); ++t) {
+    const Vec2 c = m.centroid(t);
+    F.ub[t] = double_angle_of(ua(c));
+    F.vb[t] = double_angle_of(va(c));
+  }
+  return F;
+}
+
+int vertex_at(const TriMesh2D& m, Vec2 p) {
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if ((m.vertices[v] - p).norm() < 1e-12) return v;
+  }
+  return -1;
+}
+
+}  // namespace
+
+TEST(Singularities2D, BoundaryTermsOfAConstantFieldAreTheCornerTermsAndSumToChi) {
+  // Square, constant axis-aligned cross: every corner is filled by one quad (+1/4),
+  // every other boundary point by two (0); Poincare-Hopf: the terms sum to chi = 1.
+  const TriMesh2D m = test::grid_mesh(6, 6);
+  const TriTopology T = build_tri_topology(m);
+  const auto F = field_at(m, [](Vec2) { return 0.0; }, [](Vec2) { return kPi / 2; });
+  int sum = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (!T.boundary_vertex[v]) continue;
+    const int q = boundary_vertex_index_quarters_2d(m, T, F, v);
+    const Vec2 p = m.vertices[v];
+    const bool corner = (p.x() == 0 || p.x() == 1) && (p.y() == 0 || p.y() == 1);
+    EXPECT_EQ(q, corner ? 1 : 0) << "vertex " << v;
+    sum += q;
+  }
+  EXPECT_EQ(sum, 4 * T.euler_characteristic());
+}
+
+TEST(Singularities2D, SkewedCornersCountTheSectorsOfTheFrame) {
+  // A 60 deg parallelogram with the constant frame of its edges: the 60 and the 120 deg
+  // corners are each filled by one skewed quad (+1/4), so the terms still sum to 4 chi.
+  const Vec2 e2(std::cos(kPi / 3), std::sin(kPi / 3));
+  const TriMesh2D m = test::grid_mesh(5, 5, Vec2(1, 0), e2);
+  const TriTopology T = build_tri_topology(m);
+  const auto F = field_at(m, [](Vec2) { return 0.0; }, [](Vec2) { return kPi / 3; });
+  for (const Vec2& c : std::vector<Vec2>{Vec2(0, 0), Vec2(1, 0), e2, Vec2(Vec2(1, 0) + e2)}) {
+    EXPECT_EQ(boundary_vertex_index_quarters_2d(m, T, F, vertex_at(m, c)), 1) << c.transpose();
+  }
+  int sum = 0;
+  for (int v = 0; v < m.num_vertices(); ++v) {
+    if (T.boundary_vertex[v]) sum += boundary_vertex_index_quarters_2d(m, T, F, v);
+  }
+  EXPECT_EQ(sum, 4);
+}
+
+TEST(Singularities2D, BoundarySingularitiesOnAStraightEdge) {
+  // A half disk fanned around the centre of its straight edge; the cross is aligned with
+  // the edge on its first and last triangles and turns by +-pi/2 in between: one quad
+  // (+1/4) or three quads (-1/4) at the centre, a boundary singularity.
+  const int n = 24;
+  RawMesh raw;
+  raw.source = "half fan";
+  raw.points.emplace_back(0, 0, 0);
+  for (int j = 0; j <= n; ++j) raw.points.emplace_back(std::cos(kPi * j / n), std::sin(kPi * j / n), 0);
+  for (int j = 0; j < n; ++j) raw.triangles.push_back({0, j + 1, j + 2});
+  const TriMesh2D m = planar_tri_mesh(raw);
+  const TriTopology T = build_tri_topology(m);
+  const int v = vertex_at(m, Vec2(0, 0));
+  ASSERT_GE(v, 0);
+  for (int sense : {1, -1}) {
+    FrameField2D F;
+    F.resize(m.num_facets());
+    for (int t = 0; t < m.num_facets(); ++t) {
+      const Vec2 c = m.centroid(t);
+      const int j = std::clamp(static_cast<int>(std::atan2(c.y(), c.x()) / (kPi / n)), 0, n - 1);
+      const double a = sense * (kPi / 2) * j / (n - 1);
+      F.ub[t] = double_angle_of(a);
+      F.vb[t] = double_angle_of(a + kPi / 2);
+    }
+    EXPECT_EQ(boundary_vertex_index_quarters_2d(m, T, F, v), sense);
+    bool found = false;
+    for (const auto& s : singularities_2d(m, T, F, {})) {
+      if (s.vertex == v) { found = true; EXPECT_TRUE(s.boundary); EXPECT_EQ(s.index, 0.25 * sense); }
+    }
+    EXPECT_TRUE(found);
   }
 }

@@ -79,7 +79,8 @@ TEST(CliField, GeoInputWritesEveryOutput) {
   for (const char* k : {"min_angle_deg", "mean_angle_deg", "max_angle_deg", "degenerate"}) EXPECT_TRUE(j["frames"].contains(k)) << k;
   EXPECT_EQ(j["constraints"]["max_residual"], 0.0);
   EXPECT_GT(j["constraints"]["fixed_directions"].get<int>(), 0);
-  // Singularities: non-zero multiples of 1/4 at interior vertices, summed in the summary.
+  // Singularities: non-zero multiples of 1/4 at interior (or boundary) vertices, summed
+  // in the summary; with the corner terms they satisfy Poincare-Hopf.
   double sum = 0;
   for (const auto& s : j["singularities"]) {
     const double q = 4 * s["index"].get<double>();
@@ -87,9 +88,11 @@ TEST(CliField, GeoInputWritesEveryOutput) {
     EXPECT_NE(q, 0.0);
     sum += s["index"].get<double>();
     EXPECT_EQ(s["position"].size(), 3u);
-    EXPECT_FALSE(s["boundary"].get<bool>());
+    EXPECT_TRUE(s["boundary"].is_boolean());
   }
   EXPECT_DOUBLE_EQ(sum, j["singularity_summary"]["index_sum"].get<double>());
+  EXPECT_DOUBLE_EQ(sum + j["singularity_summary"]["corner_terms"].get<double>(),
+                   j["singularity_summary"]["euler_characteristic"].get<double>());
   // field.txt: one non-comment line per facet with 9 columns.
   std::ifstream txt(out + "/field.txt");
   int lines = 0;

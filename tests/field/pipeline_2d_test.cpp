@@ -29,7 +29,7 @@ int index_sum_quarters(const FieldResult2D& R) {
   return q;
 }
 
-// Poincare-Hopf for boundary-aligned frames: sum of interior indices = chi - sum of the
+// Poincare-Hopf for boundary-aligned frames: sum of the indices = chi - sum of the
 // corner terms (2 - n) / 4, where a sharp corner is filled by n = 1 quad when convex and
 // n = 3 when reflex (its two fixed lines split a reflex wedge in three sectors).
 int expected_index_sum_quarters(const FieldResult2D& R) {
@@ -64,6 +64,12 @@ void expect_common_facts(const FieldResult2D& R) {
     EXPECT_NEAR(R.field.vb[t].norm(), 1.0, 1e-12);
   }
   EXPECT_EQ(index_sum_quarters(R), expected_index_sum_quarters(R));
+  // Poincare-Hopf over every vertex: interior and boundary singularities plus the terms
+  // the field gives the sharp corners sum to 4 chi (in quarters).
+  int corner_terms = 0;
+  for (int c : R.constraints.corner_vertices) corner_terms += boundary_vertex_index_quarters_2d(R.mesh, R.topo, R.field, c);
+  EXPECT_EQ(index_sum_quarters(R) + corner_terms, 4 * R.topo.euler_characteristic());
+  EXPECT_DOUBLE_EQ(R.corner_terms, corner_terms / 4.0);
 }
 
 RawMesh transformed(RawMesh m, double angle, double scale, Vec3 shift, bool tilt = false) {
@@ -168,26 +174,50 @@ TEST(Pipeline2D, LambdaMovesTheMeanAngleTowardNinetyDegrees) {
 }
 
 TEST(Pipeline2D, RandomStartsFigure13) {
-  // Fig. 13: an orthogonal start, smooth or random, reaches a minimum as good as the
-  // smooth start's (on this plate random crosses even find slightly lower local minima
-  // of the singularity placement: 1.7% and 6% lower for seeds 1 and 2), while a random
-  // start with nearly flat frames stays trapped higher.
+  // Fig. 13, with the L-BFGS diffusion solver: an orthogonal start, smooth or random,
+  // reaches a minimum as good as the smooth start's (on this plate random crosses even
+  // find slightly lower local minima of the singularity placement), while a random start
+  // with nearly flat frames stays trapped higher.
   const RawMesh plate = test::cad_plate(0.3);
-  const auto smooth = run(plate);
+  FieldOptions2D base;
+  base.mbo.solver = MboSolver::Lbfgs;
+  base.mbo.tolerance = 1e-6;  // as measured
+  const auto smooth = run(plate, base);
   for (std::uint64_t seed : {1, 2}) {
-    FieldOptions2D ro;
+    FieldOptions2D ro = base;
     ro.init.kind = InitKind::RandomOrthogonal;
     ro.init.seed = seed;
     const auto random_orthogonal = run(plate, ro);
     expect_common_facts(random_orthogonal);
     EXPECT_LE(random_orthogonal.mbo.final_energy, 1.01 * smooth.mbo.final_energy) << "seed " << seed;
-    FieldOptions2D rf;
+    FieldOptions2D rf = base;
     rf.init.kind = InitKind::Random;
     rf.init.seed = seed;
     const auto flat = run(plate, rf);
     EXPECT_TRUE(flat.mbo.final_energy > 1.01 * smooth.mbo.final_energy || flat.stats.degenerate > 0)
         << "seed " << seed << ": flat random start E = " << flat.mbo.final_energy
         << ", smooth start E = " << smooth.mbo.final_energy;
+  }
+}
+
+TEST(Pipeline2D, GaussNewtonSolverIsNotTrappedByRandomStarts) {
+  // The default solver does not share the trap of Fig. 13: from random orthogonal and
+  // nearly flat random starts it ends near the smooth start's energy, with no
+  // degenerate frame (measured: within 4.3%, the flat start of seed 1 even 4% lower),
+  // and below the L-BFGS solver's flat-start minima.
+  const RawMesh plate = test::cad_plate(0.3);
+  const auto smooth = run(plate);
+  for (InitKind kind : {InitKind::RandomOrthogonal, InitKind::Random}) {
+    for (std::uint64_t seed : {1, 2}) {
+      FieldOptions2D o;
+      o.init.kind = kind;
+      o.init.seed = seed;
+      const auto R = run(plate, o);
+      expect_common_facts(R);
+      EXPECT_EQ(R.stats.degenerate, 0);
+      EXPECT_LT(std::abs(R.mbo.final_energy - smooth.mbo.final_energy), 0.06 * smooth.mbo.final_energy)
+          << "seed " << seed << ": E = " << R.mbo.final_energy << ", smooth start E = " << smooth.mbo.final_energy;
+    }
   }
 }
 

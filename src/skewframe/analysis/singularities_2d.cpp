@@ -19,6 +19,76 @@ double wrap_half_pi(double d) {
 }
 }  // namespace
 
+// Matches the lines (a, b) of the next frame to the tracked lines (th1, th2) with the
+// smallest squared rotation and advances the tracked angles.
+void track(double a, double b, double& th1, double& th2) {
+  const double d1 = wrap_half_pi(a - th1), d2 = wrap_half_pi(b - th2);
+  const double s1 = wrap_half_pi(b - th1), s2 = wrap_half_pi(a - th2);
+  if (d1 * d1 + d2 * d2 <= s1 * s1 + s2 * s2) { th1 += d1; th2 += d2; }
+  else { th1 += s1; th2 += s2; }
+}
+
+int position_in(const Tri& f, int v) {
+  int k = 0;
+  while (f[k] != v) ++k;
+  return k;
+}
+
+// Signed count of the integers strictly between x and y (negative when y < x); values
+// within 1e-9 of an integer are that integer (frame lines along a boundary edge).
+int integers_between(double x, double y) {
+  auto snap = [](double z) { const double r = std::round(z); return std::abs(z - r) < 1e-9 ? r : z; };
+  x = snap(x);
+  y = snap(y);
+  if (y < x) return -integers_between(y, x);
+  const int lo = static_cast<int>(std::floor(x)) + 1, hi = static_cast<int>(std::ceil(y)) - 1;
+  return std::max(0, hi - lo + 1);
+}
+
+int boundary_vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                                      const FrameField2D& field, int v) {
+  SKEWFRAME_CHECK(topo.boundary_vertex[v]);
+  const auto& ring = topo.vertex_tris[v];
+  SKEWFRAME_CHECK(!ring.empty());
+  auto across = [&](int e, int t) { return topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0]; };
+  // In triangle f = (v, p, q) (counter-clockwise, v = f[k]), tri_edges[k] is (v, p) and
+  // tri_edges[k+2] is (q, v); the fan is walked counter-clockwise, across (q, v), from
+  // the triangle whose edge (v, p) is on the boundary.
+  int t = -1;
+  for (int r : ring) {
+    if (across(topo.tri_edges[r][position_in(mesh.triangles[r], v)], r) < 0) { t = r; break; }
+  }
+  if (t < 0) return 0;
+  // A ray from v sweeps the domain from the first boundary edge (angle A) to the last
+  // (A + phi) while both frame lines are tracked along the fan. The quads at v are the
+  // sectors cut out by the frame's rays: n = 1 + the rays the sweep crosses, counted
+  // per line as the integers strictly between (A - th_i)/pi at the start and
+  // (A + phi - th_i)/pi at the end. The index is (2 - n) quarters.
+  const auto& f0 = mesh.triangles[t];
+  const int k0 = position_in(f0, v);
+  const Vec2 ray = mesh.vertices[f0[(k0 + 1) % 3]] - mesh.vertices[v];
+  const double A = std::atan2(ray.y(), ray.x());
+  double th1 = line_angle(field.ub[t]), th2 = line_angle(field.vb[t]);
+  const double th1_0 = th1, th2_0 = th2;
+  double phi = 0;  // interior angle at v, summed over the fan
+  for (std::size_t step = 0; step < ring.size(); ++step) {
+    const auto& f = mesh.triangles[t];
+    const int k = position_in(f, v);
+    const Vec2 p = mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[v];
+    const Vec2 q = mesh.vertices[f[(k + 2) % 3]] - mesh.vertices[v];
+    phi += std::atan2(std::abs(p.x() * q.y() - p.y() * q.x()), p.dot(q));
+    const int n = across(topo.tri_edges[t][(k + 2) % 3], t);
+    if (n < 0) {
+      const int crossed = integers_between((A - th1_0) / kPi, (A + phi - th1) / kPi) +
+                          integers_between((A - th2_0) / kPi, (A + phi - th2) / kPi);
+      return 2 - (1 + crossed);
+    }
+    track(line_angle(field.ub[n]), line_angle(field.vb[n]), th1, th2);
+    t = n;
+  }
+  return 0;  // not a simple fan (a non-manifold vertex)
+}
+
 int vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
                              const FrameField2D& field, int v) {
   SKEWFRAME_CHECK(!topo.boundary_vertex[v]);
@@ -36,11 +106,7 @@ int vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
     const int e = topo.tri_edges[t][(k + 2) % 3];
     const int n = topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0];
     SKEWFRAME_CHECK(n >= 0);
-    const double a = line_angle(field.ub[n]), b = line_angle(field.vb[n]);
-    const double d1 = wrap_half_pi(a - th1), d2 = wrap_half_pi(b - th2);
-    const double s1 = wrap_half_pi(b - th1), s2 = wrap_half_pi(a - th2);
-    if (d1 * d1 + d2 * d2 <= s1 * s1 + s2 * s2) { th1 += d1; th2 += d2; }
-    else { th1 += s1; th2 += s2; }
+    track(line_angle(field.ub[n]), line_angle(field.vb[n]), th1, th2);
     t = n;
     if (t == t0) break;
   }
@@ -50,10 +116,17 @@ int vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
 }
 
 std::vector<Singularity2D> singularities_2d(const TriMesh2D& mesh, const TriTopology& topo,
-                                            const FrameField2D& field) {
+                                            const FrameField2D& field, const std::vector<int>& corners) {
+  std::vector<char> corner(mesh.num_vertices(), 0);
+  for (int c : corners) corner[c] = 1;
   std::vector<Singularity2D> out;
   for (int v = 0; v < mesh.num_vertices(); ++v) {
-    if (topo.boundary_vertex[v]) continue;
+    if (topo.boundary_vertex[v]) {
+      if (corner[v] || topo.vertex_tris[v].empty()) continue;
+      const int q = boundary_vertex_index_quarters_2d(mesh, topo, field, v);
+      if (q != 0) out.push_back({v, q / 4.0, mesh.vertices[v], true});
+      continue;
+    }
     const int q = vertex_index_quarters_2d(mesh, topo, field, v);
     if (q != 0) out.push_back({v, q / 4.0, mesh.vertices[v], false});
   }

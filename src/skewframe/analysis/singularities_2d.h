@@ -4,6 +4,13 @@
 // squared rotation, each rotation taken in (-pi/2, pi/2]), and accumulate the rotation
 // of both tracked directions. The index is (rot(u) + rot(v)) / (4 pi): a multiple of
 // 1/4 even when the loop swaps the two skewed directions.
+// Boundary vertices: the frame lines are tracked along the fan from one boundary edge
+// to the other, and the quads the field puts at the vertex are counted as the sectors
+// its rays cut out of the interior angle: n quads give the term (2 - n) / 4 (MATH.md
+// sec. 6: a 90 deg corner 1/4, a straight boundary point 0, a 270 deg corner -1/4),
+// exact for skewed frames too. A boundary point other than a sharp corner with a
+// non-zero term is a boundary singularity. Poincare-Hopf: the terms of all vertices,
+// interior, boundary and corners, sum to chi.
 #pragma once
 #include <vector>
 
@@ -25,8 +32,14 @@ struct Singularity2D {
 int vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
                              const FrameField2D& field, int v);
 
-// All interior vertices with a non-zero index.
+// Term (2 - n) of boundary vertex v, n the quads the field puts there, in quarters.
+int boundary_vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                                      const FrameField2D& field, int v);
+
+// All interior vertices, and the boundary vertices other than `corners`, with a
+// non-zero index.
 std::vector<Singularity2D> singularities_2d(const TriMesh2D& mesh, const TriTopology& topo,
-                                            const FrameField2D& field);
+                                            const FrameField2D& field,
+                                            const std::vector<int>& corners = {});
 
 }  // namespace skewframe

@@ -100,6 +100,22 @@ std::vector<double> SmoothnessEnergy2D::facet_density(const Eigen::VectorXd& X) 
   return rho;
 }
 
+SmoothnessModel SmoothnessEnergy2D::model() const {
+  SmoothnessModel m;
+  m.coeffs = 4;
+  m.vars = 4;
+  m.band_weight = Vec4(lambda_, lambda_, 1, 1);
+  m.pairs.reserve(pairs_.size());
+  for (const auto& p : pairs_) m.pairs.push_back({p.i, p.j, p.w});
+  const FourierOptions o = fourier_;
+  m.coefficients = [o](const double* x, double* c, double* J) {
+    const Vec2 ub(x[0], x[1]), vb(x[2], x[3]);
+    Eigen::Map<Vec4>{c} = frame_coefficients_2d(ub, vb, o);
+    if (J) Eigen::Map<Mat4>{J} = frame_coefficients_jacobian_2d(ub, vb, o);
+  };
+  return m;
+}
+
 std::vector<int> boundary_free_slots_2d(const TriTopology& topo, const Constraints2D& cons) {
   std::vector<char> bnd(topo.tri_edges.size(), 0);
   for (int e : topo.boundary_edges) bnd[topo.edge_tris[e][0]] = 1;

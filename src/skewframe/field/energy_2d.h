@@ -12,6 +12,7 @@
 
 #include "skewframe/field/constraints_2d.h"
 #include "skewframe/field/frame_field_2d.h"
+#include "skewframe/field/smoothness_model.h"
 #include "skewframe/mesh/tri_mesh.h"
 #include "skewframe/mesh/tri_topology.h"
 #include "skewframe/representation/fourier_2d.h"
@@ -44,6 +45,9 @@ class SmoothnessEnergy2D {
   EnergyBands bands(const Eigen::VectorXd& X) const;
   // Each pair's term split half and half between its two facets (sums to E_s).
   std::vector<double> facet_density(const Eigen::VectorXd& X) const;
+
+  // The least-squares structure of this energy (for the Gauss-Newton solver).
+  SmoothnessModel model() const;
 
   double lambda() const { return lambda_; }
   const std::vector<FacetPair>& pairs() const { return pairs_; }

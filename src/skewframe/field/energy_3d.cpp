@@ -117,6 +117,41 @@ std::vector<double> SmoothnessEnergy3D::facet_density(const Eigen::VectorXd& X) 
   return rho;
 }
 
+SmoothnessModel SmoothnessEnergy3D::model() const {
+  SmoothnessModel m;
+  m.coeffs = 14;
+  m.vars = 9;
+  m.band_weight.setOnes(14);
+  m.band_weight.head<5>().setConstant(kGeometricBand2Weight * lambda_);
+  m.pairs.reserve(pairs_.size());
+  for (const auto& p : pairs_) m.pairs.push_back({p.i, p.j, p.w});
+  m.coefficients = [](const double* x, double* c, double* J) {
+    Eigen::Map<Eigen::Matrix<double, 14, 1>> cv(c);
+    cv.setZero();
+    if (J) Eigen::Map<Eigen::Matrix<double, 14, 9>>{J}.setZero();
+    for (int i = 0; i < 3; ++i) {
+      const Vec3 d(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+      if (J) {
+        Vec5 v2;
+        Vec9 v4;
+        Mat53 J2;
+        Mat93 J4;
+        sh2_with_gradient(d, v2, J2);
+        sh4_with_gradient(d, v4, J4);
+        cv.head<5>() += v2;
+        cv.tail<9>() += v4;
+        Eigen::Map<Eigen::Matrix<double, 14, 9>> Jm(J);
+        Jm.block<5, 3>(0, 3 * i) = J2;
+        Jm.block<9, 3>(5, 3 * i) = J4;
+      } else {
+        cv.head<5>() += sh2(d);
+        cv.tail<9>() += sh4(d);
+      }
+    }
+  };
+  return m;
+}
+
 std::vector<int> boundary_free_slots_3d(const TetTopology& topo, const Constraints3D& cons) {
   std::vector<char> bnd(topo.tet_faces.size(), 0);
   for (int f : topo.boundary_faces) bnd[topo.face_tets[f][0]] = 1;

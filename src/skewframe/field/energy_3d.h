@@ -15,6 +15,7 @@
 #include "skewframe/field/energy_2d.h"  // EnergyBands
 #include "skewframe/field/frame_field_3d.h"
 #include "skewframe/field/init_3d.h"    // TetPair
+#include "skewframe/field/smoothness_model.h"
 #include "skewframe/mesh/tet_topology.h"
 
 namespace skewframe {
@@ -31,6 +32,9 @@ class SmoothnessEnergy3D {
   // total = lambda band2 + band4 = E_s.
   EnergyBands bands(const Eigen::VectorXd& X) const;
   std::vector<double> facet_density(const Eigen::VectorXd& X) const;
+  // The least-squares structure of this energy (for the Gauss-Newton solver):
+  // c = (c2, c4), band weights 20.25 lambda (band 2) and 1 (band 4).
+  SmoothnessModel model() const;
   double lambda() const { return lambda_; }
 
  private:

@@ -1,11 +1,14 @@
 // The MBO scheme of Desobry et al., Eq. 6, in two phases (explore, then a monotone
-// descend; see mbo.h), for any dimension: L-BFGS (LBFGSpp) diffusion steps over the
-// free directions, then renormalization.
+// descend; see mbo.h), for any dimension: Gauss-Newton (field/gauss_newton.h) or L-BFGS
+// (LBFGSpp) diffusion steps over the free directions, then renormalization; and the
+// paper's plain scheme with L-BFGS to convergence as the reference.
 #include "skewframe/field/mbo.h"
 
 #include <LBFGS.h>
 
 #include <chrono>
+#include <memory>
+#include <stdexcept>
 #include <cmath>
 #include <tuple>
 #include <utility>
@@ -52,6 +55,15 @@ void renormalize(Eigen::VectorXd& X, const MboProblem& P) {
 
 }  // namespace
 
+const char* solver_name(MboSolver s) {
+  switch (s) {
+    case MboSolver::GaussNewton: return "gauss-newton";
+    case MboSolver::Lbfgs: return "lbfgs";
+    case MboSolver::Paper: return "paper";
+  }
+  return "?";
+}
+
 MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const MboOptions& opt) {
   if (!(opt.tau > 0)) throw UsageError("tau must be positive");
   const auto t0 = std::chrono::steady_clock::now();
@@ -70,14 +82,31 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   LBFGSpp::LBFGSParam<double> param;
   param.epsilon = 1e-12;
   param.epsilon_rel = opt.inner_tolerance;
-  param.max_iterations = opt.inner_max_iterations;
+  const bool paper = opt.solver == MboSolver::Paper;
+  const bool gn = opt.solver == MboSolver::GaussNewton;
+  // The paper solves every diffusion step to convergence.
+  param.max_iterations = paper ? 100000 : opt.inner_max_iterations;
   param.past = 1;
   param.delta = 1e-12;
   LBFGSpp::LBFGSSolver<double> solver(param);
+  std::unique_ptr<GaussNewtonDiffusion> newton;
+  if (gn) {
+    if (P.model.coeffs == 0) throw std::logic_error("the Gauss-Newton solver needs the energy's least-squares model");
+    newton = std::make_unique<GaussNewtonDiffusion>(P.model, static_cast<int>(X.size() / (P.model.vars)), P.dim,
+                                                    P.free_slots, P.boundary_slots, opt.b);
+  }
 
   // One MBO iteration from X at the given tau: diffusion (Eq. 6) then renormalization.
   int inner = 0;
   auto mbo_step = [&](const Eigen::VectorXd& Xc, double tau, int it) {
+    if (gn) {
+      Eigen::VectorXd Xn = Xc;
+      inner = newton->solve(Xn, tau, opt.gauss_newton);
+      renormalize(Xn, P);
+      const double En = P.energy(Xn, nullptr);
+      if (!std::isfinite(En)) throw NumericalError("MBO iteration " + std::to_string(it) + ": the energy became non-finite");
+      return std::pair{Xn, En};
+    }
     Eigen::VectorXd x(free_idx.size());
     for (std::size_t k = 0; k < free_idx.size(); ++k) x[k] = Xc[free_idx[k]];
     obj.X = Xc;
@@ -120,6 +149,30 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   if (free_idx.empty() || E <= 0) {
     R.stop_reason = free_idx.empty() ? "fully constrained" : "zero energy";
     it = opt.max_iterations;  // nothing to do
+  }
+  if (paper) {
+    // The paper's scheme: plain MBO steps at the nominal tau, each solved to
+    // convergence, until the mean decrease over the window stalls (the stop rule of the
+    // other solvers, so that the comparison differs only in the scheme and the inner
+    // solver); the best iterate is returned.
+    Eigen::VectorXd Xbest = X;
+    double Ebest = E;
+    std::vector<double> h{E};
+    while (it < opt.max_iterations) {
+      ++it;
+      auto [Xn, En] = mbo_step(X, opt.tau, it);
+      report(it, En, E);
+      R.iterations.push_back({it, En, opt.tau, inner, false});
+      X = std::move(Xn);
+      E = En;
+      h.push_back(E);
+      if (E < Ebest) { Ebest = E; Xbest = X; }
+      if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
+      if (stalled(h)) { R.stop_reason = "converged"; break; }
+    }
+    R.X = Xbest;
+    R.final_energy = Ebest;
+    return R;
   }
   // Phase 1, explore: the plain scheme at the nominal tau. Its steps may raise the
   // energy for a while (they jump across barriers, e.g. to annihilate singularity

@@ -13,6 +13,7 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   }
   P.boundary_slots = bslots;
   P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
+  P.model = energy.model();
   MboResult r = optimize_mbo(pack_field_2d(start), P, opt);
   MboResult2D R;
   R.field = unpack_field_2d(r.X);

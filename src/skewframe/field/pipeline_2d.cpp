@@ -51,7 +51,10 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& opt) {
   const Eigen::VectorXd X = pack_field_2d(R.field);
   R.final_bands = energy.bands(X);
   R.energy_density = energy.facet_density(X);
-  R.singularities = singularities_2d(R.mesh, R.topo, R.field);
+  R.singularities = singularities_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices);
+  for (int c : R.constraints.corner_vertices) {
+    R.corner_terms += boundary_vertex_index_quarters_2d(R.mesh, R.topo, R.field, c) / 4.0;
+  }
   R.stats = frame_stats_2d(R.field, R.constraints);
   R.timings_s["analysis"] = sw.lap();
   return R;

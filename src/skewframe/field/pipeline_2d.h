@@ -36,6 +36,9 @@ struct FieldResult2D {
   EnergyBands initial_bands, final_bands;
   std::vector<double> energy_density;  // #F
   std::vector<Singularity2D> singularities;
+  // Sum of the terms (2 - n) / 4 the field gives the sharp corners (n quads at each):
+  // Poincare-Hopf is sum(singularities) + corner_terms = chi.
+  double corner_terms = 0;
   FrameStats2D stats;
   std::map<std::string, double> timings_s;  // constraints, init, optimize, analysis
 };

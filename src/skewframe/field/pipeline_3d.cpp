@@ -52,11 +52,13 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     R.continuation_lambda = opt.continuation * opt.lambda;
     SmoothnessEnergy3D relaxed(pairs, R.mesh.num_facets(), R.continuation_lambda);
     P.energy = [&relaxed](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return relaxed.evaluate(X, g); };
+    P.model = relaxed.model();
     R.continuation_mbo = optimize_mbo(X0, P, opt.mbo);
     X0 = std::move(R.continuation_mbo.X);
     R.continuation_mbo.X = Eigen::VectorXd();
   }
   P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
+  P.model = energy.model();
   R.mbo = optimize_mbo(X0, P, opt.mbo);
   // Energies are reported at the target lambda from the initial field on.
   R.mbo.initial_energy = energy.evaluate(pack_field_3d(R.initial), nullptr);

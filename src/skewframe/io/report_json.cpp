@@ -64,8 +64,9 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
                       {"max_residual", R.stats.max_residual}};
   json sing = json::array();
   double sum = 0;
-  int pos = 0, neg = 0;
+  int pos = 0, neg = 0, boundary = 0;
   for (const auto& s : R.singularities) {
+    boundary += s.boundary;
     const Vec3 p = R.mesh.plane.to3d(s.position);
     sing.push_back({{"index", s.index}, {"position", {p.x(), p.y(), p.z()}},
                     {"vertex", R.mesh.raw_vertex[s.vertex]}, {"boundary", s.boundary}});
@@ -74,7 +75,8 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   }
   j["singularities"] = sing;
   j["singularity_summary"] = {{"count", R.singularities.size()}, {"positive", pos},
-                              {"negative", neg}, {"index_sum", sum},
+                              {"negative", neg}, {"boundary", boundary}, {"index_sum", sum},
+                              {"corner_terms", R.corner_terms},
                               {"euler_characteristic", R.topo.euler_characteristic()}};
   return j;
 }

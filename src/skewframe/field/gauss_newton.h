@@ -1,0 +1,63 @@
+// Gauss-Newton solver of the MBO diffusion step (Desobry et al. Eq. 6; MATH.md sec. 4):
+//   x_{n+1} = argmin_x  E_s(x) + b E_b(x) + tau |x - x_n|^2,   fixed directions held.
+// The paper solves this with L-BFGS to convergence and remarks that Newton would do.
+// Every term is a sum of squares, so we take Gauss-Newton steps: the coefficients are
+// linearized, c_t(x_t + d_t) ~ c_t + J_t d_t, giving the SPD system
+//   H d = -g,  H = 2 sum_(i,j) w_ij A_ij^T B A_ij + 8 b sum_s x_s x_s^T + 2 tau I,
+// with A_ij d = J_i d_i - J_j d_j (the Gauss-Newton part of E_b keeps only its
+// rank-one term). H is never assembled: it is applied facet by facet from the stored
+// J_t, and the system is solved by conjugate gradients with a block-Jacobi
+// preconditioner (one V x V block per facet), then a backtracking (Armijo) line search
+// on the true objective. A few such steps replace the L-BFGS run of each MBO iteration.
+//
+// Per-facet work (coefficients, Jacobians, the operator) runs on all threads (OpenMP);
+// every sum is taken over fixed chunks in a fixed order, so results do not depend on
+// the number of threads.
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "skewframe/field/smoothness_model.h"
+
+namespace skewframe {
+
+struct GaussNewtonOptions {
+  int max_steps = 1;             // Gauss-Newton steps per diffusion solve
+  int cg_max_iterations = 60;    // conjugate-gradient iterations per step
+  double cg_tolerance = 1e-2;    // relative residual the CG stops at
+};
+
+class GaussNewtonDiffusion {
+ public:
+  // dim components per direction slot; free_slots / boundary_slots as in MboProblem.
+  GaussNewtonDiffusion(SmoothnessModel model, int num_facets, int dim,
+                       const std::vector<int>& free_slots, const std::vector<int>& boundary_slots,
+                       double b);
+  // Lowers the diffusion objective from X (= x_n) in place; returns the number of
+  // CG iterations used. Fixed entries of X never change.
+  int solve(Eigen::VectorXd& X, double tau, const GaussNewtonOptions& opt) const;
+  // The diffusion objective at X for the proximal centre Xn (for tests).
+  double objective(const Eigen::VectorXd& X, const Eigen::VectorXd& Xn, double tau) const;
+
+ private:
+  template <int K, int V>
+  friend struct GnKernels;
+  // f at X; with grad: also the gradient (masked to the free entries), the
+  // coefficients' Jacobians into J_ and the preconditioner blocks into Pinv_.
+  double evaluate(const Eigen::VectorXd& X, const Eigen::VectorXd& Xn, double tau,
+                  Eigen::VectorXd* grad) const;
+  void apply(const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& v, Eigen::VectorXd& y) const;
+  void precondition(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;
+
+  SmoothnessModel m_;
+  int nf_, dim_, K_, V_;
+  double b_;
+  Eigen::VectorXd free_;                  // 1 on free entries, 0 on fixed ones
+  std::vector<char> bnd_;                 // per slot: in the E_b term
+  std::vector<int> nbr_start_;            // CSR of facet neighbours
+  std::vector<WeightedPair> nbr_;         // (facet, neighbour, w) per entry
+  std::vector<double> wsum_;              // sum of pair weights per facet
+  mutable std::vector<double> c_, J_, Pinv_, u_;
+};
+
+}  // namespace skewframe

@@ -1,0 +1,174 @@
+// The Gauss-Newton diffusion solver (field/gauss_newton.h) against the objective of the
+// MBO diffusion step (Desobry et al. Eq. 6): its objective is E_s + b E_b + tau |x - x_n|^2,
+// solved to convergence it reaches a stationary point (finite differences), fixed
+// directions never move, results do not depend on the thread count, and the default
+// solver's MBO ends at or below the paper's scheme (the quality bar).
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "skewframe/field/gauss_newton.h"
+#include "skewframe/field/pipeline_2d.h"
+#include "skewframe/field/pipeline_3d.h"
+#include "support/test_domains.h"
+#include "support/tet_domains.h"
+
+using namespace skewframe;
+
+namespace {
+
+// One diffusion problem: the start field of a domain, its energy and slots.
+struct Problem {
+  Eigen::VectorXd X;
+  std::vector<int> free_slots, boundary_slots;
+  SmoothnessModel model;
+  std::function<double(const Eigen::VectorXd&)> energy;
+  int dim = 2, facets = 0;
+  std::vector<int> fixed_entries;
+};
+
+Problem plate_problem() {
+  FieldOptions2D o;
+  o.mbo.max_iterations = 0;
+  auto R = std::make_shared<FieldResult2D>(compute_field_2d(planar_tri_mesh(test::cad_plate(0.4)), o));
+  auto E = std::make_shared<SmoothnessEnergy2D>(facet_pairs_2d(R->mesh, R->topo, o.weights), R->mesh.num_facets(), 1.5, o.fourier);
+  Problem p;
+  p.dim = 2;
+  p.facets = R->mesh.num_facets();
+  p.X = pack_field_2d(R->initial);
+  for (int t = 0; t < p.facets; ++t) {
+    for (int s = 0; s < 2; ++s) {
+      if (s >= R->constraints.facets[t].count) p.free_slots.push_back(2 * t + s);
+      else { p.fixed_entries.push_back(4 * t + 2 * s); p.fixed_entries.push_back(4 * t + 2 * s + 1); }
+    }
+  }
+  p.boundary_slots = boundary_free_slots_2d(R->topo, R->constraints);
+  p.model = E->model();
+  p.energy = [E, R](const Eigen::VectorXd& X) { return E->evaluate(X, nullptr); };
+  return p;
+}
+
+Problem bar_problem() {
+  FieldOptions3D o;
+  o.mbo.max_iterations = 0;
+  o.continuation = 0;
+  auto R = std::make_shared<FieldResult3D>(compute_field_3d(build_tet_mesh(test::twisted_bar(0.4)), o));
+  auto E = std::make_shared<SmoothnessEnergy3D>(facet_pairs_3d(R->mesh, R->topo, o.weights), R->mesh.num_facets(), 1.0);
+  Problem p;
+  p.dim = 3;
+  p.facets = R->mesh.num_facets();
+  p.X = pack_field_3d(R->initial);
+  for (int k = 0; k < p.facets; ++k) {
+    for (int i = 0; i < 3; ++i) {
+      if (i >= R->constraints.facets[k].count) p.free_slots.push_back(3 * k + i);
+      else for (int c = 0; c < 3; ++c) p.fixed_entries.push_back(9 * k + 3 * i + c);
+    }
+  }
+  p.boundary_slots = boundary_free_slots_3d(R->topo, R->constraints);
+  p.model = E->model();
+  p.energy = [E, R](const Eigen::VectorXd& X) { return E->evaluate(X, nullptr); };
+  return p;
+}
+
+// A perturbed copy of X (free entries only), so that the diffusion step has work to do.
+Eigen::VectorXd perturbed(const Problem& p, double amount) {
+  Eigen::VectorXd X = p.X;
+  std::vector<char> fixed(X.size(), 0);
+  for (int e : p.fixed_entries) fixed[e] = 1;
+  for (Eigen::Index i = 0; i < X.size(); ++i) {
+    if (!fixed[i]) X[i] += amount * std::sin(12.9898 * static_cast<double>(i) + 0.3);
+  }
+  return X;
+}
+
+void check_problem(const Problem& p, double b, double tau) {
+  GaussNewtonDiffusion gn(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, b);
+  const Eigen::VectorXd Xn = perturbed(p, 0.2);
+  // The objective is E_s + b E_b + tau |x - x_n|^2, evaluated independently.
+  const Eigen::VectorXd Y = perturbed(p, 0.35);
+  double diff2 = 0;
+  std::vector<char> fixed(Y.size(), 0);
+  for (int e : p.fixed_entries) fixed[e] = 1;
+  for (Eigen::Index i = 0; i < Y.size(); ++i) if (!fixed[i]) diff2 += (Y[i] - Xn[i]) * (Y[i] - Xn[i]);
+  const double expected = p.energy(Y) + unit_norm_energy(Y, p.boundary_slots, nullptr, b, p.dim) + tau * diff2;
+  EXPECT_NEAR(gn.objective(Y, Xn, tau), expected, 1e-10 * expected);
+
+  // Solved to convergence: a stationary point of the objective, lower than the start,
+  // fixed entries untouched.
+  GaussNewtonOptions tight;
+  tight.max_steps = 60;
+  tight.cg_max_iterations = 2000;
+  tight.cg_tolerance = 1e-10;
+  Eigen::VectorXd X = Xn;
+  gn.solve(X, tau, tight);
+  for (int e : p.fixed_entries) EXPECT_EQ(X[e], Xn[e]);
+  const double f = gn.objective(X, Xn, tau);
+  EXPECT_LT(f, gn.objective(Xn, Xn, tau));
+  double g2 = 0, g02 = 0;
+  const double h = 1e-6;
+  int checked = 0;
+  for (int s : p.free_slots) {
+    if (++checked > 200) break;
+    for (int c = 0; c < p.dim; ++c) {
+      const int i = p.dim * s + c;
+      Eigen::VectorXd a = X, bq = X, a0 = Xn, b0 = Xn;
+      a[i] += h; bq[i] -= h; a0[i] += h; b0[i] -= h;
+      const double gi = (gn.objective(a, Xn, tau) - gn.objective(bq, Xn, tau)) / (2 * h);
+      const double g0 = (gn.objective(a0, Xn, tau) - gn.objective(b0, Xn, tau)) / (2 * h);
+      g2 += gi * gi;
+      g02 += g0 * g0;
+    }
+  }
+  EXPECT_LT(std::sqrt(g2), 1e-4 * std::sqrt(g02)) << "gradient at the solution vs at the start";
+
+  // The default truncated solve lowers the objective too.
+  Eigen::VectorXd Z = Xn;
+  gn.solve(Z, tau, GaussNewtonOptions{});
+  EXPECT_LT(gn.objective(Z, Xn, tau), gn.objective(Xn, Xn, tau));
+  EXPECT_GE(gn.objective(Z, Xn, tau), f * (1 - 1e-9));
+}
+
+}  // namespace
+
+TEST(GaussNewton, DiffusionStepIn2DConvergesToAStationaryPoint) { check_problem(plate_problem(), 10, 0.5); }
+
+TEST(GaussNewton, DiffusionStepIn3DConvergesToAStationaryPoint) { check_problem(bar_problem(), 100, 1.0); }
+
+TEST(GaussNewton, ResultsDoNotDependOnTheThreadCount) {
+  for (const Problem& p : {plate_problem(), bar_problem()}) {
+    GaussNewtonDiffusion gn(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, 10);
+    const Eigen::VectorXd Xn = perturbed(p, 0.2);
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    Eigen::VectorXd A = Xn;
+    gn.solve(A, 0.5, GaussNewtonOptions{});
+    omp_set_num_threads(std::max(2, threads));
+    Eigen::VectorXd B = Xn;
+    gn.solve(B, 0.5, GaussNewtonOptions{});
+    omp_set_num_threads(threads);
+    EXPECT_EQ(A, B);  // bit for bit
+  }
+}
+
+TEST(GaussNewton, DefaultSolverEndsAtOrBelowThePaperScheme) {
+  // The quality bar of the fast solver: final E_s within 0.5% of, or below, the paper's
+  // scheme (plain MBO, L-BFGS to convergence in every step), with no more degenerate
+  // frames; the paper's scheme has no descend phase.
+  const RawMesh plate = test::cad_plate(0.4);
+  FieldOptions2D paper;
+  paper.mbo.solver = MboSolver::Paper;
+  const auto P = compute_field_2d(planar_tri_mesh(plate), paper);
+  const auto D = compute_field_2d(planar_tri_mesh(plate), FieldOptions2D{});
+  for (const auto& it : P.mbo.iterations) EXPECT_FALSE(it.descend);
+  EXPECT_LE(D.mbo.final_energy, 1.005 * P.mbo.final_energy);
+  EXPECT_LE(D.stats.degenerate, P.stats.degenerate);
+
+  FieldOptions3D paper3;
+  paper3.mbo.solver = MboSolver::Paper;
+  const RawMesh bar = test::twisted_bar(0.4);
+  const auto P3 = compute_field_3d(build_tet_mesh(bar), paper3);
+  const auto D3 = compute_field_3d(build_tet_mesh(bar), FieldOptions3D{});
+  EXPECT_LE(D3.mbo.final_energy, 1.005 * P3.mbo.final_energy);
+  EXPECT_LE(D3.stats.degenerate, P3.stats.degenerate);
+}
