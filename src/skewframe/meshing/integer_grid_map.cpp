@@ -1,0 +1,357 @@
+// Integer-grid map (see integer_grid_map.h for the method, papers and equations).
+#include "skewframe/meshing/integer_grid_map.h"
+
+#include <Eigen/Dense>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+#include <string>
+
+#include "skewframe/core/errors.h"
+
+namespace skewframe {
+
+namespace {
+
+using Mat2 = Eigen::Matrix2d;
+using SpMat = Eigen::SparseMatrix<double>;
+
+int find_root(std::vector<int>& p, int x) {
+  while (p[x] != x) { p[x] = p[p[x]]; x = p[x]; }
+  return x;
+}
+
+int local_index(const Tri& f, int v) {
+  for (int i = 0; i < 3; ++i) if (f[i] == v) return i;
+  return -1;
+}
+
+// k in 0..3 minimising |F2 R^k - F1|_F (the frame matching across an edge).
+int best_rotation(const Mat2& F1, const Mat2& F2) {
+  int best = 0;
+  double bd = 1e300;
+  for (int k = 0; k < 4; ++k) {
+    const double d = (F2 * quarter_turn(k) - F1).squaredNorm();
+    if (d < bd) { bd = d; best = k; }
+  }
+  return best;
+}
+
+struct Row {
+  std::vector<std::pair<int, double>> terms;
+  double rhs = 0;
+};
+
+}  // namespace
+
+GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                              const FrameField2D& field, const GridMapOptions2D& opt) {
+  if (!(opt.edge_length > 0) || !std::isfinite(opt.edge_length)) {
+    throw UsageError("the quad edge length must be a positive number");
+  }
+  const int nf = mesh.num_facets(), nv = mesh.num_vertices();
+  const int ne = static_cast<int>(topo.edges.size());
+  SKEWFRAME_CHECK(field.size() == nf);
+  const double H = opt.edge_length;
+  GridMap2D G;
+
+  // 1. Frames as oriented pairs (u, v) with det > 0, combed along a dual BFS tree.
+  std::vector<Mat2> F(nf);
+  for (int t = 0; t < nf; ++t) {
+    const Vec2 u = line_direction(field.ub[t]);
+    Vec2 v = line_direction(field.vb[t]);
+    if (u.x() * v.y() - u.y() * v.x() < 0) v = -v;
+    F[t].col(0) = u;
+    F[t].col(1) = v;
+    const double det = F[t].determinant();
+    if (!(std::abs(det) > 1e-3)) {
+      throw NumericalError("triangle " + std::to_string(t) + " has a degenerate frame (parallel directions): no quad mesh can follow it");
+    }
+  }
+  std::vector<char> tree_edge(ne, 0), visited(nf, 0);
+  for (int root = 0; root < nf; ++root) {
+    if (visited[root]) continue;
+    std::queue<int> q;
+    q.push(root);
+    visited[root] = 1;
+    while (!q.empty()) {
+      const int t = q.front();
+      q.pop();
+      for (int k = 0; k < 3; ++k) {
+        const int e = topo.tri_edges[t][k];
+        const int o = topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0];
+        if (o < 0 || visited[o]) continue;
+        visited[o] = 1;
+        tree_edge[e] = 1;
+        F[o] = F[o] * quarter_turn(best_rotation(F[t], F[o]));
+        q.push(o);
+      }
+    }
+  }
+  G.frame.resize(nf);
+  for (int t = 0; t < nf; ++t) G.frame[t] = {Vec2(F[t].col(0)), Vec2(F[t].col(1))};
+  G.edge_rotation.assign(ne, 0);
+  for (int e : topo.pairs) {
+    const int t0 = topo.edge_tris[e][0], t1 = topo.edge_tris[e][1];
+    G.edge_rotation[e] = tree_edge[e] ? 0 : best_rotation(F[t0], F[t1]);
+  }
+
+  // 2. Holonomy around interior vertices: walk the ring, sum the signed rotations.
+  std::vector<char> singular(nv, 0);
+  for (int v = 0; v < nv; ++v) {
+    if (topo.boundary_vertex[v] || topo.vertex_tris[v].empty()) continue;
+    const int t0 = topo.vertex_tris[v][0];
+    int t = t0, came = -1, sum = 0, guard = 0;
+    do {
+      const auto& f = mesh.triangles[t];
+      const int i = local_index(f, v);
+      const int ea = topo.tri_edges[t][i], eb = topo.tri_edges[t][(i + 2) % 3];
+      const int e = (ea != came) ? ea : eb;
+      const int o = topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0];
+      sum += topo.edge_tris[e][0] == t ? G.edge_rotation[e] : -G.edge_rotation[e];
+      came = e;
+      t = o;
+    } while (t != t0 && ++guard < 10000);
+    if (((sum % 4) + 4) % 4 != 0) {
+      singular[v] = 1;
+      G.singular_vertices.push_back(v);
+    }
+  }
+
+  // 3. Cut graph: non-tree interior edges, pruned of branches that end at a regular
+  // interior vertex (their rotation is then 0 by the holonomy argument).
+  std::vector<char> cut(ne, 0);
+  std::vector<int> degree(nv, 0);
+  std::vector<std::vector<int>> vertex_cut_edges(nv);
+  for (int e : topo.pairs) {
+    if (tree_edge[e]) continue;
+    cut[e] = 1;
+    for (int p : topo.edges[e]) { ++degree[p]; vertex_cut_edges[p].push_back(e); }
+  }
+  std::vector<int> stack;
+  auto prunable = [&](int p) { return degree[p] == 1 && !topo.boundary_vertex[p] && !singular[p]; };
+  for (int p = 0; p < nv; ++p) if (prunable(p)) stack.push_back(p);
+  while (!stack.empty()) {
+    const int p = stack.back();
+    stack.pop_back();
+    if (!prunable(p)) continue;
+    for (int e : vertex_cut_edges[p]) {
+      if (!cut[e]) continue;
+      cut[e] = 0;
+      SKEWFRAME_CHECK(G.edge_rotation[e] == 0);
+      for (int q : topo.edges[e]) {
+        --degree[q];
+        if (prunable(q)) stack.push_back(q);
+      }
+      break;
+    }
+  }
+  G.cut_edge = cut;
+
+  // 4. Wedges: corners (3t + i) joined across interior non-cut edges.
+  std::vector<int> parent(3 * nf);
+  std::iota(parent.begin(), parent.end(), 0);
+  for (int e : topo.pairs) {
+    if (cut[e]) continue;
+    const int t0 = topo.edge_tris[e][0], t1 = topo.edge_tris[e][1];
+    for (int p : topo.edges[e]) {
+      const int a = find_root(parent, 3 * t0 + local_index(mesh.triangles[t0], p));
+      const int b = find_root(parent, 3 * t1 + local_index(mesh.triangles[t1], p));
+      if (a != b) parent[a] = b;
+    }
+  }
+  std::vector<int> wedge(3 * nf, -1), root_id(3 * nf, -1);
+  int nw = 0;
+  for (int c = 0; c < 3 * nf; ++c) {
+    const int r = find_root(parent, c);
+    if (root_id[r] < 0) root_id[r] = nw++;
+    wedge[c] = root_id[r];
+  }
+  auto var = [&](int t, int p, int coord) {
+    return 2 * wedge[3 * t + local_index(mesh.triangles[t], p)] + coord;
+  };
+  std::vector<int> cut_list;
+  for (int e = 0; e < ne; ++e) if (cut[e]) cut_list.push_back(e);
+  const int n = 2 * nw + 2 * static_cast<int>(cut_list.size());
+
+  // 5. Energy sum_t area |grad g - J_t|^2 as |A x - b|^2.
+  std::vector<Eigen::Triplet<double>> trip;
+  Eigen::VectorXd b = Eigen::VectorXd::Zero(4 * nf);
+  for (int t = 0; t < nf; ++t) {
+    const auto& f = mesh.triangles[t];
+    Mat2 E;
+    E.col(0) = mesh.vertices[f[1]] - mesh.vertices[f[0]];
+    E.col(1) = mesh.vertices[f[2]] - mesh.vertices[f[0]];
+    Eigen::Matrix<double, 3, 2> S;
+    S << -1, -1, 1, 0, 0, 1;
+    const Eigen::Matrix<double, 3, 2> B = S * E.inverse();
+    const Mat2 J = F[t].inverse() / H;
+    const double w = std::sqrt(mesh.area(t));
+    for (int r = 0; r < 2; ++r)
+      for (int c = 0; c < 2; ++c) {
+        const int row = 4 * t + 2 * r + c;
+        for (int j = 0; j < 3; ++j) trip.emplace_back(row, 2 * wedge[3 * t + j] + r, w * B(j, c));
+        b[row] = w * J(r, c);
+      }
+  }
+  SpMat A(4 * nf, n);
+  A.setFromTriplets(trip.begin(), trip.end());
+  SpMat Hm = SpMat(A.transpose()) * A;
+  const Eigen::VectorXd Atb = A.transpose() * b;
+  double mean_diag = 0;
+  for (int i = 0; i < n; ++i) mean_diag += Hm.coeff(i, i);
+  mean_diag = std::max(mean_diag / std::max(n, 1), 1e-300);
+
+  // 6. Linear constraints and integer candidates.
+  std::vector<Row> rows;
+  std::vector<int> candidates;
+  for (std::size_t ci = 0; ci < cut_list.size(); ++ci) {
+    const int e = cut_list[ci];
+    const int t0 = topo.edge_tris[e][0], t1 = topo.edge_tris[e][1];
+    const Mat2 R = quarter_turn(G.edge_rotation[e]);
+    const int tv = 2 * nw + 2 * static_cast<int>(ci);
+    for (int p : topo.edges[e]) {
+      for (int r = 0; r < 2; ++r) {
+        Row row;  // g1_r - sum_c R_rc g0_c - T_r = 0
+        row.terms.push_back({var(t1, p, r), 1.0});
+        for (int c = 0; c < 2; ++c) if (R(r, c) != 0) row.terms.push_back({var(t0, p, c), -R(r, c)});
+        row.terms.push_back({tv + r, -1.0});
+        rows.push_back(row);
+      }
+    }
+    candidates.push_back(tv);
+    candidates.push_back(tv + 1);
+  }
+  G.boundary_coordinate.assign(ne, -1);
+  for (int e : topo.boundary_edges) {
+    const int t = topo.edge_tris[e][0];
+    const auto& f = mesh.triangles[t];
+    int k = 0;
+    while (topo.tri_edges[t][k] != e) ++k;
+    const int pa = f[k], pb = f[(k + 1) % 3];
+    const Vec2 Jd = F[t].inverse() * (mesh.vertices[pb] - mesh.vertices[pa]);
+    const int c = std::abs(Jd[0]) < std::abs(Jd[1]) ? 0 : 1;
+    G.boundary_coordinate[e] = c;
+    rows.push_back({{{var(t, pb, c), 1.0}, {var(t, pa, c), -1.0}}, 0.0});
+    candidates.push_back(var(t, pa, c));
+  }
+  auto add_vertex_candidates = [&](int p) {
+    if (p < 0 || p >= nv || topo.vertex_tris[p].empty()) return;
+    const int t = topo.vertex_tris[p][0];
+    candidates.push_back(var(t, p, 0));
+    candidates.push_back(var(t, p, 1));
+  };
+  for (int p : G.singular_vertices) add_vertex_candidates(p);
+  for (int p : opt.corner_vertices) add_vertex_candidates(p);
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  G.integer_variables = static_cast<int>(candidates.size());
+
+  // 7. Greedy rounding with augmented-Lagrangian constrained solves.
+  const double W = opt.penalty * mean_diag;
+  SpMat reg(n, n);
+  reg.setIdentity();
+  reg *= 1e-9 * mean_diag;
+  Eigen::SimplicialLDLT<SpMat> solver;
+  bool analyzed = false;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  std::vector<char> fixed(n, 0);
+  auto solve = [&]() {
+    const int m = static_cast<int>(rows.size());
+    std::vector<Eigen::Triplet<double>> ct;
+    Eigen::VectorXd d(m);
+    for (int i = 0; i < m; ++i) {
+      for (auto [j, a] : rows[i].terms) ct.emplace_back(i, j, a);
+      d[i] = rows[i].rhs;
+    }
+    SpMat C(m, n);
+    C.setFromTriplets(ct.begin(), ct.end());
+    SpMat M = Hm + reg + W * SpMat(C.transpose()) * C;
+    if (!analyzed) { solver.analyzePattern(M); analyzed = true; }
+    solver.factorize(M);
+    if (solver.info() != Eigen::Success) {
+      solver.compute(M);
+      if (solver.info() != Eigen::Success) throw NumericalError("integer-grid map: the constrained least-squares factorization failed");
+    }
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
+    for (int it = 0; it <= opt.multiplier_iterations; ++it) {
+      x = solver.solve(Atb + C.transpose() * (W * d - y));
+      y += W * (C * x - d);
+    }
+    if (!x.allFinite()) throw NumericalError("integer-grid map: the solve produced NaN or Inf");
+    G.max_constraint_residual = m ? (C * x - d).cwiseAbs().maxCoeff() : 0.0;
+  };
+  // Parametric triangles with det <= 0 for the current solution.
+  auto count_flips = [&]() {
+    int flips = 0;
+    for (int t = 0; t < nf; ++t) {
+      Vec2 g[3];
+      for (int i = 0; i < 3; ++i) g[i] = Vec2(x[2 * wedge[3 * t + i]], x[2 * wedge[3 * t + i] + 1]);
+      const Vec2 a = g[1] - g[0], c = g[2] - g[0];
+      if (a.x() * c.y() - a.y() * c.x() <= 0) ++flips;
+    }
+    return flips;
+  };
+  auto fix = [&](int j, double value) {
+    fixed[j] = 1;
+    rows.push_back({{{j, 1.0}}, value});
+  };
+  solve();
+  int flips = count_flips();
+  for (;;) {
+    int best = -1;
+    double bd = 1e300;
+    for (int j : candidates) {
+      if (fixed[j]) continue;
+      const double dist = std::abs(x[j] - std::round(x[j]));
+      if (dist < 1e-6) { fix(j, std::round(x[j])); continue; }
+      if (dist < bd) { bd = dist; best = j; }
+    }
+    if (best < 0) break;
+    // Round to the nearer integer; if that folds more triangles than before, try the
+    // other neighbouring integer and keep the one that folds fewer (a singularity or a
+    // boundary line rounded across a nearby boundary collapses a strip of quads).
+    const double near = std::round(x[best]);
+    const double other = x[best] > near ? near + 1 : near - 1;
+    const Eigen::VectorXd x_before = x;
+    fix(best, near);
+    solve();
+    int f_near = count_flips();
+    if (f_near > flips) {
+      const Eigen::VectorXd x_near = x;
+      rows.back().rhs = other;
+      solve();
+      const int f_other = count_flips();
+      if (f_other < f_near) {
+        f_near = f_other;
+      } else {
+        rows.back().rhs = near;
+        x = x_near;
+      }
+    }
+    (void)x_before;
+    flips = f_near;
+    ++G.rounding_steps;
+  }
+  solve();
+  for (int j : candidates) x[j] = std::round(x[j]);
+
+  // 8. Per-corner coordinates; values within 1e-6 of an integer are snapped so that the
+  // extraction sees exact iso-lines.
+  G.uv.resize(nf);
+  for (int t = 0; t < nf; ++t) {
+    for (int i = 0; i < 3; ++i) {
+      Vec2 g(x[2 * wedge[3 * t + i]], x[2 * wedge[3 * t + i] + 1]);
+      for (int c = 0; c < 2; ++c) if (std::abs(g[c] - std::round(g[c])) < 1e-6) g[c] = std::round(g[c]);
+      G.uv[t][i] = g;
+    }
+    const Vec2 a = G.uv[t][1] - G.uv[t][0], c = G.uv[t][2] - G.uv[t][0];
+    if (a.x() * c.y() - a.y() * c.x() <= 0) ++G.flipped_triangles;
+  }
+  return G;
+}
+
+}  // namespace skewframe

@@ -1,0 +1,71 @@
+// Integer-grid map of a planar triangle mesh guided by a non-orthogonal frame field:
+// a seamless parametrization g = (s, t) whose integer iso-lines are the edges of a quad
+// mesh aligned with the frames. The method is mixed-integer quadrangulation (Bommes,
+// Zimmer, Kobbelt, "Mixed-Integer Quadrangulation", SIGGRAPH 2009, Sec. 3-4) and the
+// integer-grid map formulation of Bommes et al., "Integer-Grid Maps for Reliable Quad
+// Meshing" (SIGGRAPH 2013, Eqs. 1-3), adapted to non-orthogonal frames:
+//  - per triangle the frame (u, v) are the quad EDGE directions, so the target Jacobian
+//    is J_t = [u v]^{-1} / H: its rows, the parametric gradients grad s and grad t, are
+//    the dual basis of (u, v) scaled by 1/H (MATH.md sec. 1, Desobry et al. Sec. 1);
+//  - frames are combed along a dual spanning tree; across the remaining edges the
+//    transition is g_1 = R^k g_0 + T, R the quarter turn of the grid, k from the frame
+//    matching (Eq. 2 of MIQ), T an integer translation;
+//  - the cut graph is the primal edges not crossed by the tree, pruned of dangling
+//    branches (MIQ Sec. 4.1); singular vertices are those whose holonomy is not zero;
+//  - energy: sum_t area_t |grad g_t - J_t|_F^2 (MIQ Eq. 3 with the skewed target);
+//  - constraints: seamless transitions on cut edges, boundary edges on iso-lines of the
+//    coordinate that does not run along them, integer translations, singular and sharp
+//    corner vertices integer in both coordinates;
+//  - greedy rounding (MIQ Sec. 3.2): solve, fix the integer variable closest to an
+//    integer, re-solve, until all are integer.
+// The linear constraints are imposed by an augmented Lagrangian on the penalty system
+// (H + W C^T C) g = A^T b + C^T (W d - y) with Eigen's SimplicialLDLT (one factorization
+// per rounding step, multiplier updates reuse it): written by hand because no Debian
+// package offers a mixed-integer constrained least-squares solver (CoMISo is not packaged).
+#pragma once
+#include <array>
+#include <vector>
+
+#include "skewframe/core/types.h"
+#include "skewframe/field/frame_field_2d.h"
+#include "skewframe/mesh/tri_mesh.h"
+#include "skewframe/mesh/tri_topology.h"
+
+namespace skewframe {
+
+struct GridMapOptions2D {
+  double edge_length = 0;           // H > 0: the quad edge length (parametric unit)
+  std::vector<int> corner_vertices; // sharp corners: integer in both coordinates
+  double penalty = 1e8;             // W relative to the mean diagonal of H
+  int multiplier_iterations = 6;    // augmented-Lagrangian updates per solve
+};
+
+struct GridMap2D {
+  std::vector<std::array<Vec2, 3>> uv;   // #F x 3: parametric coordinates of each corner
+  std::vector<std::array<Vec2, 2>> frame;  // #F: combed (u, v), det > 0
+  std::vector<int> edge_rotation;        // #E: k with g_{t1} = R^k g_{t0} + T (0 on boundary)
+  std::vector<char> cut_edge;            // #E: 1 on the pruned cut graph
+  std::vector<int> singular_vertices;    // holonomy != 0
+  std::vector<int> boundary_coordinate;  // #E: coordinate constant along a boundary edge, -1 interior
+  int integer_variables = 0;             // rounded by the greedy loop
+  int rounding_steps = 0;
+  int flipped_triangles = 0;             // det of the parametric triangle <= 0
+  double max_constraint_residual = 0;
+};
+
+// Throws UsageError when H <= 0, NumericalError when a solve fails.
+GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                              const FrameField2D& field, const GridMapOptions2D& opt);
+
+// R^k: rotation of the parametric plane by k quarter turns (counter-clockwise).
+inline Eigen::Matrix2d quarter_turn(int k) {
+  k = ((k % 4) + 4) % 4;
+  Eigen::Matrix2d R;
+  if (k == 0) R << 1, 0, 0, 1;
+  if (k == 1) R << 0, -1, 1, 0;
+  if (k == 2) R << -1, 0, 0, -1;
+  if (k == 3) R << 0, 1, -1, 0;
+  return R;
+}
+
+}  // namespace skewframe

@@ -1,0 +1,126 @@
+// Quad meshes from non-orthogonal 2D frame fields (integer-grid map + iso-line
+// extraction): regular grids on square / parallelogram / rhombus / L-shape, one valence-3
+// vertex in an equilateral triangle, a valid boundary-conforming mesh of the CAD plate.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "skewframe/field/pipeline_2d.h"
+#include "skewframe/meshing/quad_pipeline_2d.h"
+#include "support/test_domains.h"
+
+using namespace skewframe;
+
+namespace {
+
+struct QuadRun {
+  FieldResult2D field;
+  QuadResult2D quad;
+};
+
+QuadRun run(const RawMesh& raw, double H) {
+  FieldOptions2D fo;
+  QuadRun r{compute_field_2d(planar_tri_mesh(raw), fo), {}};
+  QuadOptions2D qo;
+  qo.edge_length = H;
+  r.quad = quad_mesh_2d(r.field.mesh, r.field.topo, r.field.field, r.field.constraints.corner_vertices, qo);
+  const auto& q = r.quad.quality;
+  std::printf("quads %d vertices %d irregular interior %d boundary %d sj min %.3f mean %.3f flipped %d non-quad %d dangling %d sing %zu area %.6f H %.3f mean edge %.3f\n",
+              q.quads, q.vertices, q.irregular_interior, q.irregular_boundary, q.sj_min, q.sj_mean,
+              r.quad.map.flipped_triangles, r.quad.extraction.non_quad_faces, r.quad.extraction.dangling_ends,
+              r.quad.map.singular_vertices.size(), q.area, r.quad.edge_length, r.quad.mean_edge_length);
+  return r;
+}
+
+void expect_valid(const QuadRun& r, double domain_area, double area_tol) {
+  const auto& q = r.quad.quality;
+  EXPECT_GT(q.quads, 0);
+  EXPECT_EQ(r.quad.extraction.non_quad_faces, 0);
+  EXPECT_GT(q.sj_min, 0.0);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_NEAR(q.area, domain_area, area_tol);
+  EXPECT_EQ(q.corners_kept, q.corners);
+  EXPECT_LT(q.boundary_distance, 1e-9);
+}
+
+}  // namespace
+
+TEST(QuadMesh, SquareIsARegularGrid) {
+  QuadRun r = run(test::unit_square(0.05), 0.1);
+  expect_valid(r, 1.0, 1e-9);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 0);
+  EXPECT_EQ(r.quad.quality.irregular_boundary, 0);
+  EXPECT_EQ(r.quad.quality.quads, 100);
+  EXPECT_NEAR(r.quad.quality.sj_min, 1.0, 1e-6);
+}
+
+// Angle (deg, in [0, 180]) at corner i of quad q.
+double corner_angle(const QuadMesh2D& m, const Quad& q, int i) {
+  const Vec2 a = m.vertices[q[(i + 1) % 4]] - m.vertices[q[i]], b = m.vertices[q[(i + 3) % 4]] - m.vertices[q[i]];
+  return rad2deg(std::acos(std::clamp(a.dot(b) / (a.norm() * b.norm()), -1.0, 1.0)));
+}
+
+// Every quad corner is within tol of `acute` or 180 - acute.
+void expect_sheared(const QuadMesh2D& m, double acute, double tol) {
+  double worst = 0;
+  for (const auto& q : m.quads)
+    for (int i = 0; i < 4; ++i) {
+      const double a = corner_angle(m, q, i);
+      worst = std::max(worst, std::min(std::abs(a - acute), std::abs(a - (180 - acute))));
+    }
+  EXPECT_LT(worst, tol);
+}
+
+TEST(QuadMesh, ParallelogramSixtyDegreesIsAShearedGrid) {
+  QuadRun r = run(test::parallelogram(60, 0.05), 0.1);
+  expect_valid(r, std::sin(deg2rad(60)), 1e-9);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 0);
+  EXPECT_EQ(r.quad.quality.irregular_boundary, 0);
+  expect_sheared(r.quad.extraction.mesh, 60, 1.0);
+}
+
+TEST(QuadMesh, RhombusThirtyDegreesKeepsItsCornerAngles) {
+  QuadRun r = run(test::rhombus(30, 0.07), 0.1);
+  expect_valid(r, std::sin(deg2rad(30)), 1e-9);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 0);
+  EXPECT_EQ(r.quad.quality.irregular_boundary, 0);
+  expect_sheared(r.quad.extraction.mesh, 30, 1.0);
+  EXPECT_NEAR(r.quad.quality.sj_min, 0.5, 0.02);
+}
+
+TEST(QuadMesh, LShapeHasNoIrregularVertex) {
+  QuadRun r = run(test::l_shape(0.04), 0.1);
+  expect_valid(r, 0.75, 1e-9);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 0);
+  EXPECT_EQ(r.quad.quality.irregular_boundary, 0);
+}
+
+TEST(QuadMesh, EquilateralTriangleHasOneValenceThreeVertex) {
+  QuadRun r = run(test::equilateral_triangle(0.03), 0.12);
+  expect_valid(r, std::sqrt(3.0) / 4, 1e-9);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 1);
+  EXPECT_EQ(r.quad.quality.interior_irregular.count(3), 1u);
+}
+
+TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) {
+  const RawMesh raw = test::cad_plate(0.2);
+  QuadRun r = run(raw, 0.4);
+  const auto& q = r.quad.quality;
+  EXPECT_EQ(r.quad.extraction.non_quad_faces, 0);
+  EXPECT_GT(q.sj_min, 0.0);
+  EXPECT_EQ(q.corners_kept, q.corners);
+  EXPECT_LT(q.boundary_distance, 1e-9);
+  EXPECT_EQ(q.inverted, 0);
+  // The quads tile the domain: their boundary vertices lie on the triangulated boundary,
+  // so the area differs from the exact one only by the chords across the round hole.
+  EXPECT_NEAR(q.area, test::cad_plate_area(), 5e-3 * test::cad_plate_area());
+  // Irregular interior vertices come from the field's singularities (six -1/4 ones),
+  // plus the few made where the map collapses next to the boundary (at most one more
+  // per singularity here).
+  EXPECT_GE(q.interior_irregular.count(5) ? q.interior_irregular.at(5) : 0, 4);
+  EXPECT_LE(q.irregular_interior, 2 * static_cast<int>(r.field.singularities.size()));
+  // The requested edge length is respected on average.
+  EXPECT_NEAR(r.quad.mean_edge_length, 0.4, 0.04);
+}
