@@ -6,6 +6,7 @@
 
 #include "cli/batch_command.h"
 #include "cli/field_command.h"
+#include "cli/quad_command.h"
 #include "skewframe/core/errors.h"
 
 using namespace skewframe;
@@ -20,6 +21,9 @@ int main(int argc, char** argv) {
   cli::BatchArgs batch_args;
   auto* batch = app.add_subcommand("batch", "Compute the field of every mesh and model file in a folder, each into OUT/<name>/, and write OUT/summary.csv and OUT/summary.md; exit 3 when a model failed");
   cli::add_batch_options(batch, batch_args);
+  cli::QuadArgs quad_args;
+  auto* quad = app.add_subcommand("quad", "Compute the 2D field (or read it, --field) and an all-quad mesh aligned with it; write quad.obj, quad.msh, quad.vtu, quad.png and report.json");
+  cli::add_quad_options(quad, quad_args);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -33,6 +37,7 @@ int main(int argc, char** argv) {
     return kExitUsage;
   }
   try {
+    if (quad->parsed()) return cli::run_quad(quad_args);
     return batch->parsed() ? cli::run_batch(batch_args) : cli::run_field(a);
   } catch (...) {
     return cli::report_exception(std::current_exception());

@@ -4,8 +4,6 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <map>
 #include <queue>
 #include <unordered_map>
@@ -223,7 +221,7 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
   QuadExtraction2D R;
   for (int i = 0; i < nn; ++i) {
     corner[i] = nodes.integral_[i] || adj[i].size() != 2;
-    if (!nodes.integral_[i] && adj[i].size() != 2 && !adj[i].empty()) { ++R.dangling_ends; if (std::getenv("SKEWFRAME_DEBUG")) std::fprintf(stderr, "dangling %g %g deg %zu\n", nodes.pos[i].x(), nodes.pos[i].y(), adj[i].size()); }
+    if (!nodes.integral_[i] && adj[i].size() != 2 && !adj[i].empty()) ++R.dangling_ends;
   }
 
   // Half-edges: chains from a quad vertex to the next.

@@ -208,6 +208,7 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   // 6. Linear constraints and integer candidates.
   std::vector<Row> rows;
   std::vector<int> candidates;
+  std::vector<int> group(n, 9);  // rounding order: 0 singular, 1 corner, 2 boundary, 3 translation
   for (std::size_t ci = 0; ci < cut_list.size(); ++ci) {
     const int e = cut_list[ci];
     const int t0 = topo.edge_tris[e][0], t1 = topo.edge_tris[e][1];
@@ -224,6 +225,7 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     }
     candidates.push_back(tv);
     candidates.push_back(tv + 1);
+    group[tv] = group[tv + 1] = 3;
   }
   G.boundary_coordinate.assign(ne, -1);
   for (int e : topo.boundary_edges) {
@@ -237,15 +239,18 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     G.boundary_coordinate[e] = c;
     rows.push_back({{{var(t, pb, c), 1.0}, {var(t, pa, c), -1.0}}, 0.0});
     candidates.push_back(var(t, pa, c));
+    group[var(t, pa, c)] = std::min(group[var(t, pa, c)], 2);
   }
-  auto add_vertex_candidates = [&](int p) {
+  auto add_vertex_candidates = [&](int p, int g) {
     if (p < 0 || p >= nv || topo.vertex_tris[p].empty()) return;
     const int t = topo.vertex_tris[p][0];
-    candidates.push_back(var(t, p, 0));
-    candidates.push_back(var(t, p, 1));
+    for (int c = 0; c < 2; ++c) {
+      candidates.push_back(var(t, p, c));
+      group[var(t, p, c)] = std::min(group[var(t, p, c)], g);
+    }
   };
-  for (int p : G.singular_vertices) add_vertex_candidates(p);
-  for (int p : opt.corner_vertices) add_vertex_candidates(p);
+  for (int p : G.singular_vertices) add_vertex_candidates(p, 0);
+  for (int p : opt.corner_vertices) add_vertex_candidates(p, 1);
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
   G.integer_variables = static_cast<int>(candidates.size());
@@ -299,16 +304,22 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     fixed[j] = 1;
     rows.push_back({{{j, 1.0}}, value});
   };
+  // Singular vertices are rounded first: a singular point is the fixed point of its
+  // transition, (I - R)^{-1} T, so rounding translations first could force it onto a
+  // half-integer. A rounding that the constraints cannot satisfy (the value is already
+  // implied, non-integer) is undone and the variable left to the constraints.
   solve();
   int flips = count_flips();
+  const double kConflict = 1e-6;
   for (;;) {
     int best = -1;
     double bd = 1e300;
+    int bg = 10;
     for (int j : candidates) {
       if (fixed[j]) continue;
       const double dist = std::abs(x[j] - std::round(x[j]));
-      if (dist < 1e-6) { fix(j, std::round(x[j])); continue; }
-      if (dist < bd) { bd = dist; best = j; }
+      if (dist < 1e-9) { fix(j, std::round(x[j])); continue; }
+      if (group[j] < bg || (group[j] == bg && dist < bd)) { bd = dist; best = j; bg = group[j]; }
     }
     if (best < 0) break;
     // Round to the nearer integer; if that folds more triangles than before, try the
@@ -319,25 +330,29 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     const Eigen::VectorXd x_before = x;
     fix(best, near);
     solve();
+    if (G.max_constraint_residual > kConflict) {  // implied by the constraints: drop it
+      rows.pop_back();
+      x = x_before;
+      continue;
+    }
     int f_near = count_flips();
     if (f_near > flips) {
       const Eigen::VectorXd x_near = x;
       rows.back().rhs = other;
       solve();
       const int f_other = count_flips();
-      if (f_other < f_near) {
+      if (f_other < f_near && G.max_constraint_residual <= kConflict) {
         f_near = f_other;
       } else {
         rows.back().rhs = near;
         x = x_near;
       }
     }
-    (void)x_before;
     flips = f_near;
     ++G.rounding_steps;
   }
   solve();
-  for (int j : candidates) x[j] = std::round(x[j]);
+  for (int j : candidates) if (std::abs(x[j] - std::round(x[j])) < 1e-6) x[j] = std::round(x[j]);
 
   // 8. Per-corner coordinates; values within 1e-6 of an integer are snapped so that the
   // extraction sees exact iso-lines.

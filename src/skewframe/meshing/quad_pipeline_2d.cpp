@@ -5,6 +5,7 @@
 #include <string>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/meshing/smooth_quads.h"
 
 namespace skewframe {
 
@@ -33,6 +34,7 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
   R.timings_s["parametrization"] = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   R.extraction = extract_quads_2d(mesh, topo, R.map, R.edge_length);
+  if (opt.smooth) R.smoothing_moves = smooth_quads_2d(R.extraction.mesh);
   R.timings_s["extraction"] = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   R.quality = measure_quads_2d(R.extraction.mesh, mesh, topo, corners, &field);

@@ -1,5 +1,6 @@
 // The 2D quad meshing pipeline as one library call: integer-grid map of the frame field
-// (integer_grid_map.h), extraction of its integer iso-lines (extract_quads.h) and the
+// (integer_grid_map.h), extraction of its integer iso-lines (extract_quads.h), local
+// smoothing next to poor quads (smooth_quads.h) and the
 // quality measures (quad_quality.h). The CLI (`skewframe quad`) fills the options, calls
 // this and writes.
 #pragma once
@@ -17,6 +18,7 @@ namespace skewframe {
 struct QuadOptions2D {
   // Target quad edge length H; <= 0: 3 x the mean edge length of the triangle mesh.
   double edge_length = 0;
+  bool smooth = true;  // smart Laplacian smoothing next to poor quads (smooth_quads.h)
 };
 
 struct QuadResult2D {
@@ -25,6 +27,7 @@ struct QuadResult2D {
   QuadExtraction2D extraction;
   QuadQuality2D quality;
   double mean_edge_length = 0;  // measured on the quad mesh
+  int smoothing_moves = 0;
   std::map<std::string, double> timings_s;  // parametrization, extraction, quality
 };
 

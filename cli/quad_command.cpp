@@ -1,0 +1,211 @@
+// The `skewframe quad` command (see quad_command.h).
+#include "cli/quad_command.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <unistd.h>
+
+#include "skewframe/analysis/singularities_2d.h"
+#include "skewframe/core/errors.h"
+#include "skewframe/field/pipeline_2d.h"
+#include "skewframe/io/field_outputs_2d.h"
+#include "skewframe/io/output_error.h"
+#include "skewframe/io/quad_outputs_2d.h"
+#include "skewframe/io/read_field_txt_2d.h"
+#include "skewframe/io/read_mesh.h"
+#include "skewframe/io/report_json.h"
+#include "skewframe/io/report_quad_json.h"
+#include "skewframe/io/write_mesh_msh.h"
+#include "skewframe/meshing/quad_pipeline_2d.h"
+
+namespace fs = std::filesystem;
+
+namespace skewframe::cli {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+template <class E>
+E parse_choice(const std::string& v, const std::map<std::string, E>& m, const char* what) {
+  auto it = m.find(v);
+  if (it == m.end()) throw UsageError(std::string("unknown ") + what + " '" + v + "'");
+  return it->second;
+}
+
+// --size as in `skewframe field`: a length or P% of the bounding box diagonal.
+void parse_size(const std::string& text, ReadOptions& ro) {
+  if (text.empty()) return;
+  const bool relative = text.back() == '%';
+  const std::string num = relative ? text.substr(0, text.size() - 1) : text;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(num, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != num.size() || num.empty() || !std::isfinite(v) || !(v > 0)) {
+    throw UsageError("--size must be a positive length or a percentage such as 2.5%, not '" + text + "'");
+  }
+  if (relative) ro.size_relative = v / 100; else ro.size = v;
+}
+
+// The staging folder of `skewframe field`: files are written beside OUTDIR and moved in
+// only when all are complete.
+class Staging {
+ public:
+  explicit Staging(const fs::path& out) : out_(out) {
+    const fs::path parent = fs::absolute(out).parent_path();
+    std::error_code ec;
+    fs::create_directories(parent, ec);
+    staging_ = parent / (".skewframe-quad-partial-" + std::to_string(::getpid()));
+    fs::remove_all(staging_, ec);
+    if (!fs::create_directories(staging_, ec) || ec) {
+      throw OutputError(out.string(), "cannot create the output folder (" + ec.message() + ")");
+    }
+  }
+  ~Staging() { std::error_code ec; fs::remove_all(staging_, ec); }
+  std::string path(const std::string& name) const { return (staging_ / name).string(); }
+  void commit() {
+    std::error_code ec;
+    fs::create_directories(out_, ec);
+    if (!fs::is_directory(out_)) throw OutputError(out_.string(), "cannot create the output folder");
+    for (const auto& e : fs::directory_iterator(staging_)) {
+      fs::rename(e.path(), out_ / e.path().filename(), ec);
+      if (ec) throw OutputError((out_ / e.path().filename()).string(), ec.message());
+    }
+  }
+
+ private:
+  fs::path out_, staging_;
+};
+
+FieldOptions2D field_options(FieldArgs& a) {
+  FieldOptions2D o = a.opt;
+  o.weights = parse_choice<PairWeighting>(a.weights, {{"uniform", PairWeighting::Uniform}, {"geometric", PairWeighting::Geometric}}, "--weights");
+  o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
+  o.init.seed = a.seed;
+  o.constraints_file = a.constraints;
+  o.fourier.c4 = parse_choice<C4Form>(a.c4, {{"paper", C4Form::Paper}, {"equivariant", C4Form::Equivariant}}, "--c4 form");
+  o.fourier.kind = parse_choice<Coefficients2D>(a.energy, {{"ours", Coefficients2D::Ours}, {"polyvector", Coefficients2D::PolyVector}}, "--energy");
+  if (a.lambda) o.lambda = *a.lambda;
+  if (a.tau) o.mbo.tau = *a.tau;
+  if (a.b) o.mbo.b = *a.b;
+  if (!(o.lambda >= 0)) throw UsageError("--lambda must be >= 0");
+  if (!(o.mbo.tau > 0)) throw UsageError("--tau must be > 0");
+  if (!(o.mbo.b >= 0)) throw UsageError("--boundary-weight must be >= 0");
+  if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
+  if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
+  if (o.mbo.window < 1) throw UsageError("--window must be >= 1");
+  if (o.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
+  if (o.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
+  if (!a.quiet) {
+    o.mbo.on_iteration = [](int it, double e, double rel, double s) {
+      std::fprintf(stderr, "mbo %4d  E_s = %.6e  decrease = %.3e  %.2f s\n", it, e, rel, s);
+    };
+  }
+  return o;
+}
+
+}  // namespace
+
+void add_quad_options(CLI::App* cmd, QuadArgs& a) {
+  add_field_options(cmd, a.field, true);
+  cmd->add_option("--edge-length", a.edge_length, "Target quad edge length (default: 3 x the mean edge length of the triangle mesh)");
+  cmd->add_option("--field", a.field_file, "field.txt of a previous `skewframe field` run; INPUT must then be that run's mesh.msh");
+}
+
+int run_quad(QuadArgs q) {
+  const auto t_start = std::chrono::steady_clock::now();
+  FieldArgs& a = q.field;
+  if (!std::isfinite(q.edge_length) || q.edge_length < 0) throw UsageError("--edge-length must be a positive length");
+  if (a.dim == 3) throw UsageError("quad meshing is 2D only (--dim 3 given)");
+  if (a.dim != 0 && a.dim != 2) throw UsageError("--dim must be 2 or 3");
+  if (a.png_px < 200 || a.png_px > 20000) throw UsageError("--png-size must be in [200, 20000]");
+  FieldOptions2D o = field_options(a);
+  ReadOptions ro;
+  parse_size(a.size, ro);
+  ro.dim = 2;
+  RawMesh raw = read_mesh(a.input, ro);
+  if (!raw.tets.empty() && a.dim != 2) throw InputError(a.input + ": the mesh has tetrahedra: quad meshing is 2D only");
+  TriMesh2D mesh = planar_tri_mesh(raw);
+  const double t_read = seconds_since(t_start);
+  if (!a.quiet) std::fprintf(stderr, "skewframe: %s: %d triangles, %d vertices\n", a.input.c_str(), mesh.num_facets(), mesh.num_vertices());
+
+  FieldResult2D R;
+  nlohmann::json report;
+  if (!q.field_file.empty()) {
+    R.mesh = std::move(mesh);
+    R.topo = build_tri_topology(R.mesh);
+    R.constraints = boundary_constraints_2d(R.mesh, R.topo, o.constraints);
+    R.field = read_field_txt_2d(q.field_file, R.mesh);
+    R.singularities = singularities_2d(R.mesh, R.topo, R.field);
+    report = {{"dim", 2}, {"facets", R.mesh.num_facets()}, {"vertices", R.mesh.num_vertices()},
+              {"field_file", q.field_file}, {"parameters", {{"input", a.input}, {"feature_angle_deg", o.constraints.feature_angle_deg}}},
+              {"singularity_summary", {{"count", R.singularities.size()}}}};
+  } else {
+    R = compute_field_2d(std::move(mesh), o);
+  }
+  R.timings_s["read"] = t_read;
+
+  QuadOptions2D qo;
+  qo.edge_length = q.edge_length;
+  const QuadResult2D Q = quad_mesh_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo);
+  const auto& qq = Q.quality;
+  if (Q.extraction.non_quad_faces > 0 || qq.inverted > 0 || qq.quads == 0) {
+    throw NumericalError("the quad mesh is not valid (" + std::to_string(Q.extraction.non_quad_faces) +
+                         " faces that are not quads, " + std::to_string(qq.inverted) +
+                         " inverted quads): the parametrization folds; try a larger --edge-length");
+  }
+
+  const auto t_write = std::chrono::steady_clock::now();
+  Staging out(a.output);
+  const QuadMesh2D& M = Q.extraction.mesh;
+  write_quad_obj(out.path("quad.obj"), M);
+  write_quad_msh(out.path("quad.msh"), M);
+  write_quad_vtu(out.path("quad.vtu"), M);
+  char title[200];
+  std::snprintf(title, sizeof title, "%d quads, H %.3g, scaled Jacobian min %.2f mean %.2f, %d irregular interior vertices",
+                qq.quads, Q.edge_length, qq.sj_min, qq.sj_mean, qq.irregular_interior);
+  render_quads_png_2d(out.path("quad.png"), R.mesh, R.topo, R.constraints.corner_vertices, {{&M, title}}, a.png_px);
+  if (q.field_file.empty()) {
+    FieldView2D view{R.mesh, R.topo, R.field, R.constraints, R.singularities, R.energy_density};
+    write_field_txt_2d(out.path("field.txt"), view);
+    write_mesh_msh_2d(out.path("mesh.msh"), R.mesh);
+  }
+  R.timings_s["write"] = seconds_since(t_write);
+  R.timings_s["total"] = seconds_since(t_start);
+  if (q.field_file.empty()) {
+    nlohmann::json p = {{"input", a.input}, {"lambda", o.lambda}, {"tau", o.mbo.tau}, {"boundary_weight", o.mbo.b},
+                        {"feature_angle_deg", o.constraints.feature_angle_deg}, {"c4", a.c4}, {"energy", a.energy},
+                        {"weights", a.weights}, {"init", a.init}, {"seed", a.seed}};
+    report = report_2d(R, p);
+  } else {
+    report["timings_s"] = R.timings_s;
+  }
+  report["parameters"]["edge_length"] = q.edge_length > 0 ? nlohmann::json(q.edge_length) : nlohmann::json(nullptr);
+  report["quad"] = quad_report_json(Q, R.mesh.total_area());
+  {
+    std::ofstream js = open_output_file(out.path("report.json"));
+    js << report.dump(2) << "\n";
+    close_output_file(js, out.path("report.json"));
+  }
+  out.commit();
+  if (!a.quiet) {
+    std::fprintf(stderr, "skewframe: %d quads, %d vertices, H %.4g (mean edge %.4g), scaled Jacobian min %.3f mean %.3f, irregular vertices: %d interior, %d boundary, %.2f s\n",
+                 qq.quads, qq.vertices, Q.edge_length, Q.mean_edge_length, qq.sj_min, qq.sj_mean, qq.irregular_interior,
+                 qq.irregular_boundary, seconds_since(t_start));
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, quad.png, quad.obj, quad.msh, quad.vtu%s)\n", a.output.c_str(),
+                 q.field_file.empty() ? ", field.txt, mesh.msh" : "");
+  }
+  return kExitOk;
+}
+
+}  // namespace skewframe::cli
