@@ -31,6 +31,7 @@ QuadRun run(const RawMesh& raw, double H) {
               q.quads, q.vertices, q.irregular_interior, q.irregular_boundary, q.sj_min, q.sj_mean,
               r.quad.map.flipped_triangles, r.quad.extraction.non_quad_faces, r.quad.extraction.dangling_ends,
               r.quad.map.singular_vertices.size(), q.area, r.quad.edge_length, r.quad.mean_edge_length);
+  for (const Vec2& p : r.quad.extraction.bad_faces) std::printf("non-quad face at %.3f %.3f\n", p.x(), p.y());
   return r;
 }
 

@@ -55,6 +55,7 @@ nlohmann::json quad_report_json(const QuadResult2D& r, double domain_area) {
       {"max_constraint_residual", r.map.max_constraint_residual}};
   j["extraction"] = {{"split_faces", r.extraction.split_faces},
                      {"parity_fixes", r.extraction.parity_fixes},
+                     {"collapsed_digons", r.extraction.collapsed_digons},
                      {"non_quad_faces", r.extraction.non_quad_faces},
                      {"dangling_ends", r.extraction.dangling_ends},
                      {"smoothing_moves", r.smoothing_moves}};

@@ -304,12 +304,19 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
       h = next(h);
     } while (h != static_cast<int>(h0) && ++guard < 100000);
     if (!inside) continue;
+    // Two chains between the same two corners (a strip collapsed to an edge): in the
+    // straight-edged quad mesh they are one edge, which both neighbours share.
+    if (cyc.size() == 2) { ++R.collapsed_digons; continue; }
     double area = 0;
     for (int e : cyc) {
       const Vec2 &p = nodes.pos[half[e].from], &r = nodes.pos[half[e].to];
       area += p.x() * r.y() - p.y() * r.x();
     }
-    if (!(area > 0)) { ++R.non_quad_faces; continue; }
+    if (!(area > 0)) {
+      ++R.non_quad_faces;
+      R.bad_faces.push_back(nodes.pos[half[cyc[0]].from]);
+      continue;
+    }
     // The face's corner nodes; a face with an odd number of corners gets the middle node
     // of its longest boundary edge (a point of the domain boundary) as one more corner.
     std::vector<int> poly;
@@ -406,7 +413,11 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
 
   vid.resize(nodes.pos.size(), -1);
   for (auto& poly : faces) {
-    if (poly.size() < 4 || poly.size() % 2 == 1) { ++R.non_quad_faces; continue; }
+    if (poly.size() < 4 || poly.size() % 2 == 1) {
+      ++R.non_quad_faces;
+      R.bad_faces.push_back(nodes.pos[poly[0]]);
+      continue;
+    }
     if (poly.size() > 4) ++R.split_faces;
     std::vector<Quad> pieces;
     split_even_polygon(poly, nodes.pos, pieces);

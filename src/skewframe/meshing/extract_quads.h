@@ -24,6 +24,8 @@ struct QuadExtraction2D {
   std::vector<Seg> edges;          // the extracted quad edges (vertex ids of mesh)
   std::vector<int> edge_triangle;  // #edges: a triangle the edge runs through
   int non_quad_faces = 0;          // interior faces that could not be made quads (dropped)
+  std::vector<Vec2> bad_faces;     // a corner of each of them
+  int collapsed_digons = 0;        // two-edge faces of a collapsed strip, merged to one edge
   int parity_fixes = 0;            // odd faces joined by a strip of split edges
   int split_faces = 0;             // faces of 6, 8, ... corners cut into quads
   int dangling_ends = 0;           // iso-line ends not at an integer point
