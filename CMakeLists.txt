@@ -32,6 +32,11 @@ target_include_directories(skewframe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skewframe PRIVATE skewframe_lib CLI11::CLI11)
 set_target_properties(skewframe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
+# Quad meshing benchmark against gmsh (bench/quad/compare.sh).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/quad/CMakeLists.txt)
+  add_subdirectory(bench/quad)
+endif()
+
 if(SKEWFRAME_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
