@@ -43,7 +43,7 @@ void expect_valid(const QuadRun& r, double domain_area, double area_tol) {
   EXPECT_EQ(q.inverted, 0);
   EXPECT_NEAR(q.area, domain_area, area_tol);
   EXPECT_EQ(q.corners_kept, q.corners);
-  EXPECT_LT(q.boundary_distance, 1e-9);
+  EXPECT_LT(q.boundary_distance, 1e-9 * std::sqrt(domain_area));
 }
 
 }  // namespace
@@ -98,11 +98,24 @@ TEST(QuadMesh, LShapeHasNoIrregularVertex) {
   EXPECT_EQ(r.quad.quality.irregular_boundary, 0);
 }
 
+TEST(QuadMesh, RotatedAndScaledLShapeGivesTheSameGrid) {
+  RawMesh raw = test::l_shape(0.04);
+  const double c = std::cos(deg2rad(37)), s = std::sin(deg2rad(37)), k = 1e3;
+  for (Vec3& p : raw.points) p = Vec3(k * (c * p.x() - s * p.y()) + 5e3, k * (s * p.x() + c * p.y()) - 2e3, 0);
+  QuadRun r = run(raw, 0.1 * k);
+  expect_valid(r, 0.75 * k * k, 1e-9 * k * k);
+  EXPECT_EQ(r.quad.quality.quads, 75);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 0);
+  EXPECT_EQ(r.quad.quality.irregular_boundary, 0);
+  EXPECT_NEAR(r.quad.quality.sj_min, 1.0, 1e-6);
+}
+
 TEST(QuadMesh, EquilateralTriangleHasOneValenceThreeVertex) {
   QuadRun r = run(test::equilateral_triangle(0.03), 0.12);
   expect_valid(r, std::sqrt(3.0) / 4, 1e-9);
   EXPECT_EQ(r.quad.quality.irregular_interior, 1);
-  EXPECT_EQ(r.quad.quality.interior_irregular.count(3), 1u);
+  ASSERT_EQ(r.quad.quality.interior_irregular.count(3), 1u);
+  EXPECT_EQ(r.quad.quality.interior_irregular.at(3), 1);
 }
 
 TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) {

@@ -2,6 +2,7 @@
 #include "skewframe/meshing/smooth_quads.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <set>
 #include <vector>
@@ -44,14 +45,38 @@ int smooth_quads_2d(QuadMesh2D& M, const SmoothOptions& opt) {
       for (int w : nb[v]) c += M.vertices[w];
       c /= static_cast<double>(nb[v].size());
       const Vec2 old = M.vertices[v];
-      // Try the full step, then shorter ones.
+      // Laplacian step (full, then shorter); failing that, a pattern search: steps in
+      // eight directions, halving the step length, while the smallest scaled Jacobian of
+      // the vertex's quads rises (the optimization half of Freitag's combination).
       bool accepted = false;
-      for (double s : {1.0, 0.5, 0.25}) {
-        M.vertices[v] = old + s * (c - old);
+      for (double t : {1.0, 0.5, 0.25}) {
+        M.vertices[v] = old + t * (c - old);
         if (local_min(v) > before + 1e-6) { accepted = true; break; }
       }
-      if (!accepted) M.vertices[v] = old;
-      else ++moved;
+      if (!accepted) {
+        M.vertices[v] = old;
+        double reach = 0;
+        for (int w : nb[v]) reach += (M.vertices[w] - old).norm();
+        double step = 0.25 * reach / static_cast<double>(nb[v].size());
+        double best = before;
+        Vec2 best_pos = old;
+        for (int k = 0; k < 6; ++k, step *= 0.5) {
+          bool improved = true;
+          while (improved) {
+            improved = false;
+            const Vec2 base = best_pos;
+            for (int d = 0; d < 8; ++d) {
+              const double ang = d * 0.25 * 3.14159265358979323846;
+              M.vertices[v] = base + step * Vec2(std::cos(ang), std::sin(ang));
+              const double q = local_min(v);
+              if (q > best + 1e-6) { best = q; best_pos = M.vertices[v]; improved = true; }
+            }
+          }
+        }
+        M.vertices[v] = best_pos;
+        accepted = best > before + 1e-6;
+      }
+      if (accepted) ++moved;
     }
     moves += moved;
     if (moved == 0) break;

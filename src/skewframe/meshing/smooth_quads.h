@@ -2,7 +2,8 @@
 // (Freitag, "On combining Laplacian and optimization-based mesh smoothing techniques",
 // 1997): an interior vertex next to a poor quad (scaled Jacobian below `threshold`) moves
 // to the mean of its edge neighbours only when that raises the smallest scaled Jacobian
-// of its quads. Boundary vertices never move, so boundary conformity and sharp corners
+// of its quads; when it does not, a pattern search (eight directions, halving steps)
+// maximizes that smallest scaled Jacobian. Boundary vertices never move, so boundary conformity and sharp corners
 // are kept; regions whose quads are all above the threshold are left as extracted (the
 // field alignment is not traded for shape there). Written by hand (a few lines; no
 // packaged library does it for quads).
