@@ -6,7 +6,10 @@
 // (gmsh 4.8 option names), run by compare.sh with the gmsh command; where that crashes
 // (Debian's 4.8.4 segfaults in Frontal-Delaunay for quads) compare.sh falls back to
 // Mesh.Algorithm = 6 (Frontal-Delaunay) with the same recombination, and the table says
-// which one ran. Arguments: FILE.geo=H=GMSH.msh=LABEL. Both are measured by measure_quads_2d (quad_quality.h) against
+// which one ran. gmsh's full-quad meshes come out finer than the size asked for, so
+// compare.sh meshes twice, the second time with the size scaled so that gmsh's mean edge
+// length matches H (`quad_compare --mean-edge MSH` prints it). Arguments:
+// FILE.geo=H=GMSH.msh=LABEL. Both are measured by measure_quads_2d (quad_quality.h) against
 // the same triangulated domain, its sharp corners and its field. Writes OUTDIR/comparison.md
 // (one table), OUTDIR/<name>_side_by_side.png (ours left, gmsh right) and both meshes.
 #include <gmsh.h>
@@ -120,6 +123,15 @@ std::string row(const std::string& name, const std::string& method, const QuadQu
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 3 && std::string(argv[1]) == "--mean-edge") {  // used by compare.sh to match sizes
+    try {
+      std::printf("%.10g\n", mean_edge(gmsh_quads(argv[2], PlaneFrame{}).mesh));
+      return 0;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "quad_compare: %s\n", e.what());
+      return 3;
+    }
+  }
   if (argc < 3) {
     std::fprintf(stderr, "usage: quad_compare OUTDIR FILE.geo=H=GMSH.msh=LABEL [...]\n");
     return 2;
@@ -173,7 +185,7 @@ int main(int argc, char** argv) {
   md << "\nSJ: scaled Jacobian (1 for a rectangle, sin(30 deg) = 0.5 for a 30 deg rhombus). Irregular interior: "
         "valence != 4; irregular boundary: valence != 3 away from sharp corners. Field angle deviation: angle between "
         "each quad edge and the nearer line of the frame field under its midpoint. skewframe time: field + quad mesh; "
-        "gmsh: its own quad mesh at target size H (time not measured here).\n";
+        "gmsh: its own quad mesh, at the size (method column) that makes its mean edge length about H; its time is not measured here.\n";
   std::ofstream(out / "comparison.md") << md.str();
   std::fputs(md.str().c_str(), stdout);
   return 0;
