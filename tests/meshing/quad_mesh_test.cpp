@@ -8,6 +8,7 @@
 #include <cstdio>
 
 #include "skewframe/field/pipeline_2d.h"
+#include "skewframe/io/quad_outputs_2d.h"
 #include "skewframe/meshing/quad_pipeline_2d.h"
 #include "support/test_domains.h"
 
@@ -135,6 +136,18 @@ TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) {
   // per singularity here).
   EXPECT_GE(q.interior_irregular.count(5) ? q.interior_irregular.at(5) : 0, 4);
   EXPECT_LE(q.irregular_interior, 2 * static_cast<int>(r.field.singularities.size()));
+  // ... and every one of them is within 2.5 H of a singularity of the field or a sharp
+  // corner (rounding moves a singularity to an integer point, a repair next to it adds one).
+  const QuadMesh2D& M = r.quad.extraction.mesh;
+  const auto val = quad_valences(M);
+  const auto bnd = quad_boundary_vertices(M);
+  for (int v = 0; v < M.num_vertices(); ++v) {
+    if (bnd[v] || val[v] == 4) continue;
+    double d = 1e300;
+    for (const auto& s : r.field.singularities) d = std::min(d, (s.position - M.vertices[v]).norm());
+    for (int c : r.field.constraints.corner_vertices) d = std::min(d, (r.field.mesh.vertices[c] - M.vertices[v]).norm());
+    EXPECT_LT(d, 2.5 * 0.4) << "irregular vertex (valence " << val[v] << ") at " << M.vertices[v].transpose() << ", " << d << " from a singularity or corner";
+  }
   // The requested edge length is respected on average.
   EXPECT_NEAR(r.quad.mean_edge_length, 0.4, 0.04);
 }

@@ -216,7 +216,6 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
     const auto& s = segs.at({std::min(a, b), std::max(a, b)});
     return s.left_ok[a < b ? 0 : 1];
   };
-  auto seg_tri = [&](int a, int b) { return segs.at({std::min(a, b), std::max(a, b)}).tri; };
   std::vector<char> corner(nn, 0);
   QuadExtraction2D R;
   for (int i = 0; i < nn; ++i) {
@@ -228,7 +227,6 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
   struct Half {
     int from, to, first, last;  // last: the node before `to`
     bool ok;
-    int tri;
     double angle;
     std::vector<int> path;  // nodes from `from` to `to`
   };
@@ -255,8 +253,6 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
       h.last = prev;
       h.path = path;
       h.ok = ok;
-      const std::size_t mid = (path.size() - 2) / 2;
-      h.tri = seg_tri(path[mid], path[mid + 1]);
       const Vec2 d = nodes.pos[n0] - nodes.pos[a];
       h.angle = std::atan2(d.y(), d.x());
       half_of[{a, n0}] = static_cast<int>(half.size());
@@ -430,7 +426,6 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
         const auto key = std::make_pair(std::min(a, b), std::max(a, b));
         if (edge_seen.emplace(key, static_cast<int>(R.edges.size())).second) {
           R.edges.push_back({key.first, key.second});
-          R.edge_triangle.push_back(-1);
         }
       }
     }

@@ -22,7 +22,6 @@ namespace skewframe {
 struct QuadExtraction2D {
   QuadMesh2D mesh;
   std::vector<Seg> edges;          // the extracted quad edges (vertex ids of mesh)
-  std::vector<int> edge_triangle;  // #edges: a triangle the edge runs through
   int non_quad_faces = 0;          // interior faces that could not be made quads (dropped)
   std::vector<Vec2> bad_faces;     // a corner of each of them
   int collapsed_digons = 0;        // two-edge faces of a collapsed strip, merged to one edge
