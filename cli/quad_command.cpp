@@ -159,12 +159,14 @@ int run_quad(QuadArgs q) {
   qo.edge_length = q.edge_length;
   const QuadResult2D Q = quad_mesh_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo);
   const auto& qq = Q.quality;
-  if (Q.extraction.non_quad_faces > 0 || qq.inverted > 0 || qq.quads == 0) {
-    throw NumericalError("the quad mesh is not valid (" + std::to_string(Q.extraction.non_quad_faces) +
-                         " faces that are not quads, " + std::to_string(qq.inverted) +
-                         " inverted quads): the parametrization folds; try a larger --edge-length");
+  if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) {
+    char msg[300];
+    std::snprintf(msg, sizeof msg,
+                  "no valid quad mesh at edge length %.4g (best of %d sizes: %d faces not quads, smallest scaled Jacobian %.3g): "
+                  "the parametrization collapses; try another --edge-length",
+                  Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min);
+    throw NumericalError(msg);
   }
-
   const auto t_write = std::chrono::steady_clock::now();
   Staging out(a.output);
   const QuadMesh2D& M = Q.extraction.mesh;

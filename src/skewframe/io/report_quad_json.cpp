@@ -43,6 +43,8 @@ nlohmann::json quad_quality_json(const QuadQuality2D& q) {
 nlohmann::json quad_report_json(const QuadResult2D& r, double domain_area) {
   nlohmann::json j = quad_quality_json(r.quality);
   j["edge_length"] = r.edge_length;
+  j["requested_edge_length"] = r.requested_edge_length;
+  j["attempts"] = r.attempts;
   j["mean_edge_length"] = r.mean_edge_length;
   j["domain_area"] = domain_area;
   j["parametrization"] = {

@@ -108,6 +108,17 @@ double best_quadrangulation(const std::vector<int>& P, const std::vector<Vec2>& 
   return best;
 }
 
+// The smallest scaled Jacobian of the best quadrangulation of an even polygon.
+double split_score(const std::vector<int>& poly, const std::vector<Vec2>& pos) {
+  double best = -1e300;
+  for (std::size_t r = 0; r < poly.size(); ++r) {
+    std::vector<int> P(poly.begin() + r, poly.end());
+    P.insert(P.end(), poly.begin(), poly.begin() + r);
+    best = std::max(best, best_quadrangulation(P, pos, nullptr));
+  }
+  return best;
+}
+
 void split_even_polygon(std::vector<int> poly, const std::vector<Vec2>& pos, std::vector<Quad>& pieces) {
   while (poly.size() > 12) {  // peel consecutive quads off a very large face
     pieces.push_back({poly[0], poly[1], poly[2], poly[3]});
@@ -332,7 +343,11 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
         int pick = he.path[1];
         for (std::size_t k = 1; k + 1 < he.path.size(); ++k)
           if ((nodes.pos[he.path[k]] - mid).norm() < (nodes.pos[pick] - mid).norm()) pick = he.path[k];
-        poly.insert(poly.begin() + best + 1, pick);
+        // Keep the insertion only if the face then splits into fair quads; otherwise the
+        // parity strip below pairs the face with another odd face or boundary edge.
+        std::vector<int> trial = poly;
+        trial.insert(trial.begin() + best + 1, pick);
+        if (trial.size() <= 12 && split_score(trial, nodes.pos) >= 0.2) poly = trial;
       }
     }
     faces.push_back(poly);

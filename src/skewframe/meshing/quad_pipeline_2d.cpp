@@ -21,19 +21,20 @@ double mean_edge_length_2d(const TriMesh2D& mesh, const TriTopology& topo) {
   return topo.edges.empty() ? 0 : s / topo.edges.size();
 }
 
-QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
-                          const FrameField2D& field, const std::vector<int>& corners,
-                          const QuadOptions2D& opt) {
+namespace {
+
+QuadResult2D attempt(const TriMesh2D& mesh, const TriTopology& topo, const FrameField2D& field,
+                     const std::vector<int>& corners, const QuadOptions2D& opt, double H) {
   QuadResult2D R;
-  R.edge_length = opt.edge_length > 0 ? opt.edge_length : 3 * mean_edge_length_2d(mesh, topo);
+  R.edge_length = H;
   auto t0 = std::chrono::steady_clock::now();
   GridMapOptions2D go;
-  go.edge_length = R.edge_length;
+  go.edge_length = H;
   go.corner_vertices = corners;
   R.map = integer_grid_map_2d(mesh, topo, field, go);
   R.timings_s["parametrization"] = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
-  R.extraction = extract_quads_2d(mesh, topo, R.map, R.edge_length);
+  R.extraction = extract_quads_2d(mesh, topo, R.map, H);
   if (opt.smooth) R.smoothing_moves = smooth_quads_2d(R.extraction.mesh);
   R.timings_s["extraction"] = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
@@ -43,6 +44,38 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
   R.mean_edge_length = R.extraction.edges.empty() ? 0 : s / R.extraction.edges.size();
   R.timings_s["quality"] = seconds_since(t0);
   return R;
+}
+
+}  // namespace
+
+bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian) {
+  return r.quality.quads > 0 && r.extraction.non_quad_faces == 0 && r.quality.sj_min >= min_scaled_jacobian;
+}
+
+QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                          const FrameField2D& field, const std::vector<int>& corners,
+                          const QuadOptions2D& opt) {
+  const double H = opt.edge_length > 0 ? opt.edge_length : 3 * mean_edge_length_2d(mesh, topo);
+  // Rounding is discrete: where the requested size leaves a degenerate element (typically
+  // a strip collapsed at an acute reflex tip) a slightly different size usually does not.
+  static constexpr double kFactors[] = {1.0, 0.95, 1.05, 0.9, 1.1, 0.85, 1.15};
+  QuadResult2D best;
+  std::map<std::string, double> total;
+  int tries = 0;
+  for (double f : kFactors) {
+    if (tries >= std::max(1, opt.attempts)) break;
+    QuadResult2D r = attempt(mesh, topo, field, corners, opt, f * H);
+    ++tries;
+    for (const auto& [k, v] : r.timings_s) total[k] += v;
+    const bool better = tries == 1 || (quad_mesh_is_valid(r, 0) && !quad_mesh_is_valid(best, 0)) ||
+                        (quad_mesh_is_valid(r, 0) == quad_mesh_is_valid(best, 0) && r.quality.sj_min > best.quality.sj_min);
+    if (better) best = std::move(r);
+    if (quad_mesh_is_valid(best, opt.min_scaled_jacobian)) break;
+  }
+  best.requested_edge_length = H;
+  best.attempts = tries;
+  best.timings_s = total;
+  return best;
 }
 
 }  // namespace skewframe

@@ -19,10 +19,17 @@ struct QuadOptions2D {
   // Target quad edge length H; <= 0: 3 x the mean edge length of the triangle mesh.
   double edge_length = 0;
   bool smooth = true;  // smart Laplacian smoothing next to poor quads (smooth_quads.h)
+  // When a mesh is not all-quad or has a quad of scaled Jacobian below
+  // min_scaled_jacobian, retry with H scaled by 0.95, 1.05, 0.9, 1.1, ... (at most
+  // `attempts` runs in all) and keep the best.
+  double min_scaled_jacobian = 0.05;
+  int attempts = 7;
 };
 
 struct QuadResult2D {
-  double edge_length = 0;  // H used
+  double edge_length = 0;            // H used
+  double requested_edge_length = 0;  // H asked for (or the default)
+  int attempts = 1;
   GridMap2D map;
   QuadExtraction2D extraction;
   QuadQuality2D quality;
@@ -33,8 +40,10 @@ struct QuadResult2D {
 
 double mean_edge_length_2d(const TriMesh2D& mesh, const TriTopology& topo);
 
-// Throws NumericalError when the map folds so that extraction leaves a non-quad face or
-// an inverted quad (the mesh would not be all-quad and valid).
+// All quads, none of scaled Jacobian below min_scaled_jacobian.
+bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian);
+
+// The best attempt (see QuadOptions2D::attempts); the caller checks quad_mesh_is_valid.
 QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
                           const FrameField2D& field, const std::vector<int>& corners,
                           const QuadOptions2D& opt);
