@@ -1,0 +1,51 @@
+// The 2D quad meshing pipeline as one library call: integer-grid map of the frame field
+// (integer_grid_map.h), extraction of its integer iso-lines (extract_quads.h), local
+// smoothing next to poor quads (smooth_quads.h) and the
+// quality measures (quad_quality.h). The CLI (`skewframe quad`) fills the options, calls
+// this and writes.
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+
+#include "skewframe/field/frame_field_2d.h"
+#include "skewframe/meshing/extract_quads.h"
+#include "skewframe/meshing/integer_grid_map.h"
+#include "skewframe/meshing/quad_quality.h"
+
+namespace skewframe {
+
+struct QuadOptions2D {
+  // Target quad edge length H; <= 0: 3 x the mean edge length of the triangle mesh.
+  double edge_length = 0;
+  bool smooth = true;  // smart Laplacian smoothing next to poor quads (smooth_quads.h)
+  // When a mesh is not all-quad or has a quad of scaled Jacobian below
+  // min_scaled_jacobian, retry with H scaled by 0.95, 1.05, 0.9, 1.1, ... (at most
+  // `attempts` runs in all) and keep the best.
+  double min_scaled_jacobian = 0.05;
+  int attempts = 7;
+};
+
+struct QuadResult2D {
+  double edge_length = 0;            // H used
+  double requested_edge_length = 0;  // H asked for (or the default)
+  int attempts = 1;
+  GridMap2D map;
+  QuadExtraction2D extraction;
+  QuadQuality2D quality;
+  double mean_edge_length = 0;  // measured on the quad mesh
+  int smoothing_moves = 0;
+  std::map<std::string, double> timings_s;  // parametrization, extraction, quality
+};
+
+double mean_edge_length_2d(const TriMesh2D& mesh, const TriTopology& topo);
+
+// All quads, none of scaled Jacobian below min_scaled_jacobian.
+bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian);
+
+// The best attempt (see QuadOptions2D::attempts); the caller checks quad_mesh_is_valid.
+QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                          const FrameField2D& field, const std::vector<int>& corners,
+                          const QuadOptions2D& opt);
+
+}  // namespace skewframe
