@@ -36,3 +36,8 @@ if(SKEWFRAME_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+option(SKEWFRAME_BUILD_BENCH "Build the Google Benchmark micro-benchmarks in bench/ (scripts/bench turns it on)" OFF)
+if(SKEWFRAME_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
