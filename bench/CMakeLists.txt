@@ -8,3 +8,17 @@ target_link_libraries(skewframe_energy_bench PRIVATE skewframe_lib benchmark::be
 target_compile_definitions(skewframe_energy_bench PRIVATE
   SKEWFRAME_BENCH_MODELS="${CMAKE_CURRENT_SOURCE_DIR}/models")
 set_target_properties(skewframe_energy_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+# A cheap check that the benchmark machinery works (about 10 s): bench/run_bench.py
+# --smoke meshes the plate at about 1.5k triangles, runs the default solver once and
+# writes the CSV, Markdown and plot into build/bench-smoke/. Registered only when a
+# python3 is there; this whole folder is built only with SKEWFRAME_BUILD_BENCH=ON
+# (scripts/bench), so CI (default OFF) never runs it.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  enable_testing()
+  add_test(NAME bench_smoke
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/run_bench.py --smoke
+                   --build-dir ${CMAKE_BINARY_DIR} -o ${CMAKE_BINARY_DIR}/bench-smoke)
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 120)
+endif()
