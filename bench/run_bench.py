@@ -143,7 +143,7 @@ def mesh_model(cache, model, dim, label, target):
 
 # ---------------------------------------------------------------- runs ---------------
 
-def run_child(cmd, timeout):
+def run_child(cmd, timeout, pid_out=None):
     """Runs cmd; returns (exit code or None on timeout, wall seconds, peak RSS KiB, CPU
     seconds (user + system), stderr tail).
 
@@ -153,6 +153,8 @@ def run_child(cmd, timeout):
         t0 = time.monotonic()
         p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err, start_new_session=True)
         timed_out = []
+        if pid_out is not None:
+            pid_out.append(p.pid)
 
         def kill():
             timed_out.append(True)
@@ -187,7 +189,8 @@ def run_field(exe, msh, meta, solver, outdir, timeout, keep):
         cmd += ["--solver", solver]
     log("run %-14s %-5s %-8s (%d facets) ..." % (meta["model"], meta["label"], solver, meta["facets"]))
     load = os.getloadavg()[0]
-    code, wall, rss_kb, cpu, err = run_child(cmd, timeout)
+    pid = []
+    code, wall, rss_kb, cpu, err = run_child(cmd, timeout, pid)
     row = {"model": meta["model"], "dim": meta["dim"], "size": meta["label"], "facets": meta["facets"],
            "solver": solver, "status": "ok", "wall_s": round(wall, 3), "cpu_s": round(cpu, 3),
            "load_1min": round(load, 2), "peak_rss_mb": round(rss_kb / 1024, 1)}
@@ -215,6 +218,8 @@ def run_field(exe, msh, meta, solver, outdir, timeout, keep):
     log("    %s, %.2f s wall, %.2f s CPU, %.0f MB" % (row["status"], wall, cpu, row["peak_rss_mb"]))
     if not keep and code == 0:
         shutil.rmtree(out, ignore_errors=True)
+    # a killed run (timeout) leaves skewframe's staging folder beside its output folder
+    shutil.rmtree(os.path.join(os.path.dirname(out), ".skewframe-partial-%d" % pid[0]), ignore_errors=True)
     return row
 
 
@@ -526,6 +531,7 @@ def write_plot(outdir, rows, fits):
         "set ylabel 'wall time of the whole run (s)'",
         plot_cmd(2, "time"),
         "set ylabel 'peak RSS (MB)'",
+        "set key bottom right box opaque",
         plot_cmd(3, "rss"),
         "unset multiplot",
     ])
@@ -550,6 +556,11 @@ def run_micro(build_dir, outdir, min_time):
     if r.returncode != 0 or not os.path.exists(out):
         log("micro-benchmarks failed: " + r.stdout.strip()[-300:])
         return []
+    return parse_micro(out)
+
+
+def parse_micro(out):
+    """The rows of the micro-benchmarks' Google Benchmark JSON output."""
     with open(out) as f:
         data = json.load(f)
     res = []
@@ -635,7 +646,13 @@ def main():
             # results so far, in case a long run is interrupted
             write_csv(os.path.join(outdir, "results.csv"), rows)
 
-    micro = [] if a.no_micro else run_micro(a.build_dir, outdir, 0.05 if a.quick else 0.3)
+    micro_json = os.path.join(outdir, "micro.json")
+    if not a.no_micro:
+        micro = run_micro(a.build_dir, outdir, 0.05 if a.quick else 0.3)
+    elif a.resume and os.path.exists(micro_json):
+        micro = parse_micro(micro_json)  # from the earlier run
+    else:
+        micro = []
     fits, comps, targets = summarize(rows)
     context = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
                "machine": machine_info(), "build": build_info(), "has_solver": has_solver,
