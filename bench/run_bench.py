@@ -226,30 +226,46 @@ def run_field(exe, msh, meta, solver, outdir, timeout, keep):
 # ---------------------------------------------------------------- analysis -----------
 
 def fit_loglog(points):
-    """Least-squares fit of log y = log a + b log x; returns (a, b) or None (< 2 sizes)."""
-    pts = [(math.log(x), math.log(y)) for x, y in points if x > 0 and y and y > 0]
-    if len(set(p[0] for p in pts)) < 2:
+    """Least-squares fit of log y = log a_m + b log x with one intercept per group m and
+    a common exponent b (points are (group, x, y); with one group, the plain fit).
+    Returns (a, b) with a the intercept through the overall mean, or None when no group
+    has two different sizes."""
+    pts = [(g, math.log(x), math.log(y)) for g, x, y in points if x > 0 and y and y > 0]
+    sxx = sxy = 0.0
+    for g in set(p[0] for p in pts):
+        gp = [p for p in pts if p[0] == g]
+        mx = sum(p[1] for p in gp) / len(gp)
+        my = sum(p[2] for p in gp) / len(gp)
+        sxx += sum((p[1] - mx) ** 2 for p in gp)
+        sxy += sum((p[1] - mx) * (p[2] - my) for p in gp)
+    if sxx < 1e-12:
         return None
-    n = len(pts)
-    mx = sum(p[0] for p in pts) / n
-    my = sum(p[1] for p in pts) / n
-    sxx = sum((p[0] - mx) ** 2 for p in pts)
-    sxy = sum((p[0] - mx) * (p[1] - my) for p in pts)
-    b = sxy / sxx
-    return math.exp(my - b * mx), b
+    bexp = sxy / sxx
+    mx = sum(p[1] for p in pts) / len(pts)
+    my = sum(p[2] for p in pts) / len(pts)
+    return math.exp(my - bexp * mx), bexp
 
 
 def fit_runs(rs):
-    """Fits of wall time and peak RSS against facets over the runs with >= 8k facets
-    (the targets' range starts at 10k), or over all runs when those span less than a
-    factor 2 in size. None when the sizes span less than a factor 2."""
+    """Fits of wall time and peak RSS against facets (fit_loglog, one intercept per
+    model) over the runs with >= 8k facets (the targets' range starts at 10k), or over
+    all runs when those do not span a factor 2 within one model. None when no model's
+    runs span a factor 2."""
+    def spans(runs):
+        for m in set(r["model"] for r in runs):
+            f = [r["facets"] for r in runs if r["model"] == m]
+            if max(f) >= 2 * min(f):
+                return True
+        return False
     big = [r for r in rs if r["facets"] >= 8_000]
-    if len(big) >= 2 and max(r["facets"] for r in big) >= 2 * min(r["facets"] for r in big):
+    if spans(big):
         rs = big
-    if len(rs) < 2 or max(r["facets"] for r in rs) < 2 * min(r["facets"] for r in rs):
+    if not spans(rs):
         return None
-    return {"time": fit_loglog([(r["facets"], r["wall_s"]) for r in rs]),
-            "rss": fit_loglog([(r["facets"], r["peak_rss_mb"]) for r in rs]),
+    # only models with at least two sizes count
+    rs = [r for r in rs if len(set(q["facets"] for q in rs if q["model"] == r["model"])) >= 2]
+    return {"time": fit_loglog([(r["model"], r["facets"], r["wall_s"]) for r in rs]),
+            "rss": fit_loglog([(r["model"], r["facets"], r["peak_rss_mb"]) for r in rs]),
             "n": len(rs), "range": (min(r["facets"] for r in rs), max(r["facets"] for r in rs))}
 
 
@@ -443,7 +459,10 @@ def write_markdown(path, rows, fits, comps, targets, micro, context):
     else:
         L.append("No mesh was run with both solvers.")
     L.append("")
-    L.append("## Fitted exponents (least squares on log-log, runs with >= 8k facets when there are two such sizes)")
+    L.append("## Fitted exponents")
+    L.append("")
+    L.append("Least squares on log-log over the runs with >= 8k facets (all runs when those do not span a "
+             "factor 2 within a model); the `all` rows fit one exponent with one intercept per model.")
     L.append("")
     L.append("| dim | solver | models | runs | facets | time ~ facets^b | peak RSS ~ facets^b |")
     L.append("|---|---|---|---:|---|---:|---:|")
@@ -591,6 +610,8 @@ def main():
     ap.add_argument("--no-micro", action="store_true", help="skip the micro-benchmarks")
     ap.add_argument("--resume", action="store_true",
                     help="keep the successful runs of OUT/results.csv and run only the missing ones")
+    ap.add_argument("--report-only", action="store_true",
+                    help="run nothing: rewrite results.md and scaling.png from OUT/results.csv (and micro.json)")
     ap.add_argument("--keep-outputs", action="store_true", help="keep each run's output folder under OUT/runs/")
     a = ap.parse_args()
 
@@ -626,6 +647,9 @@ def main():
     if a.smoke:
         solvers = ["default"]
         a.no_micro = True
+    if a.report_only:
+        plan = []
+        a.resume = a.no_micro = True
 
     rows = []
     csv_path = os.path.join(outdir, "results.csv")
@@ -662,6 +686,10 @@ def main():
     write_csv(os.path.join(outdir, "results.csv"), rows)
     write_markdown(os.path.join(outdir, "results.md"), rows, fits, comps, targets, micro, context)
     plotted = write_plot(outdir, rows, fits)
+    try:
+        os.rmdir(os.path.join(outdir, "runs"))  # only when empty (no --keep-outputs, no failures)
+    except OSError:
+        pass
     log("done in %.0f s: %s/results.csv, results.md%s" % (time.monotonic() - t_start, outdir,
                                                            ", scaling.png" if plotted else ""))
     failed = [r for r in rows if r["status"] != "ok"]
