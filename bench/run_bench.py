@@ -264,7 +264,10 @@ def fit_runs(rs):
         return None
     # only models with at least two sizes count
     rs = [r for r in rs if len(set(q["facets"] for q in rs if q["model"] == r["model"])) >= 2]
+    per_it = [(r["model"], r["facets"], r["optimize_s"] / r["mbo_iterations"]) for r in rs
+              if r.get("optimize_s") and r.get("mbo_iterations")]
     return {"time": fit_loglog([(r["model"], r["facets"], r["wall_s"]) for r in rs]),
+            "per_iteration": fit_loglog(per_it) if len(per_it) == len(rs) else None,
             "rss": fit_loglog([(r["model"], r["facets"], r["peak_rss_mb"]) for r in rs]),
             "n": len(rs), "range": (min(r["facets"] for r in rs), max(r["facets"] for r in rs))}
 
@@ -433,19 +436,20 @@ def write_markdown(path, rows, fits, comps, targets, micro, context):
              "system seconds; the phase columns are report.json `timings_s` (wall); RSS is the child's peak "
              "resident set (getrusage); 1-min load average at the start of the runs: %s" % context.get("loads", ""))
     L.append("")
-    L.append("| model | facets | solver | read | constraints | init | optimize | analysis | write | total (s) | CPU (s) | MBO it. | final E | degenerate | peak RSS MB | KB/facet |")
-    L.append("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    L.append("| model | facets | solver | read | constraints | init | optimize | analysis | write | total (s) | CPU (s) | MBO it. | optimize s/it. | final E | degenerate | peak RSS MB | KB/facet |")
+    L.append("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         if r["status"] != "ok":
-            L.append("| %s %s | %d | %s | %s |  |  |  |  |  | %s | %s |  |  |  | %s |  |" %
+            L.append("| %s %s | %d | %s | %s |  |  |  |  |  | %s | %s |  |  |  |  | %s |  |" %
                      (r["model"], r["size"], r["facets"], r["solver"], r["status"], fmt(r["wall_s"], ".2f"),
                       fmt(r.get("cpu_s"), ".2f"),
                       fmt(r["peak_rss_mb"], ".1f")))
             continue
-        L.append("| %s %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        per_it = r["optimize_s"] / r["mbo_iterations"] if r.get("optimize_s") and r.get("mbo_iterations") else None
+        L.append("| %s %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             r["model"], r["size"], r["facets"], r["solver"],
             *[fmt(r.get(p + "_s"), ".3f") for p in PHASES], fmt(r["wall_s"], ".2f"), fmt(r.get("cpu_s"), ".2f"),
-            fmt(r.get("mbo_iterations"), "d"), fmt(r.get("energy_final"), ".5g"), fmt(r.get("degenerate"), "d"),
+            fmt(r.get("mbo_iterations"), "d"), fmt(per_it, ".4f"), fmt(r.get("energy_final"), ".5g"), fmt(r.get("degenerate"), "d"),
             fmt(r["peak_rss_mb"], ".1f"), fmt(r["kb_per_facet"], ".2f")))
     L.append("")
     L.append("## Default vs paper")
@@ -464,11 +468,12 @@ def write_markdown(path, rows, fits, comps, targets, micro, context):
     L.append("Least squares on log-log over the runs with >= 8k facets (all runs when those do not span a "
              "factor 2 within a model); the `all` rows fit one exponent with one intercept per model.")
     L.append("")
-    L.append("| dim | solver | models | runs | facets | time ~ facets^b | peak RSS ~ facets^b |")
-    L.append("|---|---|---|---:|---|---:|---:|")
+    L.append("| dim | solver | models | runs | facets | time ~ facets^b | optimize time per MBO iteration ~ facets^b | peak RSS ~ facets^b |")
+    L.append("|---|---|---|---:|---|---:|---:|---:|")
     for (dim, solver, model), f in sorted(fits.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2] != "all", kv[0][2])):
-        L.append("| %dD | %s | %s | %d | %d - %d | %s | %s |" % (dim, solver, model, f["n"], f["range"][0], f["range"][1],
+        L.append("| %dD | %s | %s | %d | %d - %d | %s | %s | %s |" % (dim, solver, model, f["n"], f["range"][0], f["range"][1],
                                                          fmt(f["time"][1] if f["time"] else None, ".3f"),
+                                                         fmt(f["per_iteration"][1] if f.get("per_iteration") else None, ".3f"),
                                                          fmt(f["rss"][1] if f["rss"] else None, ".3f")))
     L.append("")
     L.append("## Targets (issue 5)")
