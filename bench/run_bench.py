@@ -304,6 +304,7 @@ def summarize(rows):
             ratio = d["energy_final"] / p["energy_final"] if p.get("energy_final") else None
             comps.append({"model": d["model"], "size": d["size"], "facets": d["facets"],
                           "speedup": p["wall_s"] / d["wall_s"], "energy_ratio": ratio,
+                          "cpu_speedup": p["cpu_s"] / d["cpu_s"] if p.get("cpu_s") and d.get("cpu_s") else None,
                           "deg_default": d.get("degenerate"), "deg_paper": p.get("degenerate")})
     targets = []
     for dim, label, limit in TIME_TARGETS:
@@ -455,10 +456,11 @@ def write_markdown(path, rows, fits, comps, targets, micro, context):
     L.append("## Default vs paper")
     L.append("")
     if comps:
-        L.append("| model | facets | speedup (paper time / default time) | energy ratio (default / paper) | degenerate default / paper |")
-        L.append("|---|---:|---:|---:|---:|")
+        L.append("| model | facets | speedup (paper wall / default wall) | CPU time ratio | energy ratio (default / paper) | degenerate default / paper |")
+        L.append("|---|---:|---:|---:|---:|---:|")
         for c in comps:
-            L.append("| %s %s | %d | %.2fx | %s | %s / %s |" % (c["model"], c["size"], c["facets"], c["speedup"],
+            L.append("| %s %s | %d | %.2fx | %s | %s | %s / %s |" % (c["model"], c["size"], c["facets"], c["speedup"],
+                                                              fmt(c["cpu_speedup"], ".2f"),
                                                               fmt(c["energy_ratio"], ".4f"), c["deg_default"], c["deg_paper"]))
     else:
         L.append("No mesh was run with both solvers.")
