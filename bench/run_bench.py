@@ -207,6 +207,7 @@ def run_field(exe, msh, meta, solver, outdir, timeout, keep):
             row[ph + "_s"] = t.get(ph)
         row["facets"] = rep.get("facets", row["facets"])
         row["mbo_iterations"] = rep.get("mbo", {}).get("iterations", len(rep.get("iterations", [])))
+        row["mbo_stop"] = rep.get("mbo", {}).get("stop_reason")
         row["energy_final"] = rep.get("energy", {}).get("final")
         row["degenerate"] = rep.get("frames", {}).get("degenerate")
         if "solver" in rep:
@@ -366,7 +367,7 @@ def summarize(rows):
 # ---------------------------------------------------------------- outputs ------------
 
 CSV_FIELDS = ["model", "dim", "size", "facets", "solver", "status", "wall_s", "cpu_s", "load_1min"] + [p + "_s" for p in PHASES] + \
-             ["total_s", "mbo_iterations", "energy_final", "degenerate", "peak_rss_mb", "kb_per_facet",
+             ["total_s", "mbo_iterations", "mbo_stop", "energy_final", "degenerate", "peak_rss_mb", "kb_per_facet",
               "reported_rss_mb", "solver_reported"]
 
 
