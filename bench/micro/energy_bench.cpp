@@ -145,11 +145,11 @@ void BM_Energy3D_EvaluateValueOnly(benchmark::State& state) {
 }
 
 // 2D: h = 0.15, 0.06, 0.03 (about 5.9k, 37k, 150k triangles).
-// 3D: h = 0.2, 0.1, 0.05 (about 2.5k, 19k, 150k tets).
+// 3D: h = 0.2, 0.1, 0.07, 0.05 (about 2.7k, 19k, 55k, 148k tets).
 BENCHMARK(BM_Energy2D_EvaluateWithGradient)->Arg(150)->Arg(60)->Arg(30)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Energy2D_EvaluateValueOnly)->Arg(150)->Arg(60)->Arg(30)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Energy3D_EvaluateWithGradient)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Energy3D_EvaluateValueOnly)->Arg(200)->Arg(100)->Arg(50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Energy3D_EvaluateWithGradient)->Arg(200)->Arg(100)->Arg(70)->Arg(50)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Energy3D_EvaluateValueOnly)->Arg(200)->Arg(100)->Arg(70)->Arg(50)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
