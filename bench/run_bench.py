@@ -311,6 +311,12 @@ def summarize(rows):
     for dim, label, limit in TIME_TARGETS:
         rs = [r for r in ok_rows(rows, dim=dim, solver="default") if r["size"] == label]
         name = "%dD %s %s: whole run < %g s" % (dim, label, "triangles" if dim == 2 else "tets", limit)
+        timeouts = [r for r in rows if r["dim"] == dim and r["solver"] == "default" and r["size"] == label
+                    and r["status"].startswith("timeout")]
+        if timeouts:
+            targets.append((name, "missed", "; ".join("%s %d: > %.0f s (killed by the timeout)" %
+                                                      (r["model"], r["facets"], r["wall_s"]) for r in timeouts + rs)))
+            continue
         if not rs:
             targets.append((name, "not measured", ""))
             continue
@@ -617,7 +623,7 @@ def main():
     ap.add_argument("--timeout", type=int, default=3600, help="seconds before a run is killed (default 3600)")
     ap.add_argument("--no-micro", action="store_true", help="skip the micro-benchmarks")
     ap.add_argument("--resume", action="store_true",
-                    help="keep the successful runs of OUT/results.csv and run only the missing ones")
+                    help="keep the successful and timed-out runs of OUT/results.csv and run only the others")
     ap.add_argument("--report-only", action="store_true",
                     help="run nothing: rewrite results.md and scaling.png from OUT/results.csv (and micro.json)")
     ap.add_argument("--keep-outputs", action="store_true", help="keep each run's output folder under OUT/runs/")
@@ -662,8 +668,8 @@ def main():
     rows = []
     csv_path = os.path.join(outdir, "results.csv")
     if a.resume and os.path.exists(csv_path):
-        rows = [r for r in read_csv(csv_path) if r["status"] == "ok"]
-        log("resuming: %d runs kept from %s" % (len(rows), csv_path))
+        rows = [r for r in read_csv(csv_path) if r["status"] == "ok" or r["status"].startswith("timeout")]
+        log("resuming: %d runs kept from %s (successful or timed out; failed ones run again)" % (len(rows), csv_path))
     done = set((r["model"], r["size"], r["solver"]) for r in rows)
     t_start = time.monotonic()
     for model, dim, label, target in plan:
