@@ -182,6 +182,23 @@ def supports_solver_flag(exe):
     return "--solver" in r.stdout
 
 
+def trace_path(outdir, model, label, solver):
+    return os.path.join(outdir, "traces", "%s_%s_%s.json" % (model, label, solver))
+
+
+def seconds_to_reach(outdir, model, label, solver, energy):
+    """Optimize-clock seconds at which a run's MBO energy first fell to `energy`, or None."""
+    try:
+        with open(trace_path(outdir, model, label, solver)) as f:
+            trace = json.load(f)
+    except (OSError, ValueError):
+        return None
+    for sec, e in trace:
+        if e is not None and sec is not None and e <= energy:
+            return max(sec, 1e-6)
+    return None
+
+
 def run_field(exe, msh, meta, solver, outdir, timeout, keep):
     out = os.path.join(outdir, "runs", "%s_%s_%s" % (meta["model"], meta["label"], solver))
     cmd = [exe, "field", msh, "-o", out, "-q"]
@@ -215,6 +232,13 @@ def run_field(exe, msh, meta, solver, outdir, timeout, keep):
         mem = rep.get("memory", {})
         if isinstance(mem, dict) and "peak_rss_mb" in mem:
             row["reported_rss_mb"] = mem["peak_rss_mb"]
+        # The energy after each MBO iteration and when it was reached (optimize clock), to
+        # compare solvers at equal energy.
+        trace = [(it.get("seconds"), it.get("energy")) for it in rep.get("iterations", []) if "seconds" in it]
+        if trace:
+            os.makedirs(os.path.join(outdir, "traces"), exist_ok=True)
+            with open(trace_path(outdir, meta["model"], meta["label"], solver), "w") as f:
+                json.dump(trace, f)
     row["kb_per_facet"] = round(rss_kb / row["facets"], 3) if row["facets"] else None
     log("    %s, %.2f s wall, %.2f s CPU, %.0f MB" % (row["status"], wall, cpu, row["peak_rss_mb"]))
     if not keep and code == 0:
@@ -286,7 +310,7 @@ def fmt(v, spec):
         return str(v)
 
 
-def summarize(rows):
+def summarize(rows, outdir=None):
     """Returns (fits, comparison rows, target rows)."""
     fits = {}
     for dim in (2, 3):
@@ -303,8 +327,12 @@ def summarize(rows):
     for d in ok_rows(rows, solver="default"):
         for p in ok_rows(rows, solver="paper", model=d["model"], size=d["size"]):
             ratio = d["energy_final"] / p["energy_final"] if p.get("energy_final") else None
+            reach = None
+            if outdir and p.get("energy_final") and p.get("optimize_s"):
+                t = seconds_to_reach(outdir, d["model"], d["size"], "default", p["energy_final"] * (1 + ENERGY_TOLERANCE))
+                reach = float(p["optimize_s"]) / t if t else None
             comps.append({"model": d["model"], "size": d["size"], "facets": d["facets"],
-                          "speedup": p["wall_s"] / d["wall_s"], "energy_ratio": ratio,
+                          "speedup": p["wall_s"] / d["wall_s"], "energy_ratio": ratio, "reach_speedup": reach,
                           "cpu_speedup": p["cpu_s"] / d["cpu_s"] if p.get("cpu_s") and d.get("cpu_s") else None,
                           "deg_default": d.get("degenerate"), "deg_paper": p.get("degenerate")})
     targets = []
@@ -463,11 +491,11 @@ def write_markdown(path, rows, fits, comps, targets, micro, context):
     L.append("## Default vs paper")
     L.append("")
     if comps:
-        L.append("| model | facets | speedup (paper wall / default wall) | CPU time ratio | energy ratio (default / paper) | degenerate default / paper |")
-        L.append("|---|---:|---:|---:|---:|---:|")
+        L.append("| model | facets | speedup (paper wall / default wall) | CPU time ratio | optimize speedup to the paper's energy | energy ratio (default / paper) | degenerate default / paper |")
+        L.append("|---|---:|---:|---:|---:|---:|---:|")
         for c in comps:
-            L.append("| %s %s | %d | %.2fx | %s | %s | %s / %s |" % (c["model"], c["size"], c["facets"], c["speedup"],
-                                                              fmt(c["cpu_speedup"], ".2f"),
+            L.append("| %s %s | %d | %.2fx | %s | %s | %s | %s / %s |" % (c["model"], c["size"], c["facets"], c["speedup"],
+                                                              fmt(c["cpu_speedup"], ".2f"), fmt(c.get("reach_speedup"), ".1f"),
                                                               fmt(c["energy_ratio"], ".4f"), c["deg_default"], c["deg_paper"]))
     else:
         L.append("No mesh was run with both solvers.")
@@ -691,7 +719,7 @@ def main():
         micro = parse_micro(micro_json)  # from the earlier run
     else:
         micro = []
-    fits, comps, targets = summarize(rows)
+    fits, comps, targets = summarize(rows, outdir)
     context = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
                "machine": machine_info(), "build": build_info(), "has_solver": has_solver,
                "command": "scripts/bench " + " ".join(sys.argv[1:]),

@@ -130,6 +130,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     if (!std::isfinite(En)) throw NumericalError("MBO iteration " + std::to_string(it) + ": the energy became non-finite");
     return std::pair{Xn, En};
   };
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   auto report = [&](int it, double e, double prev) {
     if (opt.on_iteration) {
       opt.on_iteration(it, e, prev > 0 ? (prev - e) / prev : 0.0,
@@ -162,7 +163,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
       ++it;
       auto [Xn, En] = mbo_step(X, opt.tau, it);
       report(it, En, E);
-      R.iterations.push_back({it, En, opt.tau, inner, false});
+      R.iterations.push_back({it, En, opt.tau, inner, false, elapsed()});
       X = std::move(Xn);
       E = En;
       h.push_back(E);
@@ -186,7 +187,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     report(it, En, E);
     X = std::move(Xn);
     E = En;
-    R.iterations.push_back({it, E, opt.tau, inner, false});
+    R.iterations.push_back({it, E, opt.tau, inner, false, elapsed()});
     hist.push_back(E);
     if (E < Ebest) { Ebest = E; Xbest = X; }
     if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
@@ -213,7 +214,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     report(it, En, E);
     X = std::move(Xn);
     E = En;
-    R.iterations.push_back({it, E, tau, inner, true});
+    R.iterations.push_back({it, E, tau, inner, true, elapsed()});
     hist.push_back(E);
     if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
     if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }

@@ -60,6 +60,7 @@ struct MboIteration {
   double tau;       // tau used for the accepted step
   int inner_iterations;  // L-BFGS iterations, or CG iterations (Gauss-Newton)
   bool descend;     // false in the explore phase, true in the monotone descend phase
+  double seconds = 0;  // since the start of this optimization
 };
 
 // The state X holds `dim` components per direction; direction slot s is

@@ -48,18 +48,22 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   }
   P.boundary_slots = boundary_free_slots_3d(R.topo, R.constraints);
   Eigen::VectorXd X0 = pack_field_3d(R.initial);
+  double t_continuation = 0;
   if (opt.continuation > 0 && opt.continuation < 1 && opt.lambda > 0) {
     R.continuation_lambda = opt.continuation * opt.lambda;
     SmoothnessEnergy3D relaxed(pairs, R.mesh.num_facets(), R.continuation_lambda);
     P.energy = [&relaxed](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return relaxed.evaluate(X, g); };
     P.model = relaxed.model();
     R.continuation_mbo = optimize_mbo(X0, P, opt.mbo);
+    t_continuation = std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
     X0 = std::move(R.continuation_mbo.X);
     R.continuation_mbo.X = Eigen::VectorXd();
   }
   P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
   P.model = energy.model();
   R.mbo = optimize_mbo(X0, P, opt.mbo);
+  // Iteration times count from the start of the optimization, continuation included.
+  for (auto& it : R.mbo.iterations) it.seconds += t_continuation;
   // Energies are reported at the target lambda from the initial field on.
   R.mbo.initial_energy = energy.evaluate(pack_field_3d(R.initial), nullptr);
   R.field = unpack_field_3d(R.mbo.X);

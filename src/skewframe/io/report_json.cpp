@@ -19,7 +19,7 @@ nlohmann::json iterations_json(const std::vector<MboIteration>& iterations) {
   nlohmann::json its = nlohmann::json::array();
   for (const auto& it : iterations) {
     its.push_back({{"iteration", it.iteration}, {"energy", it.energy}, {"tau", it.tau},
-                   {"inner_iterations", it.inner_iterations},
+                   {"inner_iterations", it.inner_iterations}, {"seconds", it.seconds},
                    {"phase", it.descend ? "descend" : "explore"}});
   }
   return its;
