@@ -4,10 +4,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/io/read_mesh.h"  // detail::printable
 
 namespace skewframe {
 
@@ -145,56 +150,96 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
   return C;
 }
 
-void apply_user_constraints_2d(const std::string& path, const TriMesh2D& mesh,
+std::string read_constraints_file(const std::string& path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (!fs::exists(st)) throw InputError(path + ": no such constraints file");
+  if (fs::is_directory(st)) throw InputError(path + ": is a directory, not a constraints file");
+  if (!fs::is_regular_file(st)) throw InputError(path + ": the constraints file is not a regular file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open the constraints file: " + std::strerror(errno));
+  std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + ": read error in the constraints file");
+  return data;
+}
+
+std::vector<std::vector<std::string>> constraint_lines(std::string_view text) {
+  std::vector<std::vector<std::string>> lines;
+  std::size_t pos = 0;
+  while (pos <= text.size()) {
+    std::size_t eol = text.find('\n', pos);
+    if (eol == std::string_view::npos) eol = text.size();
+    std::string_view line = text.substr(pos, eol - pos);
+    if (const auto h = line.find('#'); h != std::string_view::npos) line = line.substr(0, h);
+    std::vector<std::string>& tok = lines.emplace_back();
+    std::size_t i = 0;
+    auto blank = [](char c) { return static_cast<unsigned char>(c) <= ' '; };  // NUL, CR, tabs too
+    while (i < line.size()) {
+      while (i < line.size() && blank(line[i])) ++i;
+      const std::size_t b = i;
+      while (i < line.size() && !blank(line[i])) ++i;
+      if (i > b) tok.emplace_back(line.substr(b, i - b));
+    }
+    if (eol == text.size()) break;
+    pos = eol + 1;
+  }
+  return lines;
+}
+
+void parse_user_constraints_2d(std::string_view text, const std::string& path, int num_facets,
                                Constraints2D& C) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the constraints file");
-  std::vector<char> seen(mesh.num_facets(), 0);
-  std::string line;
+  if (static_cast<int>(C.facets.size()) != num_facets) C.facets.resize(num_facets);
+  std::vector<char> seen(num_facets, 0);
   int lineno = 0;
   auto fail = [&](const std::string& what) {
     throw InputError(path + ": line " + std::to_string(lineno) + ": " + what);
   };
-  while (std::getline(in, line)) {
+  using detail::printable;
+  for (const std::vector<std::string>& tok : constraint_lines(text)) {
     ++lineno;
-    if (auto h = line.find('#'); h != std::string::npos) line.erase(h);
-    std::istringstream ls(line);
-    std::vector<std::string> tok;
-    for (std::string s; ls >> s;) tok.push_back(s);
     if (tok.empty()) continue;
-    if (tok.size() < 2 || tok.size() > 3) fail("expected 'facet_id angle_deg [angle_deg]'");
-    long long id;
+    if (tok.size() < 2 || tok.size() > 3) {
+      fail("expected 'facet_id angle_deg [angle_deg]' (got " + std::to_string(tok.size()) + " fields)");
+    }
+    long long id = 0;
     std::size_t used = 0;
     try {
       id = std::stoll(tok[0], &used);
     } catch (...) {
-      fail("facet id '" + tok[0] + "' is not an integer");
+      used = 0;
     }
-    if (used != tok[0].size()) fail("facet id '" + tok[0] + "' is not an integer");
-    if (id < 0 || id >= mesh.num_facets()) {
-      fail("facet id " + tok[0] + " out of range (the mesh has " + std::to_string(mesh.num_facets()) + " facets)");
+    if (used == 0 || used != tok[0].size()) fail("facet id '" + printable(tok[0]) + "' is not an integer");
+    if (id < 0 || id >= num_facets) {
+      fail("facet id " + printable(tok[0]) + " out of range (the mesh has " + std::to_string(num_facets) +
+           " facets, ids 0.." + std::to_string(num_facets - 1) + ")");
     }
-    if (seen[id]) fail("facet " + tok[0] + " is constrained twice");
+    if (seen[id]) fail("facet " + printable(tok[0]) + " is constrained twice");
     seen[id] = 1;
     FacetConstraint2D fc;
     fc.source = ConstraintSource::User;
     for (std::size_t k = 1; k < tok.size(); ++k) {
-      double a;
+      double a = 0;
       try {
         a = std::stod(tok[k], &used);
       } catch (...) {
-        fail("angle '" + tok[k] + "' is not a number");
+        used = 0;
       }
-      if (used != tok[k].size()) fail("angle '" + tok[k] + "' is not a number");
-      if (!std::isfinite(a)) fail("angle '" + tok[k] + "' is not finite");
+      if (used == 0 || used != tok[k].size()) fail("angle '" + printable(tok[k]) + "' is not a number");
+      if (!std::isfinite(a)) fail("angle '" + printable(tok[k]) + "' is not finite");
+      if (std::abs(a) > 1e6) fail("angle '" + printable(tok[k]) + "' is out of range (|angle| <= 1e6 deg)");
       fc.dir[fc.count++] = Vec2(std::cos(deg2rad(a)), std::sin(deg2rad(a)));
     }
     if (fc.count == 2 && line_gap(fc.dir[0], fc.dir[1]) < deg2rad(1.0)) {
-      fail("the two directions of facet " + tok[0] + " are parallel (closer than 1 deg)");
+      fail("the two directions of facet " + printable(tok[0]) + " are parallel (closer than 1 deg)");
     }
     C.facets[id] = fc;
   }
-  if (in.bad()) throw InputError(path + ": read error");
+}
+
+void apply_user_constraints_2d(const std::string& path, const TriMesh2D& mesh,
+                               Constraints2D& C) {
+  parse_user_constraints_2d(read_constraints_file(path), path, mesh.num_facets(), C);
 }
 
 }  // namespace skewframe

@@ -8,6 +8,7 @@
 #pragma once
 #include <array>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "skewframe/core/types.h"
@@ -62,5 +63,16 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
 // two directions closer than 1 deg (linearly dependent).
 void apply_user_constraints_2d(const std::string& path, const TriMesh2D& mesh,
                                Constraints2D& constraints);
+// The same on the text of such a file (`name` in messages; facets resized to
+// num_facets if needed). For tests and the fuzz target.
+void parse_user_constraints_2d(std::string_view text, const std::string& name, int num_facets,
+                               Constraints2D& constraints);
+
+// Reads a constraints file (2D or 3D). InputError "FILE: problem" when it is missing, a
+// directory, not a regular file or unreadable; an empty file is fine (no constraints).
+std::string read_constraints_file(const std::string& path);
+// Its lines split into blank-separated tokens ('#' comments removed; NUL, CR, tabs are
+// blanks), one entry per line, so that errors can name the line.
+std::vector<std::vector<std::string>> constraint_lines(std::string_view text);
 
 }  // namespace skewframe

@@ -26,6 +26,7 @@
 #include <unordered_map>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/io/read_mesh.h"  // detail::printable
 #include "skewframe/field/frame_field_3d.h"
 
 namespace skewframe {
@@ -264,24 +265,17 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
   return C;
 }
 
-void apply_user_constraints_3d(const std::string& path, const TetMesh& mesh, Constraints3D& C) {
-  const int nk = mesh.num_facets();
+void parse_user_constraints_3d(std::string_view text, const std::string& path, int nk, Constraints3D& C) {
   if (C.facets.empty()) C.facets.assign(nk, unconstrained());
   SKEWFRAME_CHECK(static_cast<int>(C.facets.size()) == nk);
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open the constraints file");
   std::vector<char> seen(nk, 0);
-  std::string line;
   int lineno = 0;
   auto fail = [&](const std::string& what) {
     throw InputError(path + ": line " + std::to_string(lineno) + ": " + what);
   };
-  while (std::getline(in, line)) {
+  using detail::printable;
+  for (const std::vector<std::string>& tok : constraint_lines(text)) {
     ++lineno;
-    if (auto h = line.find('#'); h != std::string::npos) line.erase(h);
-    std::istringstream ls(line);
-    std::vector<std::string> tok;
-    for (std::string s; ls >> s;) tok.push_back(s);
     if (tok.empty()) continue;
     const std::size_t numbers = tok.size() - 1;
     if (numbers != 3 && numbers != 6 && numbers != 9) {
@@ -295,9 +289,9 @@ void apply_user_constraints_3d(const std::string& path, const TetMesh& mesh, Con
     } catch (...) {
       used = 0;
     }
-    if (used == 0 || used != tok[0].size()) fail("facet id '" + tok[0] + "' is not an integer");
+    if (used == 0 || used != tok[0].size()) fail("facet id '" + printable(tok[0]) + "' is not an integer");
     if (id < 0 || id >= nk) {
-      fail("facet id " + tok[0] + " out of range (the mesh has " + std::to_string(nk) + " tets)");
+      fail("facet id " + printable(tok[0]) + " out of range (the mesh has " + std::to_string(nk) + " tets)");
     }
     const std::string tet = "tet " + std::to_string(id);
     if (seen[id]) fail(tet + " is constrained twice");
@@ -312,16 +306,17 @@ void apply_user_constraints_3d(const std::string& path, const TetMesh& mesh, Con
       } catch (...) {
         used = 0;
       }
-      if (used == 0 || used != s.size()) fail("'" + s + "' is not a number");
-      if (!std::isfinite(x[i])) fail("'" + s + "' is not finite");
+      if (used == 0 || used != s.size()) fail("'" + printable(s) + "' is not a number");
+      if (!std::isfinite(x[i])) fail("'" + printable(s) + "' is not finite");
     }
     for (std::size_t d = 0; d < numbers / 3; ++d) {
       const Vec3 v(x[3 * d], x[3 * d + 1], x[3 * d + 2]);
-      const double len = v.norm();
-      if (!(len > 0) || !std::isfinite(len)) {
+      // Scaled first: the norm of (1e300, 1e300, 0) would overflow.
+      const double scale = v.cwiseAbs().maxCoeff();
+      if (!(scale > 0)) {
         fail("direction " + std::to_string(d + 1) + " of " + tet + " is the zero vector");
       }
-      fc.dir[fc.count++] = v / len;
+      fc.dir[fc.count++] = (v / scale).normalized();
     }
     for (int a = 0; a < fc.count; ++a)
       for (int b = a + 1; b < fc.count; ++b)
@@ -339,7 +334,10 @@ void apply_user_constraints_3d(const std::string& path, const TetMesh& mesh, Con
     }
     C.facets[id] = fc;
   }
-  if (in.bad()) throw InputError(path + ": read error");
+}
+
+void apply_user_constraints_3d(const std::string& path, const TetMesh& mesh, Constraints3D& C) {
+  parse_user_constraints_3d(read_constraints_file(path), path, mesh.num_facets(), C);
 }
 
 }  // namespace skewframe

@@ -58,5 +58,8 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
 // dependent directions (line names the tet).
 void apply_user_constraints_3d(const std::string& path, const TetMesh& mesh,
                                Constraints3D& constraints);
+// The same on the text of such a file (`name` in messages), for num_facets tets.
+void parse_user_constraints_3d(std::string_view text, const std::string& name, int num_facets,
+                               Constraints3D& constraints);
 
 }  // namespace skewframe
