@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/mesh/tri_mesh.h"  // detail:: coordinate checks
 
 namespace skewframe {
 
@@ -71,6 +72,8 @@ TetMesh build_tet_mesh(const RawMesh& raw) {
       for (int j = i + 1; j < 4; ++j)
         if (t[i] == t[j]) fail(raw, "tet " + std::to_string(k) + " repeats a vertex");
   }
+  detail::check_coordinate_range(raw.source, m.vertices, m.raw_vertex);
+  detail::check_duplicate_points(raw.source, m.vertices, m.raw_vertex);
   const double diag = m.bbox_diagonal();
   if (!(diag > 0)) fail(raw, "all points coincide");
   const double min_volume = 1e-14 * diag * diag * diag;

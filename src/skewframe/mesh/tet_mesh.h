@@ -36,7 +36,9 @@ struct TetMesh {
 };
 
 // Throws InputError (naming raw.source) when there are no tets, an index is out of
-// range, a coordinate is not finite, a tet repeats a vertex or has (near) zero volume.
+// range, a coordinate is not finite, a tet repeats a vertex or has (near) zero volume,
+// two referenced points coincide (duplicate vertices) or coordinates are out of the
+// supported range (see planar_tri_mesh).
 TetMesh build_tet_mesh(const RawMesh& raw);
 
 }  // namespace skewframe

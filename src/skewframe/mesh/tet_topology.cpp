@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <string>
 
 #include "skewframe/core/errors.h"
 
@@ -29,6 +30,11 @@ int parity(const std::array<int, N>& v) {
   for (std::size_t i = 0; i < N; ++i)
     for (std::size_t j = i + 1; j < N; ++j) inv += v[i] > v[j];
   return inv & 1;
+}
+
+// A vertex as the input numbers it (0-based point index), for messages.
+std::string raw_id(const TetMesh& mesh, int v) {
+  return std::to_string(mesh.raw_vertex.empty() ? v : mesh.raw_vertex[v]);
 }
 
 constexpr int kEdgeLocal[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
@@ -70,9 +76,10 @@ TetTopology build_tet_topology(const TetMesh& mesh) {
       } else {
         auto& ft = T.face_tets[fid];
         if (ft[1] >= 0) {
-          throw InputError(mesh.source + ": non-manifold face between vertices " + std::to_string(s[0]) + ", " +
-                           std::to_string(s[1]) + " and " + std::to_string(s[2]) +
-                           " (shared by more than two tets)");
+          throw InputError(mesh.source + ": non-manifold face between vertices " + raw_id(mesh, s[0]) + ", " +
+                           raw_id(mesh, s[1]) + " and " + raw_id(mesh, s[2]) + " (tets " +
+                           std::to_string(ft[0]) + ", " + std::to_string(ft[1]) + " and " + std::to_string(k) +
+                           " share it)");
         }
         const int k0 = ft[0];
         int i0 = 0;

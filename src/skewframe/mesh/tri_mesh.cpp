@@ -2,7 +2,9 @@
 #include "skewframe/mesh/tri_mesh.h"
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <sstream>
 
 #include "skewframe/core/errors.h"
@@ -71,6 +73,54 @@ PlaneFrame fit_plane(const std::vector<Vec3>& pts) {
 
 }  // namespace
 
+namespace detail {
+
+void check_coordinate_range(const std::string& source, const std::vector<Vec3>& pts,
+                            const std::vector<int>& raw_ids) {
+  constexpr double kMax = 1e100, kMinExtent = 1e-100;
+  Vec3 lo = pts[0], hi = pts[0];
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    if (pts[i].cwiseAbs().maxCoeff() > kMax) {
+      std::ostringstream os;
+      os << source << ": point " << raw_ids[i] << " has a coordinate beyond 1e100 in magnitude ("
+         << pts[i].cwiseAbs().maxCoeff() << "); rescale the mesh";
+      throw InputError(os.str());
+    }
+    lo = lo.cwiseMin(pts[i]);
+    hi = hi.cwiseMax(pts[i]);
+  }
+  const double extent = (hi - lo).cwiseAbs().maxCoeff();
+  if (extent > 0 && extent < kMinExtent) {
+    std::ostringstream os;
+    os << source << ": the mesh is " << extent << " across, below the supported 1e-100; rescale the mesh";
+    throw InputError(os.str());
+  }
+}
+
+void check_duplicate_points(const std::string& source, const std::vector<Vec3>& pts,
+                            const std::vector<int>& raw_ids) {
+  std::vector<int> order(pts.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  auto less = [&](int a, int b) {
+    for (int k = 0; k < 3; ++k)
+      if (pts[a][k] != pts[b][k]) return pts[a][k] < pts[b][k];
+    return raw_ids[a] < raw_ids[b];
+  };
+  std::sort(order.begin(), order.end(), less);
+  for (std::size_t i = 1; i < order.size(); ++i) {
+    const int a = order[i - 1], b = order[i];
+    if (pts[a] == pts[b]) {
+      std::ostringstream os;
+      os << source << ": duplicate vertices: points " << raw_ids[a] << " and " << raw_ids[b]
+         << " are both at (" << pts[a].x() << ", " << pts[a].y() << ", " << pts[a].z()
+         << "); merge them (a slit needs a gap)";
+      throw InputError(os.str());
+    }
+  }
+}
+
+}  // namespace detail
+
 TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
   if (raw.triangles.empty()) {
     std::ostringstream os;
@@ -103,6 +153,8 @@ TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
       fail(raw, "triangle " + std::to_string(t) + " repeats a vertex");
     }
   }
+  detail::check_coordinate_range(raw.source, pts, m.raw_vertex);
+  detail::check_duplicate_points(raw.source, pts, m.raw_vertex);
   m.plane = fit_plane(pts);
   Vec3 lo = pts[0], hi = pts[0];
   for (const auto& p : pts) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
@@ -112,9 +164,16 @@ TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
   for (const auto& p : pts) worst = std::max(worst, std::abs((p - m.plane.origin).dot(m.plane.normal)));
   if (worst > opt.planarity_tolerance * diag) {
     std::ostringstream os;
-    os << "the triangles are not in one plane (a vertex lies " << worst
-       << " from the best-fit plane, bounding box diagonal " << diag
-       << "); only planar 2D domains are supported";
+    // Every edge shared by exactly two triangles: a closed surface, no boundary at all.
+    std::map<std::pair<int, int>, int> uses;
+    for (const auto& f : raw.triangles)
+      for (int k = 0; k < 3; ++k) ++uses[std::minmax(f[k], f[(k + 1) % 3])];
+    bool closed = true;
+    for (const auto& [e, n] : uses) closed = closed && n == 2;
+    os << (closed ? "the triangles form a closed surface with no boundary, not a planar domain"
+                  : "the triangles are not in one plane")
+       << " (a vertex lies " << worst << " from the best-fit plane, bounding box diagonal " << diag
+       << "); only planar 2D domains are supported (curved surfaces are not)";
     fail(raw, os.str());
   }
   m.vertices.reserve(pts.size());

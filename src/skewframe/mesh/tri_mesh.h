@@ -47,6 +47,18 @@ struct PlanarMeshOptions {
 // Builds the planar mesh. Throws InputError (naming raw.source) when there are no
 // triangles, an index is out of range, a coordinate is not finite, the triangles are
 // not coplanar, or a triangle has (near) zero area. Unreferenced points are dropped.
+// Also rejects two referenced points at the same position (duplicate vertices: they
+// would cut the domain open along a crack), coordinates beyond 1e100 in magnitude and
+// meshes less than 1e-100 across (areas would overflow or underflow); the message
+// says when non-planar triangles form a closed surface (no boundary).
 TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt = {});
+
+namespace detail {
+// Shared with build_tet_mesh; `raw_ids` name the points in messages.
+void check_coordinate_range(const std::string& source, const std::vector<Vec3>& pts,
+                            const std::vector<int>& raw_ids);
+void check_duplicate_points(const std::string& source, const std::vector<Vec3>& pts,
+                            const std::vector<int>& raw_ids);
+}  // namespace detail
 
 }  // namespace skewframe

@@ -2,6 +2,7 @@
 #include "skewframe/mesh/tri_topology.h"
 
 #include <numeric>
+#include <string>
 #include <unordered_map>
 
 #include "skewframe/core/errors.h"
@@ -14,6 +15,11 @@ int TriTopology::euler_characteristic() const {
 }
 
 namespace {
+// A vertex as the input numbers it (0-based point index), for messages.
+std::string raw_id(const TriMesh2D& mesh, int v) {
+  return std::to_string(mesh.raw_vertex.empty() ? v : mesh.raw_vertex[v]);
+}
+
 int find_root(std::vector<int>& p, int x) {
   while (p[x] != x) { p[x] = p[p[x]]; x = p[x]; }
   return x;
@@ -42,8 +48,9 @@ TriTopology build_tri_topology(const TriMesh2D& mesh) {
       } else {
         auto& et = T.edge_tris[e];
         if (et[1] >= 0) {
-          throw InputError(mesh.source + ": non-manifold edge between vertices " + std::to_string(lo) +
-                           " and " + std::to_string(hi) + " (shared by more than two triangles)");
+          throw InputError(mesh.source + ": non-manifold edge between vertices " + raw_id(mesh, lo) +
+                           " and " + raw_id(mesh, hi) + " (triangles " + std::to_string(et[0]) + ", " +
+                           std::to_string(et[1]) + " and " + std::to_string(t) + " share it)");
         }
         // Consistent orientation: the neighbour must run the edge the other way.
         const auto& g = mesh.triangles[et[0]];
@@ -69,7 +76,7 @@ TriTopology build_tri_topology(const TriMesh2D& mesh) {
     while (T.tri_edges[t][k] != e) ++k;
     const int a = f[k], b = f[(k + 1) % 3];  // domain on the left of a -> b
     if (next[a] >= 0) {
-      throw InputError(mesh.source + ": non-manifold vertex " + std::to_string(a) +
+      throw InputError(mesh.source + ": non-manifold vertex " + raw_id(mesh, a) +
                        " (the boundary touches itself there)");
     }
     next[a] = b;
