@@ -259,7 +259,11 @@ int run_field(FieldArgs a) {
   if (a.opt.mbo.window < 1) throw UsageError("--window must be >= 1");
   if (a.opt.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
   if (a.opt.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
-  return run_field_impl(a);
+  try {
+    return run_field_impl(a);
+  } catch (const NumericalError& e) {
+    throw NumericalError(a.input + ": " + e.what());  // name the input like every other error
+  }
 }
 
 int report_exception(std::exception_ptr e) {

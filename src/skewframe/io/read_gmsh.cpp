@@ -10,7 +10,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 #include <iostream>
@@ -280,10 +282,118 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
     s.replace(pos, from.size(), to);
 }
 
+// Counts declared by a .msh file, checked against its size before gmsh sees it: gmsh
+// allocates what the section headers declare, so a 200-byte file declaring 1e8 nodes
+// would take gigabytes. Checked: the counts on the first line of $Nodes, $Elements,
+// $Entities, $PartitionedEntities, $PhysicalNames, $Periodic and $*Data (ASCII, and the
+// ASCII counts of binary 2.2 files; the binary 4.x headers too). Each declared item
+// needs at least 2 bytes (ASCII) or 8 bytes (binary) of what follows. A file without
+// $MeshFormat is left to gmsh (which rejects or reads the old 1.0 format).
+void check_msh_counts(const std::string& path) {
+  const std::string data = read_file_contents(path);
+  struct Line {
+    std::size_t begin, end;  // [begin, end) without the newline (and a trailing CR)
+  };
+  auto line_at = [&](std::size_t pos) {
+    std::size_t e = data.find('\n', pos);
+    if (e == std::string::npos) e = data.size();
+    std::size_t t = e;
+    while (t > pos && (data[t - 1] == '\r' || data[t - 1] == ' ' || data[t - 1] == '\t')) --t;
+    return Line{pos, t};
+  };
+  auto text = [&](const Line& l) { return std::string_view(data).substr(l.begin, l.end - l.begin); };
+  auto next_line = [&](const Line& l) {
+    const std::size_t e = data.find('\n', l.end);
+    return e == std::string::npos ? data.size() : e + 1;
+  };
+  auto line_number = [&](std::size_t pos) {
+    return 1 + static_cast<long long>(std::count(data.begin(), data.begin() + static_cast<long>(pos), '\n'));
+  };
+  std::size_t start = data.find_first_not_of(" \t\r\n");
+  if (start == std::string::npos) throw InputError(path + ": file is empty (only blanks)");
+  const Line first = line_at(start);
+  if (text(first) != "$MeshFormat") return;
+  const Line fmt = line_at(next_line(first));
+  double version = 0;
+  int file_type = 0, data_size = 8;
+  {
+    std::istringstream is{std::string(text(fmt))};
+    if (!(is >> version >> file_type >> data_size))
+      throw InputError(path + ": line " + std::to_string(line_number(fmt.begin)) +
+                       ": expected 'version file-type data-size' after $MeshFormat");
+  }
+  const bool binary = file_type != 0;
+  const bool v4 = version >= 4;
+  bool swap = false;
+  if (binary) {
+    const std::size_t p = next_line(fmt);
+    if (p + 4 <= data.size()) {
+      std::uint32_t one = 0;
+      std::memcpy(&one, data.data() + p, 4);
+      swap = one == 0x01000000u;
+    }
+  }
+  const std::size_t dsize = data_size == 4 ? 4 : 8;
+  auto fail_count = [&](std::size_t pos, const std::string& section, unsigned long long n, const char* what) {
+    throw InputError(path + ": line " + std::to_string(line_number(pos)) + ": " + section + " declares " +
+                     std::to_string(n) + " " + what + ", more than the rest of the file can hold (truncated file?)");
+  };
+  static const char* const kSections[] = {"$Nodes", "$Elements", "$Entities", "$PartitionedEntities",
+                                          "$PhysicalNames", "$Periodic", "$NodeData", "$ElementData",
+                                          "$ElementNodeData", "$GhostElements", "$Parametrizations"};
+  for (std::size_t pos = next_line(fmt); pos < data.size();) {
+    const Line l = line_at(pos);
+    pos = next_line(l);
+    if (l.end == l.begin || data[l.begin] != '$') continue;
+    const std::string_view name = text(l);
+    if (std::find_if(std::begin(kSections), std::end(kSections), [&](const char* k) { return name == k; }) ==
+        std::end(kSections))
+      continue;
+    const std::size_t left = data.size() - std::min(pos, data.size());
+    const bool binary_header = binary && v4 && (name == "$Nodes" || name == "$Elements" || name == "$Entities" ||
+                                                name == "$PartitionedEntities" || name == "$GhostElements");
+    std::vector<unsigned long long> counts;
+    if (binary_header) {
+      // numEntityBlocks numItems minTag maxTag ($Entities: four counts), as size_t.
+      const std::size_t k = name == "$Entities" ? 4 : 2;
+      for (std::size_t i = 0; i < k && pos + (i + 1) * dsize <= data.size(); ++i) {
+        unsigned char b[8] = {};
+        std::memcpy(b, data.data() + pos + i * dsize, dsize);
+        if (swap) std::reverse(b, b + dsize);
+        unsigned long long v = 0;
+        for (std::size_t j = dsize; j-- > 0;) v = (v << 8) | b[j];
+        counts.push_back(v);
+      }
+    } else {
+      std::istringstream is{std::string(text(line_at(pos)))};
+      for (std::string tok; counts.size() < 4 && is >> tok;) {
+        if (tok.empty() || tok.find_first_not_of("0123456789") != std::string::npos) break;
+        counts.push_back(tok.size() > 19 ? ~0ULL : std::stoull(tok));
+      }
+      if (!v4 || name == "$PhysicalNames" || name == "$Periodic" || name == "$NodeData" ||
+          name == "$ElementData" || name == "$ElementNodeData")
+        counts.resize(std::min<std::size_t>(counts.size(), 1));  // one count
+      else if (name != "$Entities" && name != "$PartitionedEntities")
+        counts.resize(std::min<std::size_t>(counts.size(), 2));  // blocks, items (then tags)
+    }
+    const std::size_t per_item = binary ? 8 : 2;
+    for (std::size_t i = 0; i < counts.size(); ++i) {
+      const bool blocks = v4 && counts.size() >= 2 && i == 0 && name != "$Entities" && name != "$PartitionedEntities";
+      const char* what = blocks ? "entity blocks"
+                         : name == "$Nodes" ? "nodes"
+                         : name == "$Elements" ? "elements"
+                         : name == "$Entities" ? "entities"
+                                               : "entries";
+      if (counts[i] > left / per_item) fail_count(binary_header ? l.begin : pos, std::string(name), counts[i], what);
+    }
+  }
+}
+
 }  // namespace
 
 RawMesh read_msh(const std::string& path) {
   check_input_file(path);
+  check_msh_counts(path);
   GmshSession session;
   RawMesh mesh;
   run_gmsh(session, path, "read", [&] {
