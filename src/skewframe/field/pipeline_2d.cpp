@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/mesh/components.h"
 
 namespace skewframe {
 
@@ -19,6 +20,43 @@ struct Stopwatch {
     return s;
   }
 };
+// The MBO of each connected component on its own (components.h): the same energy,
+// since it is a sum over adjacent pairs, but the stop rule and the explore phase's best
+// iterate hold per component. The field starts from R.initial and R.constraints.
+MboResult2D optimize_by_component_2d(FieldResult2D& R, const FieldOptions2D& opt) {
+  MboResult2D M;
+  M.field = R.initial;
+  std::vector<std::vector<MboIteration>> histories;
+  std::vector<double> finals;
+  for (const Component2D& c : split_components_2d(R.mesh, R.topo)) {
+    const TriTopology topo = build_tri_topology(c.mesh);
+    Constraints2D C;
+    FrameField2D start;
+    for (int f : c.facets) {
+      C.facets.push_back(R.constraints.facets[f]);
+      start.ub.push_back(R.initial.ub[f]);
+      start.vb.push_back(R.initial.vb[f]);
+    }
+    const auto pairs = facet_pairs_2d(c.mesh, topo, opt.weights);
+    const SmoothnessEnergy2D energy(pairs, c.mesh.num_facets(), opt.lambda, opt.fourier);
+    MboResult2D r = optimize_mbo_2d(start, energy, boundary_free_slots_2d(topo, C), C, opt.mbo);
+    for (std::size_t i = 0; i < c.facets.size(); ++i) {
+      M.field.ub[c.facets[i]] = r.field.ub[i];
+      M.field.vb[c.facets[i]] = r.field.vb[i];
+    }
+    M.initial_energy += r.initial_energy;
+    M.final_energy += r.final_energy;
+    M.rejected_steps += r.rejected_steps;
+    R.component_solves.push_back({c.mesh.num_facets(), r.initial_energy, r.final_energy,
+                                  static_cast<int>(r.iterations.size()), r.stop_reason});
+    histories.push_back(std::move(r.iterations));
+    finals.push_back(r.final_energy);
+  }
+  M.iterations = merge_iterations(histories, finals);
+  M.stop_reason = merge_stop_reasons(R.component_solves);
+  return M;
+}
+
 }  // namespace
 
 FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& opt) {
@@ -43,8 +81,14 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& opt) {
   R.initial_bands = energy.bands(pack_field_2d(R.initial));
   R.timings_s["init"] = sw.lap();
 
-  const auto bslots = boundary_free_slots_2d(R.topo, R.constraints);
-  R.mbo = optimize_mbo_2d(R.initial, energy, bslots, R.constraints, opt.mbo);
+  if (R.topo.num_components > 1) {
+    R.mbo = optimize_by_component_2d(R, opt);
+  } else {
+    const auto bslots = boundary_free_slots_2d(R.topo, R.constraints);
+    R.mbo = optimize_mbo_2d(R.initial, energy, bslots, R.constraints, opt.mbo);
+    R.component_solves = {{R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
+                           static_cast<int>(R.mbo.iterations.size()), R.mbo.stop_reason}};
+  }
   R.field = R.mbo.field;
   R.timings_s["optimize"] = sw.lap();
 

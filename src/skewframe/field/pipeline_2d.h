@@ -8,6 +8,7 @@
 
 #include "skewframe/analysis/frame_stats_2d.h"
 #include "skewframe/analysis/singularities_2d.h"
+#include "skewframe/field/component_solve.h"
 #include "skewframe/field/constraints_2d.h"
 #include "skewframe/field/energy_2d.h"
 #include "skewframe/field/init_2d.h"
@@ -38,6 +39,9 @@ struct FieldResult2D {
   std::vector<Singularity2D> singularities;
   FrameStats2D stats;
   std::map<std::string, double> timings_s;  // constraints, init, optimize, analysis
+  // One entry per connected component, each optimized on its own (mbo then sums their
+  // energies and merges their histories, see component_solve.h).
+  std::vector<ComponentSolve> component_solves;
 };
 
 FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& opt);

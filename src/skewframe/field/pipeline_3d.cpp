@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/mesh/components.h"
 
 namespace skewframe {
 
@@ -17,6 +18,42 @@ double lap(std::chrono::steady_clock::time_point& t) {
   t = now;
   return s;
 }
+struct MboStages3D {
+  MboResult continuation, final;  // X cleared in both
+  FrameField3D field;
+};
+
+// The MBO of one mesh (the whole domain, or one component): at continuation_lambda
+// first when it is > 0, then at opt.lambda; final.initial_energy is the energy of
+// `initial` at opt.lambda.
+MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Constraints3D& C,
+                       const FrameField3D& initial, const FieldOptions3D& opt, double continuation_lambda) {
+  const auto pairs = facet_pairs_3d(mesh, topo, opt.weights);
+  const SmoothnessEnergy3D energy(pairs, mesh.num_facets(), opt.lambda);
+  MboStages3D S;
+  MboProblem P;
+  P.dim = 3;
+  for (int k = 0; k < mesh.num_facets(); ++k) {
+    for (int i = C.facets[k].count; i < 3; ++i) P.free_slots.push_back(3 * k + i);
+  }
+  P.boundary_slots = boundary_free_slots_3d(topo, C);
+  Eigen::VectorXd X0 = pack_field_3d(initial);
+  if (continuation_lambda > 0) {
+    const SmoothnessEnergy3D relaxed(pairs, mesh.num_facets(), continuation_lambda);
+    P.energy = [&relaxed](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return relaxed.evaluate(X, g); };
+    S.continuation = optimize_mbo(X0, P, opt.mbo);
+    X0 = std::move(S.continuation.X);
+    S.continuation.X = Eigen::VectorXd();
+  }
+  P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
+  S.final = optimize_mbo(X0, P, opt.mbo);
+  // Energies are reported at the target lambda from the initial field on.
+  S.final.initial_energy = energy.evaluate(pack_field_3d(initial), nullptr);
+  S.field = unpack_field_3d(S.final.X);
+  S.final.X = Eigen::VectorXd();
+  return S;
+}
+
 }  // namespace
 
 FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
@@ -41,27 +78,47 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   R.initial_bands = energy.bands(pack_field_3d(R.initial));
   R.timings_s["init"] = lap(t);
 
-  MboProblem P;
-  P.dim = 3;
-  for (int k = 0; k < R.mesh.num_facets(); ++k) {
-    for (int i = R.constraints.facets[k].count; i < 3; ++i) P.free_slots.push_back(3 * k + i);
-  }
-  P.boundary_slots = boundary_free_slots_3d(R.topo, R.constraints);
-  Eigen::VectorXd X0 = pack_field_3d(R.initial);
-  if (opt.continuation > 0 && opt.continuation < 1 && opt.lambda > 0) {
+  if (opt.continuation > 0 && opt.continuation < 1 && opt.lambda > 0)
     R.continuation_lambda = opt.continuation * opt.lambda;
-    SmoothnessEnergy3D relaxed(pairs, R.mesh.num_facets(), R.continuation_lambda);
-    P.energy = [&relaxed](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return relaxed.evaluate(X, g); };
-    R.continuation_mbo = optimize_mbo(X0, P, opt.mbo);
-    X0 = std::move(R.continuation_mbo.X);
-    R.continuation_mbo.X = Eigen::VectorXd();
+  if (R.topo.num_components > 1) {
+    // Each connected component on its own (components.h), merged back.
+    std::vector<std::vector<MboIteration>> histories, cont_histories;
+    std::vector<double> finals, cont_finals;
+    R.field = R.initial;
+    for (const Component3D& c : split_components_3d(R.mesh, R.topo)) {
+      const TetTopology topo = build_tet_topology(c.mesh);
+      Constraints3D C;
+      FrameField3D start;
+      for (int k : c.facets) {
+        C.facets.push_back(R.constraints.facets[k]);
+        start.dirs.push_back(R.initial.dirs[k]);
+      }
+      MboStages3D s = run_mbo_3d(c.mesh, topo, C, start, opt, R.continuation_lambda);
+      for (std::size_t i = 0; i < c.facets.size(); ++i) R.field.dirs[c.facets[i]] = s.field.dirs[i];
+      R.mbo.initial_energy += s.final.initial_energy;
+      R.mbo.final_energy += s.final.final_energy;
+      R.mbo.rejected_steps += s.final.rejected_steps;
+      R.continuation_mbo.initial_energy += s.continuation.initial_energy;
+      R.continuation_mbo.final_energy += s.continuation.final_energy;
+      R.continuation_mbo.rejected_steps += s.continuation.rejected_steps;
+      R.component_solves.push_back({c.mesh.num_facets(), s.final.initial_energy, s.final.final_energy,
+                                    static_cast<int>(s.final.iterations.size()), s.final.stop_reason});
+      histories.push_back(std::move(s.final.iterations));
+      finals.push_back(s.final.final_energy);
+      cont_histories.push_back(std::move(s.continuation.iterations));
+      cont_finals.push_back(s.continuation.final_energy);
+    }
+    R.mbo.iterations = merge_iterations(histories, finals);
+    R.mbo.stop_reason = merge_stop_reasons(R.component_solves);
+    R.continuation_mbo.iterations = merge_iterations(cont_histories, cont_finals);
+  } else {
+    MboStages3D s = run_mbo_3d(R.mesh, R.topo, R.constraints, R.initial, opt, R.continuation_lambda);
+    R.mbo = std::move(s.final);
+    R.continuation_mbo = std::move(s.continuation);
+    R.field = std::move(s.field);
+    R.component_solves = {{R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
+                           static_cast<int>(R.mbo.iterations.size()), R.mbo.stop_reason}};
   }
-  P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
-  R.mbo = optimize_mbo(X0, P, opt.mbo);
-  // Energies are reported at the target lambda from the initial field on.
-  R.mbo.initial_energy = energy.evaluate(pack_field_3d(R.initial), nullptr);
-  R.field = unpack_field_3d(R.mbo.X);
-  R.mbo.X = Eigen::VectorXd();
   R.timings_s["optimize"] = lap(t);
 
   const Eigen::VectorXd X = pack_field_3d(R.field);

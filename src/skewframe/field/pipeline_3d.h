@@ -7,6 +7,7 @@
 
 #include "skewframe/analysis/frame_stats_3d.h"
 #include "skewframe/analysis/singular_edges_3d.h"
+#include "skewframe/field/component_solve.h"
 #include "skewframe/field/constraints_3d.h"
 #include "skewframe/field/energy_3d.h"
 #include "skewframe/field/init_3d.h"
@@ -53,6 +54,9 @@ struct FieldResult3D {
   SingularEdges3D singular;
   FrameStats3D stats;
   std::map<std::string, double> timings_s;
+  // One entry per connected component, each optimized on its own (mbo and
+  // continuation_mbo then sum their energies and merge their histories).
+  std::vector<ComponentSolve> component_solves;
 };
 
 FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt);

@@ -31,6 +31,14 @@ nlohmann::json timings_json(const std::map<std::string, double>& t) {
   return tm;
 }
 
+nlohmann::json component_solves_json(const std::vector<ComponentSolve>& solves) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& c : solves)
+    list.push_back({{"facets", c.facets}, {"initial_energy", c.initial_energy}, {"final_energy", c.final_energy},
+                    {"iterations", c.iterations}, {"stop_reason", c.stop_reason}});
+  return list;
+}
+
 // iterations, mbo and timings_s: the same keys in 2D and 3D.
 void add_run(nlohmann::json& j, const std::vector<MboIteration>& iterations, int rejected,
              const std::string& stop_reason, const std::map<std::string, double>& timings) {
@@ -49,6 +57,7 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   j["facets"] = R.mesh.num_facets();
   j["vertices"] = R.mesh.num_vertices();
   j["components"] = R.topo.num_components;
+  j["component_solves"] = component_solves_json(R.component_solves);
   j["boundary_loops"] = R.topo.boundary_loops.size();
   j["parameters"] = parameters;
   j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
@@ -87,6 +96,7 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
   j["facets"] = R.mesh.num_facets();
   j["vertices"] = R.mesh.num_vertices();
   j["components"] = R.topo.num_components;
+  j["component_solves"] = component_solves_json(R.component_solves);
   j["boundary_faces"] = R.topo.boundary_faces.size();
   j["reoriented_tets"] = R.mesh.reoriented;
   j["parameters"] = parameters;
