@@ -7,6 +7,13 @@ add_library(skewframe_test_support STATIC ${TEST_SUPPORT_SOURCES})
 target_include_directories(skewframe_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skewframe_test_support PUBLIC skewframe_lib GTest::gtest)
 
+# Sanitized builds run several times slower.
+if(SKEWFRAME_SANITIZE)
+  set(SKEWFRAME_TEST_TIMEOUT 3000)
+else()
+  set(SKEWFRAME_TEST_TIMEOUT 600)
+endif()
+
 # One test executable per test file: tests/<stage>/<name>_test.cpp.
 file(GLOB_RECURSE TEST_SOURCES CONFIGURE_DEPENDS */*_test.cpp)
 foreach(src ${TEST_SOURCES})
@@ -17,5 +24,5 @@ foreach(src ${TEST_SOURCES})
     SKEWFRAME_CLI="$<TARGET_FILE:skewframe>"
     SKEWFRAME_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(${name} skewframe)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${SKEWFRAME_TEST_TIMEOUT})
 endforeach()
