@@ -37,17 +37,16 @@ std::string one_line(const std::string& s) {
 constexpr const char* kQuietOptions[] = {"General.Terminal", "General.Verbosity",
                                          "General.AbortOnError"};
 
-// gmsh 4.8 has no isInitialized(): after finalize() its API functions throw, and before
-// the first initialize() there is no model, while an initialized gmsh always has one.
-bool initialized_elsewhere() {
-  try {
-    std::vector<std::string> models;
-    gmsh::model::list(models);
-    return !models.empty();
-  } catch (...) {
-    return false;
-  }
+// gmsh 4.8 has no isInitialized(), and probing with another API call before
+// initialize() is not safe: its "Gmsh has not been initialized" error may end the
+// process (exit(1) from inside gmsh, depending on uninitialized state). So code that
+// initializes gmsh itself says so (GmshSession::set_initialized_elsewhere).
+bool& initialized_elsewhere_flag() {
+  static bool flag = false;  // guarded by gmsh_mutex()
+  return flag;
 }
+
+bool initialized_elsewhere() { return initialized_elsewhere_flag(); }
 
 }  // namespace
 
@@ -90,6 +89,11 @@ GmshSession::~GmshSession() {
     }
   } catch (...) {
   }
+}
+
+void GmshSession::set_initialized_elsewhere(bool initialized) {
+  const std::lock_guard<std::recursive_mutex> lock(gmsh_mutex());
+  initialized_elsewhere_flag() = initialized;
 }
 
 std::vector<std::string> GmshSession::errors() const {

@@ -2,9 +2,11 @@
 // The outermost session initializes gmsh quietly (no terminal output, errors only,
 // errors logged instead of thrown or printed, no user config files) and finalizes it
 // when it ends, so options set by one file or reader never leak into the next one and a
-// failed read cannot leave gmsh in a broken state. If gmsh was already initialized by
-// code outside any session, the session uses it, makes it quiet for its lifetime and
-// restores those options instead of finalizing. Sessions on other threads wait; nested
+// failed read cannot leave gmsh in a broken state. Code that initializes gmsh itself
+// calls set_initialized_elsewhere(true) (and false after its finalize()); sessions then
+// use that gmsh, make it quiet for their lifetime and restore those options instead of
+// finalizing. (gmsh 4.8 cannot be asked whether it is initialized: any API call before
+// initialize() may exit the process.) Sessions on other threads wait; nested
 // sessions on the same thread share the outer one.
 // Any code calling gmsh:: functions should hold a GmshSession while doing so.
 #pragma once
@@ -20,6 +22,7 @@ class GmshSession {
   GmshSession();
   ~GmshSession();
   GmshSession(const GmshSession&) = delete;
+  static void set_initialized_elsewhere(bool initialized);
   GmshSession& operator=(const GmshSession&) = delete;
 
   // Error messages gmsh logged since this session started, oldest first, without the

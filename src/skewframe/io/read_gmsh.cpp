@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -289,8 +290,14 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
 // ASCII counts of binary 2.2 files; the binary 4.x headers too). Each declared item
 // needs at least 2 bytes (ASCII) or 8 bytes (binary) of what follows. A file without
 // $MeshFormat is left to gmsh (which rejects or reads the old 1.0 format).
-void check_msh_counts(const std::string& path) {
-  const std::string data = read_file_contents(path);
+struct MshHeader {
+  bool found = false;  // a $MeshFormat header
+  double version = 0;
+  bool binary = false, swap = false;
+  std::size_t dsize = 8;
+};
+
+MshHeader check_msh_counts(const std::string& path, const std::string& data) {
   struct Line {
     std::size_t begin, end;  // [begin, end) without the newline (and a trailing CR)
   };
@@ -312,7 +319,7 @@ void check_msh_counts(const std::string& path) {
   std::size_t start = data.find_first_not_of(" \t\r\n");
   if (start == std::string::npos) throw InputError(path + ": file is empty (only blanks)");
   const Line first = line_at(start);
-  if (text(first) != "$MeshFormat") return;
+  if (text(first) != "$MeshFormat") return {};
   const Line fmt = line_at(next_line(first));
   double version = 0;
   int file_type = 0, data_size = 8;
@@ -387,17 +394,202 @@ void check_msh_counts(const std::string& path) {
       if (counts[i] > left / per_item) fail_count(binary_header ? l.begin : pos, std::string(name), counts[i], what);
     }
   }
+  return {true, version, binary, swap, dsize};
 }
+
+// Walks the $Entities, $Nodes and $Elements sections of a 4.1 file, and the binary
+// element blocks of a 2.2 file, checking every count gmsh will allocate for (physical
+// and bounding tags of entities, nodes and elements per block) against the bytes left;
+// needs a GmshSession (element types' node counts). ASCII and binary (either byte
+// order). Stops quietly at anything it does not know, leaving the rest to gmsh.
+class MshWalker {
+ public:
+  MshWalker(const std::string& path, const std::string& data, bool binary, bool swap, std::size_t dsize)
+      : path_(path), data_(data), binary_(binary), swap_(swap), dsize_(dsize) {}
+
+  void walk(double version) {
+    if (version >= 4.1) {
+      if (seek("$Entities")) entities();
+      if (seek("$Nodes")) nodes();
+      if (seek("$Elements")) elements();
+    } else if (version >= 2 && version < 3 && binary_) {
+      if (seek("$Elements")) elements_22();
+    }
+  }
+
+ private:
+  // Positions pos_ after the line "$name"; false when there is none.
+  bool seek(const char* name) {
+    const std::string key = std::string("\n") + name;
+    for (std::size_t p = data_.find(key); p != std::string::npos; p = data_.find(key, p + 1)) {
+      std::size_t e = p + key.size();
+      while (e < data_.size() && (data_[e] == '\r' || data_[e] == ' ')) ++e;
+      if (e < data_.size() && data_[e] == '\n') {
+        section_ = name;
+        pos_ = e + 1;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  [[noreturn]] void fail(const std::string& problem) const {
+    std::string where = path_ + ": ";
+    if (!binary_) where += "line " + std::to_string(1 + std::count(data_.begin(), data_.begin() + static_cast<long>(std::min(pos_, data_.size())), '\n')) + ": ";
+    throw InputError(where + section_ + ": " + problem);
+  }
+
+  std::size_t left() const { return pos_ < data_.size() ? data_.size() - pos_ : 0; }
+
+  std::string_view token() {
+    while (pos_ < data_.size() && static_cast<unsigned char>(data_[pos_]) <= ' ') ++pos_;
+    const std::size_t b = pos_;
+    while (pos_ < data_.size() && static_cast<unsigned char>(data_[pos_]) > ' ') ++pos_;
+    if (b == pos_) fail("unexpected end of file (truncated file?)");
+    return std::string_view(data_).substr(b, pos_ - b);
+  }
+
+  unsigned long long raw(std::size_t width) {
+    if (left() < width) fail("unexpected end of file in binary data (truncated file?)");
+    unsigned char b[8] = {};
+    std::memcpy(b, data_.data() + pos_, width);
+    pos_ += width;
+    if (swap_) std::reverse(b, b + width);
+    unsigned long long v = 0;
+    for (std::size_t j = width; j-- > 0;) v = (v << 8) | b[j];
+    return v;
+  }
+
+  long long integer(const char* what) {
+    if (binary_) return static_cast<std::int32_t>(static_cast<std::uint32_t>(raw(4)));
+    const std::string_view t = token();
+    long long v = 0;
+    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
+    if (ec != std::errc() || ptr != t.data() + t.size())
+      fail(std::string("expected an integer (") + what + "), got '" + detail::printable(t) + "'");
+    return v;
+  }
+
+  // A count of `what` whose items take at least `bytes` each (binary) or 2 (ASCII).
+  unsigned long long count(const char* what, std::size_t bytes, bool size_t_field = true) {
+    unsigned long long n = 0;
+    if (binary_) {
+      n = raw(size_t_field ? dsize_ : 4);
+      if (!size_t_field && n > 0x7fffffffULL) fail(std::string("negative ") + what + " count");
+    } else {
+      const long long v = integer(what);
+      if (v < 0) fail(std::string("negative ") + what + " count " + std::to_string(v));
+      n = static_cast<unsigned long long>(v);
+    }
+    const std::size_t each = binary_ ? std::max<std::size_t>(bytes, 1) : 2;
+    if (n > left() / each)
+      fail(std::to_string(n) + " " + what + " declared, more than the rest of the file can hold (truncated file?)");
+    return n;
+  }
+
+  void skip(unsigned long long n, std::size_t width) {  // n values of `width` bytes
+    if (binary_) {
+      if (n > left() / width) fail("unexpected end of file in binary data (truncated file?)");
+      pos_ += static_cast<std::size_t>(n) * width;
+    } else {
+      for (unsigned long long i = 0; i < n; ++i) token();
+    }
+  }
+
+  void entities() {
+    unsigned long long n[4];
+    for (int d = 0; d < 4; ++d) n[d] = count("entities", 4 + 3 * 8 + dsize_);
+    for (int d = 0; d < 4; ++d) {
+      for (unsigned long long i = 0; i < n[d]; ++i) {
+        integer("entity tag");
+        skip(d == 0 ? 3 : 6, 8);
+        skip(count("physical tags", 4), 4);
+        if (d > 0) skip(count("bounding entities", 4), 4);
+      }
+    }
+  }
+
+  void nodes() {
+    const unsigned long long blocks = count("node blocks", 3 * 4 + dsize_);
+    count("nodes", dsize_ + 3 * 8);
+    skip(2, dsize_);  // min and max tag
+    for (unsigned long long b = 0; b < blocks; ++b) {
+      const long long dim = integer("entity dimension");
+      integer("entity tag");
+      const long long parametric = integer("parametric flag");
+      if (dim < 0 || dim > 3) fail("entity dimension " + std::to_string(dim) + " (expected 0 to 3)");
+      const std::size_t coords = 3 + (parametric ? static_cast<std::size_t>(dim) : 0);
+      const unsigned long long n = count("nodes in a block", dsize_ + coords * 8);
+      skip(n, dsize_);
+      skip(n * coords, 8);
+    }
+  }
+
+  int nodes_per_element(long long type) {
+    std::string name;
+    int dim = 0, order = 0, nodes = 0, primary = 0;
+    std::vector<double> local;
+    try {
+      gmsh::model::mesh::getElementProperties(static_cast<int>(type), name, dim, order, nodes, local, primary);
+    } catch (...) {
+      nodes = 0;
+    }
+    if (type <= 0 || type > 1000 || nodes <= 0) fail("unknown element type " + std::to_string(type));
+    return nodes;
+  }
+
+  void elements() {
+    const unsigned long long blocks = count("element blocks", 3 * 4 + dsize_);
+    count("elements", 2 * dsize_);
+    skip(2, dsize_);
+    for (unsigned long long b = 0; b < blocks; ++b) {
+      integer("entity dimension");
+      integer("entity tag");
+      const int nodes = nodes_per_element(integer("element type"));
+      const unsigned long long n = count("elements in a block", (1 + nodes) * dsize_);
+      skip(n * (1 + nodes), dsize_);
+    }
+  }
+
+  // 2.2 binary: "N" in ASCII, then blocks (type, count, tags) of int32 headers.
+  void elements_22() {
+    const bool was = binary_;
+    binary_ = false;
+    const long long total = integer("element count");
+    binary_ = was;
+    while (pos_ < data_.size() && (data_[pos_] == '\n' || data_[pos_] == '\r')) ++pos_;
+    long long seen = 0;
+    while (seen < total) {
+      const int nodes = nodes_per_element(integer("element type"));
+      const unsigned long long n = count("elements in a block", 4 * (1 + nodes), false);
+      const unsigned long long tags = count("element tags", 4, false);
+      if (n == 0) fail("empty element block");
+      if (n > left() / (4 * (1 + tags + nodes)))
+        fail(std::to_string(n) + " elements declared in a block, more than the rest of the file can hold (truncated file?)");
+      skip(n * (1 + tags + nodes), 4);
+      seen += static_cast<long long>(n);
+    }
+  }
+
+  const std::string& path_;
+  const std::string& data_;
+  bool binary_, swap_;
+  std::size_t dsize_;
+  std::size_t pos_ = 0;
+  std::string section_;
+};
 
 }  // namespace
 
 RawMesh read_msh(const std::string& path) {
   check_input_file(path);
-  check_msh_counts(path);
+  const std::string data = read_file_contents(path);
+  const MshHeader header = check_msh_counts(path, data);
   GmshSession session;
   RawMesh mesh;
   run_gmsh(session, path, "read", [&] {
     const ScopedModel model;
+    if (header.found) MshWalker(path, data, header.binary, header.swap, header.dsize).walk(header.version);
     gmsh::open(path);
     mesh = extract_mesh(path);
   });

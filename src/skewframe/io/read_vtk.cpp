@@ -172,6 +172,9 @@ class VtkReader {
     std::string_view block = binary_block(size * 4, key);
     std::size_t read = 0;
     for (long long c = 0; c < n; ++c) {
+      if (read >= size)  // no entry left for this cell's point count
+        cur_.fail_at(line, std::string(key) + ": " + std::to_string(n) + " cells do not fit in " +
+                               std::to_string(size) + " entries (cell " + std::to_string(c) + " has none)");
       const long long m = integer(4, block, "cell point count");
       const int mline = binary_ ? line : cur_.line();
       if (m < 0 || static_cast<std::size_t>(m) >= size - read)

@@ -1,0 +1,77 @@
+// Every input scripts/fuzz found that crashed, hung or exhausted memory in a reader is
+// kept in tests/io/fuzz_regressions/ (named <reader>-<kind>-<hash>) and must now be
+// rejected with an InputError naming the problem. Plus the regressions found around
+// the fuzzing (gmsh's own binary 2.2 files with parametric nodes).
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+
+#include "skewframe/core/errors.h"
+#include "skewframe/io/read_mesh.h"
+#include "support/test_domains.h"
+
+namespace fs = std::filesystem;
+using namespace skewframe;
+
+namespace {
+
+const fs::path kDir = fs::path(SKEWFRAME_SOURCE_DIR) / "tests/io/fuzz_regressions";
+
+std::string message_of(const std::string& path) {
+  try {
+    read_mesh(path);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+// CELLS declaring more cells than its entries hold: the binary block was read past
+// its end (heap-buffer-overflow under ASan).
+TEST(FuzzRegressions, VtkBinaryCellsBeyondTheirEntries) {
+  const std::string msg = message_of((kDir / "vtk-crash-04944ba1.vtk").string());
+  EXPECT_NE(msg.find("CELLS: 2 cells do not fit in 5 entries"), std::string::npos) << msg;
+}
+
+// Binary 4.1 $Nodes block declaring 2^32 nodes: gmsh allocated 32 GB.
+TEST(FuzzRegressions, MshBinaryNodeBlockLargerThanTheFile) {
+  const std::string msg = message_of((kDir / "msh-oom-c60c52c2.msh").string());
+  EXPECT_NE(msg.find("$Nodes: 4294967296 nodes in a block declared"), std::string::npos) << msg;
+}
+
+// Binary 2.2 element block with 1.9e9 tags per element: gmsh allocated 7.7 GB.
+TEST(FuzzRegressions, MshBinary22ElementTagsLargerThanTheFile) {
+  const std::string msg = message_of((kDir / "msh-oom-ab4988c2.msh").string());
+  EXPECT_NE(msg.find("$Elements: 1936018724 element tags declared"), std::string::npos) << msg;
+}
+
+// Every regression file, whatever its reader: an InputError, never a crash.
+TEST(FuzzRegressions, EveryKeptInputIsAnInputError) {
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(kDir)) {
+    ++n;
+    EXPECT_FALSE(message_of(e.path().string()).empty()) << e.path();
+  }
+  EXPECT_GE(n, 3);
+}
+
+// Probing gmsh before initializing it (the old GmshSession did, to detect outside
+// initialization) could make gmsh exit(1) from inside its error handler, depending on
+// heap state: it did for this file (binary 2.2 with $ParametricNodes), read after the
+// file's bytes had been loaded for the pre-checks.
+TEST(FuzzRegressions, MshBinary22ParametricNodesReads) {
+  test::TempDir dir;
+  const std::string geo = test::write_temp_file(
+      dir, "box.geo", "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\nMesh.MeshSizeMax = 0.5;\n");
+  const std::string msh = dir.file("box.msh");
+  const std::string cmd = "gmsh -3 " + geo + " -format msh22 -bin -save_parametric -o " + msh + " > /dev/null 2>&1";
+  if (std::system(cmd.c_str()) != 0 || !fs::exists(msh)) GTEST_SKIP() << "no gmsh command";
+  for (int i = 0; i < 3; ++i) {
+    const RawMesh m = read_mesh(msh);
+    EXPECT_GT(m.tets.size(), 10u);
+  }
+}
