@@ -1,6 +1,6 @@
 // The `skewframe field` command (see field_command.h).
 // The skewframe command: parse options, read the mesh, call the library, write the
-// results, exit with a documented code (README "Exit codes"): 0 ok, 2 bad usage or
+// results, exit with a documented code (README "Bad input and exit codes"): 0 ok, 2 bad usage or
 // parameter, 3 bad input (or unwritable output), 4 numerical failure, 1 internal error.
 #include <CLI/CLI.hpp>
 #include <chrono>

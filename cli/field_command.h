@@ -35,7 +35,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input);
 int run_field(FieldArgs a);
 
 // Prints the one-line message of the exception being handled and returns its exit code
-// (README "Exit codes").
+// (README "Bad input and exit codes").
 int report_exception(std::exception_ptr e);
 
 }  // namespace skewframe::cli

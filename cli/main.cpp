@@ -1,5 +1,5 @@
 // The skewframe command: parse, dispatch to a subcommand (field, batch), exit with a
-// documented code (README "Exit codes"): 0 ok, 2 bad usage or parameter, 3 bad input (or
+// documented code (README "Bad input and exit codes"): 0 ok, 2 bad usage or parameter, 3 bad input (or
 // unwritable output; batch: a model failed), 4 numerical failure, 1 internal error.
 #include <CLI/CLI.hpp>
 #include <cstdio>
