@@ -10,6 +10,25 @@ endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 
 option(SKEWFRAME_BUILD_TESTS "Build the GoogleTest suite" ON)
+# scripts/sanitize: every target with AddressSanitizer + UndefinedBehaviorSanitizer
+# (any UB report is fatal, so a test that triggers one fails).
+option(SKEWFRAME_SANITIZE "Build with -fsanitize=address,undefined" OFF)
+# scripts/fuzz: the libFuzzer targets of fuzz/ (clang only), one per reader.
+option(SKEWFRAME_FUZZ "Build the libFuzzer targets in fuzz/ (clang)" OFF)
+if(SKEWFRAME_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SKEWFRAME_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SKEWFRAME_FUZZ needs clang (CC=clang CXX=clang++)")
+  endif()
+  # Everything is instrumented for coverage and checked by ASan/UBSan; the fuzz
+  # executables add libFuzzer's main at link time.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
@@ -32,7 +51,10 @@ target_include_directories(skewframe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(skewframe PRIVATE skewframe_lib CLI11::CLI11)
 set_target_properties(skewframe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
-if(SKEWFRAME_BUILD_TESTS)
+if(SKEWFRAME_BUILD_TESTS AND NOT SKEWFRAME_FUZZ)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SKEWFRAME_FUZZ)
+  add_subdirectory(fuzz)
 endif()
