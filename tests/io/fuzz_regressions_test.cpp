@@ -75,3 +75,12 @@ TEST(FuzzRegressions, MshBinary22ParametricNodesReads) {
     EXPECT_GT(m.tets.size(), 10u);
   }
 }
+
+// Binary 2.2 whose "$Nodes" count line runs into binary bytes ("12\0\0..."), with an
+// element block of an unknown type: gmsh allocated gigabytes before checking the type
+// (a 15 s timeout under ASan). The count is now read as gmsh reads it (leading
+// digits) and the element blocks are walked.
+TEST(FuzzRegressions, MshBinary22UnknownElementTypeBlock) {
+  const std::string msg = message_of((kDir / "msh-timeout-fefe9db8.msh").string());
+  EXPECT_NE(msg.find("$Elements: unknown element type"), std::string::npos) << msg;
+}

@@ -374,8 +374,11 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
     } else {
       std::istringstream is{std::string(text(line_at(pos)))};
       for (std::string tok; counts.size() < 4 && is >> tok;) {
-        if (tok.empty() || tok.find_first_not_of("0123456789") != std::string::npos) break;
-        counts.push_back(tok.size() > 19 ? ~0ULL : std::stoull(tok));
+        // As gmsh's sscanf("%d") reads it: the leading digits (binary bytes may follow).
+        const std::size_t digits = std::min(tok.find_first_not_of("0123456789"), tok.size());
+        if (digits == 0) break;
+        counts.push_back(digits > 19 ? ~0ULL : std::stoull(tok.substr(0, digits)));
+        if (digits < tok.size()) break;
       }
       if (!v4 || name == "$PhysicalNames" || name == "$Periodic" || name == "$NodeData" ||
           name == "$ElementData" || name == "$ElementNodeData")
@@ -409,28 +412,27 @@ class MshWalker {
 
   void walk(double version) {
     if (version >= 4.1) {
-      if (seek("$Entities")) entities();
-      if (seek("$Nodes")) nodes();
-      if (seek("$Elements")) elements();
+      each("$Entities", &MshWalker::entities);
+      each("$Nodes", &MshWalker::nodes);
+      each("$Elements", &MshWalker::elements);
     } else if (version >= 2 && version < 3 && binary_) {
-      if (seek("$Elements")) elements_22();
+      each("$Elements", &MshWalker::elements_22);
     }
   }
 
  private:
-  // Positions pos_ after the line "$name"; false when there is none.
-  bool seek(const char* name) {
+  // Walks every section gmsh would take for `name`: a line starting with it (gmsh
+  // compares the first letters only, so "$ElementsXY" counts; "$ElementData" does not),
+  // from the line after it.
+  void each(const char* name, void (MshWalker::*walker)()) {
     const std::string key = std::string("\n") + name;
     for (std::size_t p = data_.find(key); p != std::string::npos; p = data_.find(key, p + 1)) {
-      std::size_t e = p + key.size();
-      while (e < data_.size() && (data_[e] == '\r' || data_[e] == ' ')) ++e;
-      if (e < data_.size() && data_[e] == '\n') {
-        section_ = name;
-        pos_ = e + 1;
-        return true;
-      }
+      const std::size_t e = data_.find('\n', p + 1);
+      if (e == std::string::npos) return;
+      section_ = name;
+      pos_ = e + 1;
+      (this->*walker)();
     }
-    return false;
   }
 
   [[noreturn]] void fail(const std::string& problem) const {
