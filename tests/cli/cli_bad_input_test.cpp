@@ -125,7 +125,7 @@ TEST(CliBadInput, TruncatedFiles) {
             "", 3, {"line 11", "$Elements declares 1000000000"}});
   run_case({"msh cut after the nodes", "cut.msh",
             "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n$Elements\n1 1 1 1\n2 1 2 1\n", "", 3,
-            {"gmsh could not read it"}});
+            {"line 16", "$Elements: 1 elements in a block declared", "truncated"}});
 }
 
 TEST(CliBadInput, BinaryGarbage) {
@@ -241,10 +241,10 @@ TEST(CliBadInput, Constraints) {
                          dir, "constraints: " + c.what);
   }
   expect_clean_failure(kCli, {"field " + mesh + " --constraints " + dir.file("none.txt") + " -q -o " + out, 3,
-                              {"none.txt", "no such constraints file"}, {mesh}, out},
+                              {"none.txt", "cannot open the constraints file: no such file"}, {mesh}, out},
                        dir, "missing constraints");
   expect_clean_failure(kCli, {"field " + mesh + " --constraints " + dir.path().string() + " -q -o " + out, 3,
-                              {"is a directory"}, {mesh}, out},
+                              {"cannot open the constraints file: it is a directory"}, {mesh}, out},
                        dir, "constraints directory");
 }
 

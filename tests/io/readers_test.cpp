@@ -571,7 +571,7 @@ TEST_F(ReadersTest, GmshFailuresAreQuietInputErrorsAndLeaveGmshUsable) {
   expect_input_error([&] { read_mesh(file("g.geo", rnd)); }, {"g.geo", "gmsh could not read it"});
   expect_input_error([&] {
     read_mesh(file("trunc.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 5 1 5\n2 1 0 5\n1\n2\n"));
-  }, {"trunc.msh", "gmsh could not read it", "nodes"});
+  }, {"trunc.msh", "line 6: $Nodes: 5 nodes in a block declared", "truncated"});  // caught before gmsh
   expect_input_error([&] {
     read_mesh(file("idx.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n"
                               "$EndNodes\n$Elements\n1\n1 2 2 0 1 1 2 99\n$EndElements\n"));

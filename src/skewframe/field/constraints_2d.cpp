@@ -154,9 +154,9 @@ std::string read_constraints_file(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::file_status st = fs::status(path, ec);
-  if (!fs::exists(st)) throw InputError(path + ": no such constraints file");
-  if (fs::is_directory(st)) throw InputError(path + ": is a directory, not a constraints file");
-  if (!fs::is_regular_file(st)) throw InputError(path + ": the constraints file is not a regular file");
+  if (!fs::exists(st)) throw InputError(path + ": cannot open the constraints file: no such file");
+  if (fs::is_directory(st)) throw InputError(path + ": cannot open the constraints file: it is a directory");
+  if (!fs::is_regular_file(st)) throw InputError(path + ": cannot open the constraints file: not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open the constraints file: " + std::strerror(errno));
   std::string data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
