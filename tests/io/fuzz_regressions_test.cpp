@@ -84,3 +84,12 @@ TEST(FuzzRegressions, MshBinary22UnknownElementTypeBlock) {
   const std::string msg = message_of((kDir / "msh-timeout-fefe9db8.msh").string());
   EXPECT_NE(msg.find("$Elements: unknown element type"), std::string::npos) << msg;
 }
+
+// Binary 2.2 files whose "$Elements" count line is binary bytes: gmsh read an
+// undefined count (2.5 GB allocated; under ASan a SEGV in GModel::_readMSH2).
+TEST(FuzzRegressions, MshCountLineThatIsNotANumber) {
+  for (const char* f : {"msh-oom-ffb25606.msh", "msh-segv-e69ece00.msh"}) {
+    const std::string msg = message_of((kDir / f).string());
+    EXPECT_NE(msg.find("expected a count on the line after it"), std::string::npos) << f << ": " << msg;
+  }
+}

@@ -347,12 +347,16 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
   };
   static const char* const kSections[] = {"$Nodes", "$Elements", "$Entities", "$PartitionedEntities",
                                           "$PhysicalNames", "$Periodic", "$NodeData", "$ElementData",
-                                          "$ElementNodeData", "$GhostElements", "$Parametrizations"};
+                                          "$ElementNodeData", "$GhostElements", "$Parametrizations",
+                                          "$ParametricNodes"};
   for (std::size_t pos = next_line(fmt); pos < data.size();) {
     const Line l = line_at(pos);
     pos = next_line(l);
     if (l.end == l.begin || data[l.begin] != '$') continue;
-    const std::string_view name = text(l);
+    std::string_view name = text(l);
+    // gmsh takes any line starting with these (it compares their first letters only).
+    for (const char* k : {"$Nodes", "$Elements", "$ParametricNodes"})
+      if (name.substr(0, std::strlen(k)) == k) name = k;
     if (std::find_if(std::begin(kSections), std::end(kSections), [&](const char* k) { return name == k; }) ==
         std::end(kSections))
       continue;
@@ -372,7 +376,15 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
         counts.push_back(v);
       }
     } else {
-      std::istringstream is{std::string(text(line_at(pos)))};
+      // gmsh reads the count of these with sscanf("%d") from the next line: anything
+      // else there leaves it with an undefined count (gigabytes allocated, or a crash).
+      const std::string_view count_line = text(line_at(pos));
+      const std::size_t first_char = count_line.find_first_not_of(" \t");
+      const bool numbered = name == "$Nodes" || name == "$Elements" || name == "$ParametricNodes";
+      if (numbered && (first_char == std::string_view::npos || !std::isdigit(static_cast<unsigned char>(count_line[first_char]))))
+        throw InputError(path + ": line " + std::to_string(line_number(pos)) + ": " + std::string(name) +
+                         ": expected a count on the line after it, got '" + detail::printable(count_line) + "'");
+      std::istringstream is{std::string(count_line)};
       for (std::string tok; counts.size() < 4 && is >> tok;) {
         // As gmsh's sscanf("%d") reads it: the leading digits (binary bytes may follow).
         const std::size_t digits = std::min(tok.find_first_not_of("0123456789"), tok.size());
