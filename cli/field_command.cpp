@@ -1,6 +1,6 @@
 // The `skewframe field` command (see field_command.h).
 // The skewframe command: parse options, read the mesh, call the library, write the
-// results, exit with a documented code (README "Exit codes"): 0 ok, 2 bad usage or
+// results, exit with a documented code (README "Bad input and exit codes"): 0 ok, 2 bad usage or
 // parameter, 3 bad input (or unwritable output), 4 numerical failure, 1 internal error.
 #include <CLI/CLI.hpp>
 #include <omp.h>
@@ -276,7 +276,11 @@ int run_field(FieldArgs a) {
   if (a.opt.mbo.window < 1) throw UsageError("--window must be >= 1");
   if (a.opt.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
   if (a.opt.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
-  return run_field_impl(a);
+  try {
+    return run_field_impl(a);
+  } catch (const NumericalError& e) {
+    throw NumericalError(a.input + ": " + e.what());  // name the input like every other error
+  }
 }
 
 int report_exception(std::exception_ptr e) {
