@@ -39,8 +39,15 @@ void expect_identical_runs(const std::string& input, const std::string& options,
     if (f == "report.json") {
       auto jx = nlohmann::json::parse(x), jy = nlohmann::json::parse(y);
       ASSERT_TRUE(jx.contains("timings_s"));
-      jx.erase("timings_s");
-      jy.erase("timings_s");
+      // Timings aside: the phase times, each iteration's clock and the peak memory.
+      for (auto* j : {&jx, &jy}) {
+        j->erase("timings_s");
+        j->erase("memory");
+        for (auto& it : (*j)["iterations"]) it.erase("seconds");
+        if (j->contains("continuation")) {
+          for (auto& it : (*j)["continuation"]["iterations"]) if (it.is_object()) it.erase("seconds");
+        }
+      }
       EXPECT_EQ(jx.dump(1), jy.dump(1)) << "report.json differs beyond timings";
     } else {
       EXPECT_GT(x.size(), 0u) << f;
