@@ -21,8 +21,9 @@ struct QuadRun {
   QuadResult2D quad;
 };
 
-QuadRun run(const RawMesh& raw, double H) {
+QuadRun run(const RawMesh& raw, double H, MboSolver solver = MboSolver::GaussNewton) {
   FieldOptions2D fo;
+  fo.mbo.solver = solver;
   QuadRun r{compute_field_2d(planar_tri_mesh(raw), fo), {}};
   QuadOptions2D qo;
   qo.edge_length = H;
@@ -119,9 +120,25 @@ TEST(QuadMesh, EquilateralTriangleHasOneValenceThreeVertex) {
   EXPECT_EQ(r.quad.quality.interior_irregular.at(3), 1);
 }
 
-TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) {
+// Distance from p to the boundary of the triangulated domain.
+double boundary_distance(const FieldResult2D& f, const Vec2& p) {
+  double d = 1e300;
+  for (int e : f.topo.boundary_edges) {
+    const Vec2 a = f.mesh.vertices[f.topo.edges[e][0]], b = f.mesh.vertices[f.topo.edges[e][1]];
+    const double s = std::clamp((p - a).dot(b - a) / (b - a).squaredNorm(), 0.0, 1.0);
+    d = std::min(d, (a + s * (b - a) - p).norm());
+  }
+  return d;
+}
+
+// The CAD plate with both diffusion solvers. With Gauss-Newton four of the six -1/4
+// singularities lie about half a quad (0.14-0.20 at H = 0.4) from the hole or the
+// chamfer, are rounded onto the boundary's iso-line and end as boundary vertices of
+// valence 4; with L-BFGS the same three at the hole are rounded inside and none is.
+void check_plate(MboSolver solver) {
+  const double H = 0.4;
   const RawMesh raw = test::cad_plate(0.2);
-  QuadRun r = run(raw, 0.4);
+  QuadRun r = run(raw, H, solver);
   const auto& q = r.quad.quality;
   EXPECT_EQ(r.quad.extraction.non_quad_faces, 0);
   EXPECT_GT(q.sj_min, 0.0);
@@ -131,23 +148,47 @@ TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) {
   // The quads tile the domain: their boundary vertices lie on the triangulated boundary,
   // so the area differs from the exact one only by the chords across the round hole.
   EXPECT_NEAR(q.area, test::cad_plate_area(), 5e-3 * test::cad_plate_area());
-  // Irregular interior vertices come from the field's singularities (six -1/4 ones),
-  // plus the few made where the map collapses next to the boundary (at most one more
-  // per singularity here).
-  EXPECT_GE(q.interior_irregular.count(5) ? q.interior_irregular.at(5) : 0, 4);
+  // Singularities: interior ones farther than one quad edge from the boundary each give
+  // an interior valence-5 vertex (index -1/4); one nearer may be rounded onto the
+  // boundary's iso-line (in parametric units the map is stretched next to it) and become,
+  // like a boundary singularity, a boundary vertex of valence 4 (3 quads: the boundary
+  // term -1/4).
+  int far = 0, near = 0;
+  for (const auto& s : r.field.singularities) {
+    EXPECT_EQ(s.index, -0.25);
+    const double d = s.boundary ? 0.0 : boundary_distance(r.field, s.position);
+    std::printf("singularity at %.3f %.3f, %.3f from the boundary\n", s.position.x(), s.position.y(), d);
+    if (d > H) ++far;
+    else ++near;
+  }
+  std::printf("singularities: %d farther than H from the boundary, %d nearer or on it; snapped %d\n", far, near,
+              r.quad.extraction.snapped_to_boundary);
+  EXPECT_GE(q.interior_irregular.count(5) ? q.interior_irregular.at(5) : 0, far);
+  EXPECT_LE(q.irregular_boundary, near);
+  EXPECT_LE(r.quad.extraction.snapped_to_boundary, near);
+  // Rounding and the repairs next to a singularity may add an interior irregular vertex
+  // or two beside it, never more than two per singularity here.
   EXPECT_LE(q.irregular_interior, 2 * static_cast<int>(r.field.singularities.size()));
-  // ... and every one of them is within 2.5 H of a singularity of the field or a sharp
-  // corner (rounding moves a singularity to an integer point, a repair next to it adds one).
+  // ... and every irregular vertex, interior or boundary (other than a sharp corner), is
+  // within 2.5 H of a singularity of the field or a sharp corner (rounding moves a
+  // singularity to an integer point, a repair next to it adds one).
   const QuadMesh2D& M = r.quad.extraction.mesh;
   const auto val = quad_valences(M);
   const auto bnd = quad_boundary_vertices(M);
   for (int v = 0; v < M.num_vertices(); ++v) {
-    if (bnd[v] || val[v] == 4) continue;
-    double d = 1e300;
+    if (val[v] == (bnd[v] ? 3 : 4)) continue;
+    double d = 1e300, dc = 1e300;
     for (const auto& s : r.field.singularities) d = std::min(d, (s.position - M.vertices[v]).norm());
-    for (int c : r.field.constraints.corner_vertices) d = std::min(d, (r.field.mesh.vertices[c] - M.vertices[v]).norm());
-    EXPECT_LT(d, 2.5 * 0.4) << "irregular vertex (valence " << val[v] << ") at " << M.vertices[v].transpose() << ", " << d << " from a singularity or corner";
+    for (int c : r.field.constraints.corner_vertices) dc = std::min(dc, (r.field.mesh.vertices[c] - M.vertices[v]).norm());
+    if (bnd[v] && dc < 1e-9) continue;  // a sharp corner itself
+    EXPECT_LT(std::min(d, dc), 2.5 * H) << (bnd[v] ? "boundary" : "interior") << " irregular vertex (valence " << val[v]
+                                        << ") at " << M.vertices[v].transpose() << ", " << std::min(d, dc)
+                                        << " from a singularity or corner";
   }
   // The requested edge length is respected on average.
-  EXPECT_NEAR(r.quad.mean_edge_length, 0.4, 0.04);
+  EXPECT_NEAR(r.quad.mean_edge_length, H, 0.1 * H);
 }
+
+TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) { check_plate(MboSolver::GaussNewton); }
+
+TEST(QuadMesh, PlateWithTheLbfgsFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Lbfgs); }

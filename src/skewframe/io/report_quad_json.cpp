@@ -53,11 +53,13 @@ nlohmann::json quad_report_json(const QuadResult2D& r, double domain_area) {
       {"rounding_steps", r.map.rounding_steps},
       {"cut_edges", std::count(r.map.cut_edge.begin(), r.map.cut_edge.end(), 1)},
       {"singular_vertices", r.map.singular_vertices.size()},
+      {"boundary_singular_vertices", r.map.boundary_singular_vertices.size()},
       {"flipped_triangles", r.map.flipped_triangles},
       {"max_constraint_residual", r.map.max_constraint_residual}};
   j["extraction"] = {{"split_faces", r.extraction.split_faces},
                      {"parity_fixes", r.extraction.parity_fixes},
                      {"collapsed_digons", r.extraction.collapsed_digons},
+                     {"snapped_to_boundary", r.extraction.snapped_to_boundary},
                      {"non_quad_faces", r.extraction.non_quad_faces},
                      {"dangling_ends", r.extraction.dangling_ends},
                      {"smoothing_moves", r.smoothing_moves}};

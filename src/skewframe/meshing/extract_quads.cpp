@@ -138,6 +138,41 @@ void split_even_polygon(std::vector<int> poly, const std::vector<Vec2>& pos, std
   best_quadrangulation(P, pos, &pieces);
 }
 
+// A vertex on the boundary of the quad mesh that is not on the domain boundary is one
+// the rounding put on a boundary iso-line: typically a singularity less than half a quad
+// from the boundary, rounded onto the boundary's integer line, which collapses the
+// triangles between it and the boundary (they have no parametric area, so no quad covers
+// them). The map has then moved the singularity onto the boundary; the vertex is moved
+// there too, to the nearest point of the triangulated boundary, and becomes a boundary
+// vertex (of valence 4 for a -1/4 singularity). Only within one quad edge of the
+// boundary; farther, it is left and shows in the quality's boundary distance.
+void snap_to_boundary(QuadExtraction2D& R, const TriMesh2D& mesh, const TriTopology& topo, double H) {
+  QuadMesh2D& M = R.mesh;
+  std::map<std::pair<int, int>, int> count;
+  for (const auto& q : M.quads)
+    for (int i = 0; i < 4; ++i) ++count[{std::min(q[i], q[(i + 1) % 4]), std::max(q[i], q[(i + 1) % 4])}];
+  std::vector<char> on_quad_boundary(M.num_vertices(), 0);
+  for (const auto& [e, c] : count) if (c == 1) on_quad_boundary[e.first] = on_quad_boundary[e.second] = 1;
+  for (int v = 0; v < M.num_vertices(); ++v) {
+    if (!on_quad_boundary[v] || M.boundary_vertex[v]) continue;
+    const Vec2 p = M.vertices[v];
+    double best = 1e300;
+    Vec2 target = p;
+    for (int e : topo.boundary_edges) {
+      const Vec2 a = mesh.vertices[topo.edges[e][0]], b = mesh.vertices[topo.edges[e][1]];
+      const Vec2 d = b - a;
+      const double s = std::clamp((p - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+      const Vec2 q = a + s * d;
+      const double dist = (q - p).norm();
+      if (dist < best) { best = dist; target = q; }
+    }
+    if (!(best <= H)) continue;
+    M.vertices[v] = target;
+    M.boundary_vertex[v] = 1;
+    ++R.snapped_to_boundary;
+  }
+}
+
 }  // namespace
 
 QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo,
@@ -445,6 +480,7 @@ QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo
       }
     }
   }
+  snap_to_boundary(R, mesh, topo, edge_length);
   R.mesh.plane = mesh.plane;
   return R;
 }

@@ -11,6 +11,8 @@
 // boundary) a face may have more than four corners: an even one is cut into quads, an
 // odd one first gets the middle node of its longest boundary edge as one more corner, or,
 // without one, is joined by a strip of split edges to another odd face or a boundary edge.
+// A vertex the rounding put on a boundary iso-line without being on the boundary (a
+// singularity within half a quad of it) is moved onto the boundary (snapped_to_boundary).
 #pragma once
 #include <vector>
 
@@ -28,6 +30,7 @@ struct QuadExtraction2D {
   int parity_fixes = 0;            // odd faces joined by a strip of split edges
   int split_faces = 0;             // faces of 6, 8, ... corners cut into quads
   int dangling_ends = 0;           // iso-line ends not at an integer point
+  int snapped_to_boundary = 0;     // quad-boundary vertices moved onto the domain boundary
 };
 
 QuadExtraction2D extract_quads_2d(const TriMesh2D& mesh, const TriTopology& topo,

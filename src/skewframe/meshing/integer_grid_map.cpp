@@ -10,6 +10,7 @@
 #include <queue>
 #include <string>
 
+#include "skewframe/analysis/singularities_2d.h"
 #include "skewframe/core/errors.h"
 
 namespace skewframe {
@@ -250,6 +251,20 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     }
   };
   for (int p : G.singular_vertices) add_vertex_candidates(p, 0);
+  // Boundary singularities (a boundary point other than a sharp corner where the field
+  // puts 1 or 3 quads instead of 2): the boundary lines on either side of it are iso-lines
+  // of different coordinates, so it is a corner of the parametrization, rounded first and
+  // in both coordinates like an interior singular vertex.
+  {
+    std::vector<char> is_corner(nv, 0);
+    for (int p : opt.corner_vertices) if (p >= 0 && p < nv) is_corner[p] = 1;
+    for (int p = 0; p < nv; ++p) {
+      if (!topo.boundary_vertex[p] || is_corner[p] || topo.vertex_tris[p].empty()) continue;
+      if (boundary_vertex_index_quarters_2d(mesh, topo, field, p) == 0) continue;
+      G.boundary_singular_vertices.push_back(p);
+      add_vertex_candidates(p, 0);
+    }
+  }
   for (int p : opt.corner_vertices) add_vertex_candidates(p, 1);
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());

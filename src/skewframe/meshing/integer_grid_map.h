@@ -14,8 +14,9 @@
 //    branches (MIQ Sec. 4.1); singular vertices are those whose holonomy is not zero;
 //  - energy: sum_t area_t |grad g_t - J_t|_F^2 (MIQ Eq. 3 with the skewed target);
 //  - constraints: seamless transitions on cut edges, boundary edges on iso-lines of the
-//    coordinate that does not run along them, integer translations, singular and sharp
-//    corner vertices integer in both coordinates;
+//    coordinate that does not run along them, integer translations, singular vertices
+//    (interior ones by holonomy, boundary ones by the field's boundary term,
+//    analysis/singularities_2d.h) and sharp corners integer in both coordinates;
 //  - greedy rounding (MIQ Sec. 3.2): solve, fix the integer variable closest to an
 //    integer, re-solve, until all are integer.
 // The linear constraints are imposed by an augmented Lagrangian on the penalty system
@@ -46,6 +47,8 @@ struct GridMap2D {
   std::vector<int> edge_rotation;        // #E: k with g_{t1} = R^k g_{t0} + T (0 on boundary)
   std::vector<char> cut_edge;            // #E: 1 on the pruned cut graph
   std::vector<int> singular_vertices;    // holonomy != 0
+  std::vector<int> boundary_singular_vertices;  // non-corner boundary vertices with a non-zero
+                                               // boundary term (analysis/singularities_2d.h)
   std::vector<int> boundary_coordinate;  // #E: coordinate constant along a boundary edge, -1 interior
   int integer_variables = 0;             // rounded by the greedy loop
   int rounding_steps = 0;
