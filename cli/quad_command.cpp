@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <omp.h>
 #include <unistd.h>
 
 #include "skewframe/analysis/singularities_2d.h"
@@ -93,6 +94,9 @@ FieldOptions2D field_options(FieldArgs& a) {
   o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
   o.init.seed = a.seed;
   o.constraints_file = a.constraints;
+  o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
+  if (a.threads < 0) throw UsageError("--threads must be >= 0");
+  if (a.threads > 0) omp_set_num_threads(a.threads);
   o.fourier.c4 = parse_choice<C4Form>(a.c4, {{"paper", C4Form::Paper}, {"equivariant", C4Form::Equivariant}}, "--c4 form");
   o.fourier.kind = parse_choice<Coefficients2D>(a.energy, {{"ours", Coefficients2D::Ours}, {"polyvector", Coefficients2D::PolyVector}}, "--energy");
   if (a.lambda) o.lambda = *a.lambda;
@@ -162,9 +166,9 @@ int run_quad(QuadArgs q) {
   if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) {
     char msg[300];
     std::snprintf(msg, sizeof msg,
-                  "no valid quad mesh at edge length %.4g (best of %d sizes: %d faces not quads, smallest scaled Jacobian %.3g): "
-                  "the parametrization collapses; try another --edge-length",
-                  Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min);
+                  "no valid quad mesh at edge length %.4g (best of %d sizes: %d faces not quads, smallest scaled Jacobian %.3g, "
+                  "boundary vertex %.3g off the boundary): the parametrization collapses; try another --edge-length",
+                  Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, qq.boundary_distance);
     throw NumericalError(msg);
   }
   const auto t_write = std::chrono::steady_clock::now();
@@ -187,7 +191,8 @@ int run_quad(QuadArgs q) {
   if (q.field_file.empty()) {
     nlohmann::json p = {{"input", a.input}, {"lambda", o.lambda}, {"tau", o.mbo.tau}, {"boundary_weight", o.mbo.b},
                         {"feature_angle_deg", o.constraints.feature_angle_deg}, {"c4", a.c4}, {"energy", a.energy},
-                        {"weights", a.weights}, {"init", a.init}, {"seed", a.seed}};
+                        {"weights", a.weights}, {"init", a.init}, {"seed", a.seed},
+                        {"solver", solver_name(o.mbo.solver)}, {"threads", omp_get_max_threads()}};
     report = report_2d(R, p);
   } else {
     report["timings_s"] = R.timings_s;

@@ -96,6 +96,20 @@ TEST(CliQuad, GeoInputWritesEveryOutput) {
   EXPECT_EQ(read_all(out + "/quad.png").substr(1, 3), "PNG");
 }
 
+TEST(CliQuad, TakesTheSolverOption) {
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "rect.geo", kRectGeo);
+  for (const char* solver : {"lbfgs", "gauss-newton"}) {
+    const std::string out = dir.file(std::string("out_") + solver);
+    const CliRun r = run_cli("quad " + geo + " --edge-length 0.1 --solver " + solver + " --threads 1 -q -o " + out, dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const auto rep = nlohmann::json::parse(read_all(out + "/report.json"));
+    EXPECT_EQ(rep.at("parameters").at("solver").get<std::string>(), solver);
+    EXPECT_EQ(rep.at("quad").at("quads").get<int>(), 200);
+  }
+  EXPECT_EQ(run_cli("quad " + geo + " --solver nope -q -o " + dir.file("bad"), dir).code, 2);
+}
+
 TEST(CliQuad, ReusesTheFieldOfAPreviousRun) {
   TempDir dir;
   const std::string geo = skewframe::test::write_temp_file(dir, "rect.geo", kRectGeo);

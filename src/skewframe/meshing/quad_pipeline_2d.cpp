@@ -49,7 +49,8 @@ QuadResult2D attempt(const TriMesh2D& mesh, const TriTopology& topo, const Frame
 }  // namespace
 
 bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian) {
-  return r.quality.quads > 0 && r.extraction.non_quad_faces == 0 && r.quality.sj_min >= min_scaled_jacobian;
+  return r.quality.quads > 0 && r.extraction.non_quad_faces == 0 && r.quality.sj_min >= min_scaled_jacobian &&
+         r.quality.boundary_distance <= 1e-6 * r.edge_length;
 }
 
 QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,

@@ -40,7 +40,8 @@ struct QuadResult2D {
 
 double mean_edge_length_2d(const TriMesh2D& mesh, const TriTopology& topo);
 
-// All quads, none of scaled Jacobian below min_scaled_jacobian.
+// All quads, none of scaled Jacobian below min_scaled_jacobian, every boundary vertex on
+// the domain boundary (within 1e-6 H).
 bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian);
 
 // The best attempt (see QuadOptions2D::attempts); the caller checks quad_mesh_is_valid.
