@@ -8,6 +8,7 @@
 
 #include <cmath>
 
+#include "skewframe/core/errors.h"
 #include "skewframe/field/gauss_newton.h"
 #include "skewframe/field/pipeline_2d.h"
 #include "skewframe/field/pipeline_3d.h"
@@ -171,4 +172,19 @@ TEST(GaussNewton, DefaultSolverEndsAtOrBelowThePaperScheme) {
   const auto D3 = compute_field_3d(build_tet_mesh(bar), FieldOptions3D{});
   EXPECT_LE(D3.mbo.final_energy, 1.005 * P3.mbo.final_energy);
   EXPECT_LE(D3.stats.degenerate, P3.stats.degenerate);
+}
+
+TEST(GaussNewton, NonFiniteEnergyAwayFromTheStartIsReported) {
+  // Coefficients that turn NaN as soon as a direction leaves the unit circle: the
+  // Gauss-Newton step finds no finite point and reports it (exit 4 in the CLI).
+  Problem p = plate_problem();
+  auto inner = p.model.coefficients;
+  p.model.coefficients = [inner](const double* x, double* c, double* J) {
+    inner(x, c, J);
+    const double n1 = x[0] * x[0] + x[1] * x[1], n2 = x[2] * x[2] + x[3] * x[3];
+    if (std::abs(n1 - 1) > 1e-12 || std::abs(n2 - 1) > 1e-12) c[0] = std::nan("");
+  };
+  GaussNewtonDiffusion gn(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, 10);
+  Eigen::VectorXd X = p.X;
+  EXPECT_THROW(gn.solve(X, 0.5, GaussNewtonOptions{}), NumericalError);
 }

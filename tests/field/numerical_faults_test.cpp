@@ -73,21 +73,17 @@ TEST(NumericalFaults, InfiniteEnergyAtTheStart) {
   EXPECT_THROW(optimize_mbo(start(), P, quick()), NumericalError);
 }
 
-TEST(NumericalFaults, NanOnceTheFieldMovesNeverReachesTheResult) {
-  // Finite at the start only: every other state is poisoned. The diffusion step keeps
-  // its best finite iterate (here the start), so the run may end without an error, but
-  // what it returns is never NaN: either NumericalError or a finite field no worse than
-  // the start.
+TEST(NumericalFaults, NanOnceTheFieldMovesIsReported) {
+  // Finite at the start only: every other state is poisoned. The diffusion solve finds
+  // no finite point but its start: that is a numerical fault, reported, not a result.
   const Eigen::VectorXd X0 = start();
   const auto P = chain_problem([X0](const Eigen::VectorXd& X, double e) {
     return (X - X0).norm() < 1e-12 ? e : std::numeric_limits<double>::quiet_NaN();
   });
-  try {
-    const MboResult R = optimize_mbo(X0, P, quick());
-    EXPECT_TRUE(R.X.allFinite());
-    EXPECT_TRUE(std::isfinite(R.final_energy));
-    EXPECT_LE(R.final_energy, R.initial_energy);
-  } catch (const NumericalError&) {
+  for (MboSolver s : {MboSolver::Lbfgs, MboSolver::Paper, MboSolver::GaussNewton}) {
+    MboOptions o = quick();
+    o.solver = s;  // Gauss-Newton falls back to L-BFGS: this problem has no least-squares model
+    EXPECT_THROW(optimize_mbo(X0, P, o), NumericalError) << solver_name(s);
   }
 }
 

@@ -47,26 +47,10 @@ Coeffs coeffs_at(const Eigen::VectorXd& X, int k) {
 double SmoothnessEnergy3D::evaluate(const Eigen::VectorXd& X, Eigen::VectorXd* grad) const {
   SKEWFRAME_CHECK(X.size() == 9 * nf_);
   const double w2 = kGeometricBand2Weight * lambda_;
+  // Coefficients first; the Jacobians are evaluated again tet by tet when the gradient
+  // is applied, so no per-tet Jacobian storage (about 1 KB per tet) is needed.
   std::vector<Coeffs> c(nf_);
-  std::vector<std::array<Mat53, 3>> J2;
-  std::vector<std::array<Mat93, 3>> J4;
-  if (grad) { J2.resize(nf_); J4.resize(nf_); }
-  for (int k = 0; k < nf_; ++k) {
-    for (int i = 0; i < 3; ++i) {
-      const Vec3 d = X.segment<3>(9 * k + 3 * i);
-      if (grad) {
-        Vec5 v2;
-        Vec9 v4;
-        sh2_with_gradient(d, v2, J2[k][i]);
-        sh4_with_gradient(d, v4, J4[k][i]);
-        c[k].c2 += v2;
-        c[k].c4 += v4;
-      } else {
-        c[k].c2 += sh2(d);
-        c[k].c4 += sh4(d);
-      }
-    }
-  }
+  for (int k = 0; k < nf_; ++k) c[k] = coeffs_at(X, k);
   double E = 0;
   std::vector<Coeffs> g;
   if (grad) g.assign(nf_, Coeffs{});
@@ -85,7 +69,14 @@ double SmoothnessEnergy3D::evaluate(const Eigen::VectorXd& X, Eigen::VectorXd* g
     SKEWFRAME_CHECK(grad->size() == X.size());
     for (int k = 0; k < nf_; ++k) {
       for (int i = 0; i < 3; ++i) {
-        grad->segment<3>(9 * k + 3 * i) += J2[k][i].transpose() * g[k].c2 + J4[k][i].transpose() * g[k].c4;
+        const Vec3 d = X.segment<3>(9 * k + 3 * i);
+        Vec5 v2;
+        Vec9 v4;
+        Mat53 J2;
+        Mat93 J4;
+        sh2_with_gradient(d, v2, J2);
+        sh4_with_gradient(d, v4, J4);
+        grad->segment<3>(9 * k + 3 * i) += J2.transpose() * g[k].c2 + J4.transpose() * g[k].c4;
       }
     }
   }

@@ -237,13 +237,15 @@ int GaussNewtonDiffusion::solve(Eigen::VectorXd& X, double tau, const GaussNewto
     if (!(slope < 0)) break;
     // Backtracking line search on the true diffusion objective.
     double a = 1;
-    bool accepted = false;
+    bool accepted = false, all_nonfinite = true;
     Eigen::VectorXd Xt;
     for (int ls = 0; ls < 12; ++ls, a *= 0.5) {
       Xt = X + a * d;
       const double ft = evaluate(Xt, Xn, tau, nullptr);
+      all_nonfinite = all_nonfinite && !std::isfinite(ft);
       if (std::isfinite(ft) && ft <= f + 1e-4 * a * slope) { accepted = true; break; }
     }
+    if (all_nonfinite) throw NumericalError("Gauss-Newton: the diffusion energy is not finite near the current field");
     if (!accepted) break;
     X = std::move(Xt);
     if (a == 1 && -slope <= 1e-12 * (1 + std::abs(f))) break;

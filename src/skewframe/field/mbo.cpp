@@ -30,6 +30,8 @@ struct DiffusionObjective {
   Eigen::VectorXd gX;
   double best_f = INFINITY;
   Eigen::VectorXd best_x;
+  int nonfinite = 0;     // evaluations with a NaN or infinite objective
+  int finite_moves = 0;  // finite evaluations away from the start of the step
 
   double operator()(const Eigen::VectorXd& x, Eigen::VectorXd& g) {
     for (std::size_t k = 0; k < free_idx.size(); ++k) X[free_idx[k]] = x[k];
@@ -40,6 +42,8 @@ struct DiffusionObjective {
     g.resize(x.size());
     for (std::size_t k = 0; k < free_idx.size(); ++k) g[k] = gX[free_idx[k]];
     g += 2 * tau * d;
+    if (!std::isfinite(f) || !g.allFinite()) ++nonfinite;
+    else if (d.squaredNorm() > 0) ++finite_moves;
     if (std::isfinite(f) && f < best_f) { best_f = f; best_x = x; }
     return f;
   }
@@ -83,7 +87,9 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   param.epsilon = 1e-12;
   param.epsilon_rel = opt.inner_tolerance;
   const bool paper = opt.solver == MboSolver::Paper;
-  const bool gn = opt.solver == MboSolver::GaussNewton;
+  // Gauss-Newton needs the least-squares structure of the energy; a problem without it
+  // is solved by L-BFGS.
+  const bool gn = opt.solver == MboSolver::GaussNewton && P.model.coeffs > 0;
   // The paper solves every diffusion step to convergence.
   param.max_iterations = paper ? 100000 : opt.inner_max_iterations;
   param.past = 1;
@@ -91,7 +97,6 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   LBFGSpp::LBFGSSolver<double> solver(param);
   std::unique_ptr<GaussNewtonDiffusion> newton;
   if (gn) {
-    if (P.model.coeffs == 0) throw std::logic_error("the Gauss-Newton solver needs the energy's least-squares model");
     newton = std::make_unique<GaussNewtonDiffusion>(P.model, static_cast<int>(X.size() / (P.model.vars)), P.dim,
                                                     P.free_slots, P.boundary_slots, opt.b);
   }
@@ -114,6 +119,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     obj.tau = tau;
     obj.best_f = INFINITY;
     obj.best_x.resize(0);
+    obj.nonfinite = obj.finite_moves = 0;
     Eigen::VectorXd y = x;
     double fy;
     try {
@@ -122,7 +128,9 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
       // The line search gave up near the minimum: keep the best point it evaluated.
     } catch (const std::logic_error&) {
     }
-    if (obj.best_x.size() == 0) throw NumericalError("MBO iteration " + std::to_string(it) + ": the diffusion energy is not finite");
+    if (obj.best_x.size() == 0 || (obj.nonfinite > 0 && obj.finite_moves == 0)) {
+      throw NumericalError("MBO iteration " + std::to_string(it) + ": the diffusion energy is not finite");
+    }
     Eigen::VectorXd Xn = Xc;
     for (std::size_t k = 0; k < free_idx.size(); ++k) Xn[free_idx[k]] = obj.best_x[k];
     renormalize(Xn, P);
