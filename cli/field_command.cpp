@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "cli/field_command.h"
+#include "cli/cli_support.h"
 #include "skewframe/core/errors.h"
 #include "skewframe/field/pipeline_2d.h"
 #include "skewframe/field/pipeline_3d.h"
@@ -32,66 +33,6 @@ namespace skewframe::cli {
 
 namespace {
 
-
-// --size: "" keeps the defaults, "P%" is relative to the bounding box diagonal, else an
-// absolute length.
-void parse_size(const std::string& text, ReadOptions& ro) {
-  if (text.empty()) return;
-  const bool relative = text.back() == '%';
-  const std::string num = relative ? text.substr(0, text.size() - 1) : text;
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(num, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != num.size() || num.empty() || !std::isfinite(v) || !(v > 0)) {
-    throw UsageError("--size must be a positive length or a percentage such as 2.5%, not '" + text + "'");
-  }
-  if (relative) ro.size_relative = v / 100; else ro.size = v;
-}
-
-// Writes into a fresh temporary folder beside OUTDIR, then moves each file into OUTDIR:
-// an interrupted or failed run leaves no partial result.
-class StagedOutput {
- public:
-  explicit StagedOutput(const fs::path& out) : out_(out) {
-    fs::path parent = fs::absolute(out).parent_path();
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    staging_ = parent / (".skewframe-partial-" + std::to_string(::getpid()));
-    fs::remove_all(staging_, ec);
-    if (!fs::create_directories(staging_, ec) || ec) {
-      throw OutputError(out.string(), "cannot create the output folder (" + ec.message() + ")");
-    }
-  }
-  ~StagedOutput() { std::error_code ec; fs::remove_all(staging_, ec); }
-  std::string path(const std::string& name) const { return (staging_ / name).string(); }
-  void commit() {
-    std::error_code ec;
-    fs::create_directories(out_, ec);
-    if (!fs::is_directory(out_)) throw OutputError(out_.string(), "cannot create the output folder");
-    for (const auto& e : fs::directory_iterator(staging_)) {
-      fs::rename(e.path(), out_ / e.path().filename(), ec);
-      if (ec) throw OutputError((out_ / e.path().filename()).string(), ec.message());
-    }
-  }
-
- private:
-  fs::path out_, staging_;
-};
-
-template <class E>
-E parse_choice(const std::string& v, const std::map<std::string, E>& m, const char* what) {
-  auto it = m.find(v);
-  if (it == m.end()) throw UsageError(std::string("unknown ") + what + " '" + v + "'");
-  return it->second;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
 
 nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const MboOptions& mbo,
                                double feature_angle) {

@@ -1,5 +1,6 @@
 // The `skewframe quad` command (see quad_command.h).
 #include "cli/quad_command.h"
+#include "cli/cli_support.h"
 
 #include <chrono>
 #include <cmath>
@@ -28,65 +29,6 @@ namespace fs = std::filesystem;
 namespace skewframe::cli {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
-template <class E>
-E parse_choice(const std::string& v, const std::map<std::string, E>& m, const char* what) {
-  auto it = m.find(v);
-  if (it == m.end()) throw UsageError(std::string("unknown ") + what + " '" + v + "'");
-  return it->second;
-}
-
-// --size as in `skewframe field`: a length or P% of the bounding box diagonal.
-void parse_size(const std::string& text, ReadOptions& ro) {
-  if (text.empty()) return;
-  const bool relative = text.back() == '%';
-  const std::string num = relative ? text.substr(0, text.size() - 1) : text;
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(num, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != num.size() || num.empty() || !std::isfinite(v) || !(v > 0)) {
-    throw UsageError("--size must be a positive length or a percentage such as 2.5%, not '" + text + "'");
-  }
-  if (relative) ro.size_relative = v / 100; else ro.size = v;
-}
-
-// The staging folder of `skewframe field`: files are written beside OUTDIR and moved in
-// only when all are complete.
-class Staging {
- public:
-  explicit Staging(const fs::path& out) : out_(out) {
-    const fs::path parent = fs::absolute(out).parent_path();
-    std::error_code ec;
-    fs::create_directories(parent, ec);
-    staging_ = parent / (".skewframe-quad-partial-" + std::to_string(::getpid()));
-    fs::remove_all(staging_, ec);
-    if (!fs::create_directories(staging_, ec) || ec) {
-      throw OutputError(out.string(), "cannot create the output folder (" + ec.message() + ")");
-    }
-  }
-  ~Staging() { std::error_code ec; fs::remove_all(staging_, ec); }
-  std::string path(const std::string& name) const { return (staging_ / name).string(); }
-  void commit() {
-    std::error_code ec;
-    fs::create_directories(out_, ec);
-    if (!fs::is_directory(out_)) throw OutputError(out_.string(), "cannot create the output folder");
-    for (const auto& e : fs::directory_iterator(staging_)) {
-      fs::rename(e.path(), out_ / e.path().filename(), ec);
-      if (ec) throw OutputError((out_ / e.path().filename()).string(), ec.message());
-    }
-  }
-
- private:
-  fs::path out_, staging_;
-};
 
 FieldOptions2D field_options(FieldArgs& a) {
   FieldOptions2D o = a.opt;
@@ -172,7 +114,7 @@ int run_quad(QuadArgs q) {
     throw NumericalError(msg);
   }
   const auto t_write = std::chrono::steady_clock::now();
-  Staging out(a.output);
+  StagedOutput out(a.output, ".skewframe-quad-partial-");
   const QuadMesh2D& M = Q.extraction.mesh;
   write_quad_obj(out.path("quad.obj"), M);
   write_quad_msh(out.path("quad.msh"), M);
