@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "support/cli_run.h"
 #include "support/test_domains.h"
 
 namespace fs = std::filesystem;
@@ -21,27 +22,11 @@ using skewframe::test::write_temp_file;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string err;
-};
+using skewframe::test::CliRun;
 
-CliRun run_cli(const std::string& args, const TempDir& dir) {
-  const std::string err = dir.file("stderr.txt");
-  const std::string cmd = std::string(SKEWFRAME_CLI) + " " + args + " 2> " + err + " > " + dir.file("stdout.txt");
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+CliRun run_cli(const std::string& args, const TempDir& dir) { return skewframe::test::run_cli(SKEWFRAME_CLI, args, dir); }
 
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_all(const fs::path& p) { return skewframe::test::read_bytes(p.string()); }
 
 // RFC 4180 records (quoted fields may hold commas, doubled quotes and line breaks).
 std::vector<std::vector<std::string>> parse_csv(const std::string& text) {
@@ -129,7 +114,7 @@ TEST(CliBatch, KeepsGoingPastABrokenFileAndSummarizes) {
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   EXPECT_NE(r.err.find("broken.msh"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("mbo"), std::string::npos) << r.err;
-  EXPECT_TRUE(read_all(dir.file("stdout.txt")).empty());
+  EXPECT_TRUE(r.out.empty()) << r.out;
 
   const auto csv = parse_csv(read_all(out / "summary.csv"));
   ASSERT_EQ(csv.size(), 4u) << read_all(out / "summary.csv");

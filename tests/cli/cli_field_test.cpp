@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/cli_run.h"
 #include "support/test_domains.h"
 
 namespace fs = std::filesystem;
@@ -17,27 +18,11 @@ using skewframe::test::TempDir;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string err;
-};
+using skewframe::test::CliRun;
 
-CliRun run_cli(const std::string& args, const TempDir& dir) {
-  const std::string err = dir.file("stderr.txt");
-  const std::string cmd = std::string(SKEWFRAME_CLI) + " " + args + " 2> " + err + " > " + dir.file("stdout.txt");
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+CliRun run_cli(const std::string& args, const TempDir& dir) { return skewframe::test::run_cli(SKEWFRAME_CLI, args, dir); }
 
-std::string read_all(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_all(const std::string& p) { return skewframe::test::read_bytes(p); }
 
 const char* kSquareGeo = R"(h = 0.2;
 Point(1) = {0, 0, 0, h}; Point(2) = {2, 0, 0, h}; Point(3) = {2, 1, 0, h}; Point(4) = {0, 1, 0, h};
@@ -140,10 +125,10 @@ TEST(CliField, HelpDocumentsEveryOption) {
   TempDir dir;
   const CliRun h = run_cli("field --help", dir);
   EXPECT_EQ(h.code, 0);
-  const CliRun r{h.code, read_all(dir.file("stdout.txt"))};
+  const CliRun r{h.code, h.out};
   for (const char* opt : {"--lambda", "--tau", "--boundary-weight", "--c4", "--energy", "--weights", "--init",
                           "--seed", "--feature-angle", "--constraints", "--max-iterations", "--tolerance",
-                          "--size", "--quiet", "--output"}) {
+                          "--size", "--quiet", "--output", "--solver", "--threads"}) {
     EXPECT_NE(r.err.find(opt), std::string::npos) << opt;
   }
 }

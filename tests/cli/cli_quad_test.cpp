@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "support/cli_run.h"
 #include "support/test_domains.h"
 
 namespace fs = std::filesystem;
@@ -16,27 +17,11 @@ using skewframe::test::TempDir;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string err;
-};
+using skewframe::test::CliRun;
 
-CliRun run_cli(const std::string& args, const TempDir& dir) {
-  const std::string err = dir.file("stderr.txt");
-  const std::string cmd = std::string(SKEWFRAME_CLI) + " " + args + " 2> " + err + " > " + dir.file("stdout.txt");
-  const int status = std::system(cmd.c_str());
-  std::ifstream in(err);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ss.str()};
-}
+CliRun run_cli(const std::string& args, const TempDir& dir) { return skewframe::test::run_cli(SKEWFRAME_CLI, args, dir); }
 
-std::string read_all(const std::string& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_all(const std::string& p) { return skewframe::test::read_bytes(p); }
 
 int count_lines_starting(const std::string& text, const std::string& prefix) {
   std::istringstream in(text);
