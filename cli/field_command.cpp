@@ -68,12 +68,7 @@ void write_report(const StagedOutput& out, nlohmann::json report) {
 }
 
 int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_point t_start) {
-  auto& o = a.opt;
-  o.fourier.c4 = parse_choice<C4Form>(a.c4, {{"paper", C4Form::Paper}, {"equivariant", C4Form::Equivariant}}, "--c4 form");
-  o.fourier.kind = parse_choice<Coefficients2D>(a.energy, {{"ours", Coefficients2D::Ours}, {"polyvector", Coefficients2D::PolyVector}}, "--energy");
-  if (a.lambda) o.lambda = *a.lambda;
-  if (a.tau) o.mbo.tau = *a.tau;
-  if (a.b) o.mbo.b = *a.b;
+  const FieldOptions2D o = field_options_2d(a);
   TriMesh2D mesh = planar_tri_mesh(raw);
   const double t_read = seconds_since(t_start);
   if (!a.quiet) std::fprintf(stderr, "skewframe: %s: %d triangles, %d vertices\n", a.input.c_str(), mesh.num_facets(), mesh.num_vertices());
@@ -156,23 +151,9 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
 
 int run_field_impl(FieldArgs& a) {
   const auto t_start = std::chrono::steady_clock::now();
-  auto& o = a.opt;
-  o.weights = parse_choice<PairWeighting>(a.weights, {{"uniform", PairWeighting::Uniform}, {"geometric", PairWeighting::Geometric}}, "--weights");
-  o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
-  o.init.seed = a.seed;
-  o.constraints_file = a.constraints;
-  o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
-  if (a.threads < 0) throw UsageError("--threads must be >= 0");
-  if (a.threads > 0) omp_set_num_threads(a.threads);
+  apply_common_field_options(a);
   if (a.dim != 0 && a.dim != 2 && a.dim != 3) throw UsageError("--dim must be 2 or 3");
-  if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
-  if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
   if (a.png_px < 200 || a.png_px > 20000) throw UsageError("--png-size must be in [200, 20000]");
-  if (!a.quiet) {
-    o.mbo.on_iteration = [](int it, double e, double rel, double s) {
-      std::fprintf(stderr, "mbo %4d  E_s = %.6e  decrease = %.3e  %.2f s\n", it, e, rel, s);
-    };
-  }
   ReadOptions ro;
   parse_size(a.size, ro);
   ro.dim = a.dim == 2 ? 2 : 3;  // a model without volumes meshes to triangles only
@@ -212,11 +193,39 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
   cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
 }
 
+void apply_common_field_options(FieldArgs& a) {
+  auto& o = a.opt;
+  o.weights = parse_choice<PairWeighting>(a.weights, {{"uniform", PairWeighting::Uniform}, {"geometric", PairWeighting::Geometric}}, "--weights");
+  o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
+  o.init.seed = a.seed;
+  o.constraints_file = a.constraints;
+  o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
+  if (a.threads < 0) throw UsageError("--threads must be >= 0");
+  if (a.threads > 0) omp_set_num_threads(a.threads);
+  if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
+  if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
+  if (o.mbo.window < 1) throw UsageError("--window must be >= 1");
+  if (o.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
+  if (o.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
+  if (!a.quiet) {
+    o.mbo.on_iteration = [](int it, double e, double rel, double s) {
+      std::fprintf(stderr, "mbo %4d  E_s = %.6e  decrease = %.3e  %.2f s\n", it, e, rel, s);
+    };
+  }
+}
+
+FieldOptions2D field_options_2d(FieldArgs& a) {
+  FieldOptions2D o = a.opt;
+  o.fourier.c4 = parse_choice<C4Form>(a.c4, {{"paper", C4Form::Paper}, {"equivariant", C4Form::Equivariant}}, "--c4 form");
+  o.fourier.kind = parse_choice<Coefficients2D>(a.energy, {{"ours", Coefficients2D::Ours}, {"polyvector", Coefficients2D::PolyVector}}, "--energy");
+  if (a.lambda) o.lambda = *a.lambda;
+  if (a.tau) o.mbo.tau = *a.tau;
+  if (a.b) o.mbo.b = *a.b;
+  return o;
+}
+
 int run_field(FieldArgs a) {
   if (!(a.continuation >= 0 && a.continuation < 1)) throw UsageError("--continuation must be in [0, 1)");
-  if (a.opt.mbo.window < 1) throw UsageError("--window must be >= 1");
-  if (a.opt.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
-  if (a.opt.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
   try {
     return run_field_impl(a);
   } catch (const NumericalError& e) {

@@ -32,6 +32,15 @@ struct FieldArgs {
 // and -o (batch supplies them itself).
 void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input);
 
+// The options shared by both dimensions and by `quad`, into a.opt: the named choices
+// parsed, the iteration controls checked (UsageError), the thread count set, and the
+// progress lines unless quiet.
+void apply_common_field_options(FieldArgs& a);
+
+// The 2D options: a.opt (after apply_common_field_options) with the 2D coefficient
+// forms and the lambda / tau / b given on the command line.
+FieldOptions2D field_options_2d(FieldArgs& a);
+
 // Checks the option values (UsageError), reads, computes and writes; returns 0. Throws
 // the library's errors.
 int run_field(FieldArgs a);

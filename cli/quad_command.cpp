@@ -30,33 +30,13 @@ namespace skewframe::cli {
 
 namespace {
 
+// The field options of `skewframe field`, with the range checks of the 2D weights.
 FieldOptions2D field_options(FieldArgs& a) {
-  FieldOptions2D o = a.opt;
-  o.weights = parse_choice<PairWeighting>(a.weights, {{"uniform", PairWeighting::Uniform}, {"geometric", PairWeighting::Geometric}}, "--weights");
-  o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
-  o.init.seed = a.seed;
-  o.constraints_file = a.constraints;
-  o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
-  if (a.threads < 0) throw UsageError("--threads must be >= 0");
-  if (a.threads > 0) omp_set_num_threads(a.threads);
-  o.fourier.c4 = parse_choice<C4Form>(a.c4, {{"paper", C4Form::Paper}, {"equivariant", C4Form::Equivariant}}, "--c4 form");
-  o.fourier.kind = parse_choice<Coefficients2D>(a.energy, {{"ours", Coefficients2D::Ours}, {"polyvector", Coefficients2D::PolyVector}}, "--energy");
-  if (a.lambda) o.lambda = *a.lambda;
-  if (a.tau) o.mbo.tau = *a.tau;
-  if (a.b) o.mbo.b = *a.b;
+  apply_common_field_options(a);
+  FieldOptions2D o = field_options_2d(a);
   if (!(o.lambda >= 0)) throw UsageError("--lambda must be >= 0");
   if (!(o.mbo.tau > 0)) throw UsageError("--tau must be > 0");
   if (!(o.mbo.b >= 0)) throw UsageError("--boundary-weight must be >= 0");
-  if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
-  if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
-  if (o.mbo.window < 1) throw UsageError("--window must be >= 1");
-  if (o.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
-  if (o.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
-  if (!a.quiet) {
-    o.mbo.on_iteration = [](int it, double e, double rel, double s) {
-      std::fprintf(stderr, "mbo %4d  E_s = %.6e  decrease = %.3e  %.2f s\n", it, e, rel, s);
-    };
-  }
   return o;
 }
 
