@@ -159,37 +159,16 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     R.stop_reason = free_idx.empty() ? "fully constrained" : "zero energy";
     it = opt.max_iterations;  // nothing to do
   }
-  if (paper) {
-    // The paper's scheme: plain MBO steps at the nominal tau, each solved to
-    // convergence, until the mean decrease over the window stalls (the stop rule of the
-    // other solvers, so that the comparison differs only in the scheme and the inner
-    // solver); the best iterate is returned.
-    Eigen::VectorXd Xbest = X;
-    double Ebest = E;
-    std::vector<double> h{E};
-    while (it < opt.max_iterations) {
-      ++it;
-      auto [Xn, En] = mbo_step(X, opt.tau, it);
-      report(it, En, E);
-      R.iterations.push_back({it, En, opt.tau, inner, false, elapsed()});
-      X = std::move(Xn);
-      E = En;
-      h.push_back(E);
-      if (E < Ebest) { Ebest = E; Xbest = X; }
-      if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
-      if (stalled(h)) { R.stop_reason = "converged"; break; }
-    }
-    R.X = Xbest;
-    R.final_energy = Ebest;
-    return R;
-  }
   // Phase 1, explore: the plain scheme at the nominal tau. Its steps may raise the
   // energy for a while (they jump across barriers, e.g. to annihilate singularity
-  // pairs); the best iterate is kept.
+  // pairs); the best iterate is kept. The paper's scheme is this phase alone, each step
+  // solved to convergence, until the stop rule holds (the rule of the other solvers, so
+  // that the comparison differs only in the scheme and the inner solver).
   Eigen::VectorXd Xbest = X;
   double Ebest = E;
   std::vector<double> hist{E};
-  for (int k = 0; k < opt.explore_iterations && it < opt.max_iterations; ++k) {
+  const int explore_cap = paper ? opt.max_iterations : opt.explore_iterations;
+  for (int k = 0; k < explore_cap && it < opt.max_iterations; ++k) {
     ++it;
     auto [Xn, En] = mbo_step(X, opt.tau, it);
     report(it, En, E);
@@ -199,7 +178,15 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     hist.push_back(E);
     if (E < Ebest) { Ebest = E; Xbest = X; }
     if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
-    if (stalled(hist)) break;
+    if (stalled(hist)) {
+      if (paper) R.stop_reason = "converged";
+      break;
+    }
+  }
+  if (paper) {
+    R.X = Xbest;
+    R.final_energy = Ebest;
+    return R;
   }
   X = Xbest;
   E = Ebest;
