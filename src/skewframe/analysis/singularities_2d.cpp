@@ -34,6 +34,11 @@ int position_in(const Tri& f, int v) {
   return k;
 }
 
+// The triangle across edge e from triangle t (-1 on the boundary).
+int across(const TriTopology& topo, int e, int t) {
+  return topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0];
+}
+
 // Signed count of the integers strictly between x and y (negative when y < x); values
 // within 1e-9 of an integer are that integer (frame lines along a boundary edge).
 int integers_between(double x, double y) {
@@ -50,13 +55,12 @@ int boundary_vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& 
   SKEWFRAME_CHECK(topo.boundary_vertex[v]);
   const auto& ring = topo.vertex_tris[v];
   SKEWFRAME_CHECK(!ring.empty());
-  auto across = [&](int e, int t) { return topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0]; };
   // In triangle f = (v, p, q) (counter-clockwise, v = f[k]), tri_edges[k] is (v, p) and
   // tri_edges[k+2] is (q, v); the fan is walked counter-clockwise, across (q, v), from
   // the triangle whose edge (v, p) is on the boundary.
   int t = -1;
   for (int r : ring) {
-    if (across(topo.tri_edges[r][position_in(mesh.triangles[r], v)], r) < 0) { t = r; break; }
+    if (across(topo, topo.tri_edges[r][position_in(mesh.triangles[r], v)], r) < 0) { t = r; break; }
   }
   if (t < 0) return 0;
   // A ray from v sweeps the domain from the first boundary edge (angle A) to the last
@@ -77,7 +81,7 @@ int boundary_vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& 
     const Vec2 p = mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[v];
     const Vec2 q = mesh.vertices[f[(k + 2) % 3]] - mesh.vertices[v];
     phi += std::atan2(std::abs(p.x() * q.y() - p.y() * q.x()), p.dot(q));
-    const int n = across(topo.tri_edges[t][(k + 2) % 3], t);
+    const int n = across(topo, topo.tri_edges[t][(k + 2) % 3], t);
     if (n < 0) {
       const int crossed = integers_between((A - th1_0) / kPi, (A + phi - th1) / kPi) +
                           integers_between((A - th2_0) / kPi, (A + phi - th2) / kPi);
@@ -100,11 +104,8 @@ int vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
   int t = t0;
   for (std::size_t step = 0; step < ring.size(); ++step) {
     // Next triangle counter-clockwise around v: across the edge (v, f[k+2]).
-    const auto& f = mesh.triangles[t];
-    int k = 0;
-    while (f[k] != v) ++k;
-    const int e = topo.tri_edges[t][(k + 2) % 3];
-    const int n = topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0];
+    const int k = position_in(mesh.triangles[t], v);
+    const int n = across(topo, topo.tri_edges[t][(k + 2) % 3], t);
     SKEWFRAME_CHECK(n >= 0);
     track(line_angle(field.ub[n]), line_angle(field.vb[n]), th1, th2);
     t = n;
