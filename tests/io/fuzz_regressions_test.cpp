@@ -45,8 +45,10 @@ TEST(FuzzRegressions, MshBinaryNodeBlockLargerThanTheFile) {
 
 // Binary 2.2 element block with 1.9e9 tags per element: gmsh allocated 7.7 GB.
 TEST(FuzzRegressions, MshBinary22ElementTagsLargerThanTheFile) {
+  // Its repeated $MeshFormat header is refused first now (gmsh's 2.x reader takes
+  // every header it meets).
   const std::string msg = message_of((kDir / "msh-oom-ab4988c2.msh").string());
-  EXPECT_NE(msg.find("$Elements: 1936018724 element tags declared"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("4 $MeshFormat sections (one expected)"), std::string::npos) << msg;
 }
 
 // Every regression file, whatever its reader: an InputError, never a crash.
@@ -81,8 +83,9 @@ TEST(FuzzRegressions, MshBinary22ParametricNodesReads) {
 // (a 15 s timeout under ASan). The count is now read as gmsh reads it (leading
 // digits) and the element blocks are walked.
 TEST(FuzzRegressions, MshBinary22UnknownElementTypeBlock) {
+  // The file repeats its header and its node section: refused for that first now.
   const std::string msg = message_of((kDir / "msh-timeout-fefe9db8.msh").string());
-  EXPECT_NE(msg.find("$Elements: unknown element type"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("2 $MeshFormat sections (one expected)"), std::string::npos) << msg;
 }
 
 // Binary 2.2 files whose "$Elements" count line is binary bytes: gmsh read an
@@ -92,4 +95,21 @@ TEST(FuzzRegressions, MshCountLineThatIsNotANumber) {
     const std::string msg = message_of((kDir / f).string());
     EXPECT_NE(msg.find("expected a count on the line after it"), std::string::npos) << f << ": " << msg;
   }
+}
+
+// 4.1 node blocks holding more nodes than the section header's total: gmsh 4.8 filled
+// an array of the declared total past its end (a heap overflow that corrupted the
+// allocator and crashed later reads: the fuzzer's "unreproducible" msh crashes,
+// found with valgrind).
+TEST(FuzzRegressions, MshNodeBlocksBeyondTheDeclaredTotal) {
+  const std::string msg = message_of((kDir / "msh-heapwrite-20e25dbf.msh").string());
+  EXPECT_NE(msg.find("line 43: $Nodes: the node blocks hold more nodes than the 12 the section declares"),
+            std::string::npos) << msg;
+}
+
+// 2.2 element naming node 15 of 14 dense nodes: gmsh 4.8's bound check is off by one
+// and read one past its node array.
+TEST(FuzzRegressions, MshElementNodeOnePastTheLast) {
+  const std::string msg = message_of((kDir / "msh-heapread-0b297a3d.msh").string());
+  EXPECT_NE(msg.find("$Elements: element 0 uses node 15, which is not a node of the file"), std::string::npos) << msg;
 }

@@ -8,9 +8,12 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
+#include <filesystem>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <random>
@@ -481,6 +484,164 @@ TEST_F(ReadersTest, MshVersionsAndBinaryWrittenByGmshAgree) {
   EXPECT_NEAR(test::total_area(b), 1.0, 1e-12);
 }
 
+// Every .msh version gmsh 4.8 writes and skewframe reads gives the same mesh: 1.0,
+// 2.2 and 4.1 (ASCII and binary), 4.0 ASCII, and partitioned 2.2 and 4.1 files (extra
+// element tags, partition entities). MSH 3 is refused with the way out.
+TEST_F(ReadersTest, EveryMshVersionGmshWritesReadsAlike) {
+  const std::string geo = file("sq.geo", kSquareGeo);
+  struct Version {
+    const char* name;
+    double version;
+    int binary;
+    int partitions;
+  };
+  const Version versions[] = {{"v41", 4.1, 0, 0}, {"v1", 1.0, 0, 0},   {"v22", 2.2, 0, 0},   {"v22b", 2.2, 1, 0},
+                              {"v40", 4.0, 0, 0}, {"v41b", 4.1, 1, 0}, {"v22p", 2.2, 0, 3}, {"v41p", 4.1, 1, 3},
+                              {"v3", 3.0, 0, 0}};
+  {
+    GmshSession session;
+    gmsh::open(geo);
+    gmsh::model::mesh::generate(2);
+    for (const Version& v : versions) {
+      if (v.partitions > 0) gmsh::model::mesh::partition(v.partitions);
+      gmsh::option::setNumber("Mesh.MshFileVersion", v.version);
+      gmsh::option::setNumber("Mesh.Binary", v.binary);
+      gmsh::write(dir_.file(std::string(v.name) + ".msh"));
+      if (v.partitions > 0) gmsh::model::mesh::unpartition();
+    }
+  }
+  const RawMesh ref = read_mesh(dir_.file("v41.msh"));
+  ASSERT_GT(ref.triangles.size(), 10u);
+  auto sorted = [](const RawMesh& m) {  // triangles as sorted point triples
+    std::vector<std::array<double, 9>> t;
+    for (const Tri& tri : m.triangles) {
+      std::array<Vec3, 3> p = {m.points[tri[0]], m.points[tri[1]], m.points[tri[2]]};
+      std::sort(p.begin(), p.end(), [](const Vec3& a, const Vec3& b) {
+        return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+      });
+      t.push_back({p[0].x(), p[0].y(), p[0].z(), p[1].x(), p[1].y(), p[1].z(), p[2].x(), p[2].y(), p[2].z()});
+    }
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  for (const Version& v : versions) {
+    const std::string path = dir_.file(std::string(v.name) + ".msh");
+    SCOPED_TRACE(v.name);
+    if (v.version == 3.0) {
+      expect_input_error([&] { read_mesh(path); }, {"v3.msh: MSH 3 files are not read", "-format msh41"});
+      continue;
+    }
+    const RawMesh m = read_mesh(path);
+    EXPECT_EQ(m.points.size(), ref.points.size());
+    EXPECT_EQ(m.triangles.size(), ref.triangles.size());
+    EXPECT_NEAR(test::total_area(m), 1.0, 1e-12);
+    if (v.partitions > 0) continue;  // partition interfaces add lines and points
+    // ASCII files hold 16 significant digits, binary ones every bit.
+    const auto a = sorted(m), b = sorted(ref);
+    ASSERT_EQ(a.size(), b.size());
+    double gap = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (int k = 0; k < 9; ++k) gap = std::max(gap, std::abs(a[i][k] - b[i][k]));
+    EXPECT_LT(gap, 1e-14);
+    EXPECT_EQ(m.lines.size(), ref.lines.size());
+    EXPECT_EQ(m.corners.size(), 4u);
+  }
+}
+
+// The checks before gmsh reads a .msh file (MshWalker): gmsh 4.8 trusts the counts and
+// tags a file declares and reads or writes outside its arrays when they are wrong.
+TEST_F(ReadersTest, MshFilesGmshWouldMisreadAreRefusedFirst) {
+  const std::string head41 = "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+  const std::string tri_elements = "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 3\n$EndElements\n";
+  // Node blocks holding fewer or more nodes than the header's total.
+  expect_input_error([&] {
+    read_mesh(file("few.msh", head41 + "$Nodes\n1 4 1 4\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n" + tri_elements));
+  }, {"few.msh: line 12: $Nodes: the node blocks hold 3 nodes, the section declares 4"});
+  expect_input_error([&] {
+    read_mesh(file("many.msh", head41 + "$Nodes\n2 2 1 3\n2 1 0 2\n1\n2\n0 0 0\n1 0 0\n2 1 0 1\n3\n0 1 0\n$EndNodes\n" +
+                                   tri_elements));
+  }, {"many.msh: line 11: $Nodes: the node blocks hold more nodes than the 2 the section declares"});
+  const std::string nodes3 = "$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n";
+  expect_input_error([&] {
+    read_mesh(file("elems.msh", head41 + nodes3 + "$Elements\n2 1 1 2\n2 1 2 1\n1 1 2 3\n2 1 2 1\n2 1 2 3\n$EndElements\n"));
+  }, {"elems.msh", "$Elements: the element blocks hold more elements than the 1 the section declares"});
+  // Tags beyond gmsh's int lookups, unknown nodes, nodes across lines.
+  expect_input_error([&] {
+    read_mesh(file("big.msh", head41 + "$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n2147483648\n0 0 0\n1 0 0\n0 1 0\n$EndNodes\n" +
+                                  tri_elements));
+  }, {"big.msh", "$Nodes: node tag 2147483648 out of range (0 to 2147483647)"});
+  expect_input_error([&] {
+    read_mesh(file("wrap.msh", head41 + nodes3 + "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 4294967297\n$EndElements\n"));
+  }, {"wrap.msh: line 17: $Elements: element 1 uses node 4294967297, which is not a node of the file"});
+  expect_input_error([&] {
+    read_mesh(file("split.msh", head41 + nodes3 + "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2\n3\n$EndElements\n"));
+  }, {"split.msh", "element 1: expected its 3 node tags on its line"});
+  // gmsh reads a second section over the first.
+  expect_input_error([&] {
+    read_mesh(file("twice.msh", head41 + nodes3 + nodes3 + tri_elements));
+  }, {"twice.msh: 2 node sections ($Nodes), one expected"});
+  expect_input_error([&] {
+    read_mesh(file("two_headers.msh", head41 + nodes3 + head41 + tri_elements));
+  }, {"two_headers.msh: 2 $MeshFormat sections (one expected)"});
+  // 2.2: an element naming a node one past the last (gmsh 4.8 checks its node array
+  // bound off by one and read past it: tests/io/fuzz_regressions/msh-heapread-*).
+  expect_input_error([&] {
+    read_mesh(file("past.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n"
+                               "$Elements\n1\n1 2 2 0 1 1 2 4\n$EndElements\n"));
+  }, {"past.msh: line 12: $Elements: element 1 uses node 4, which is not a node of the file"});
+  // 1.0: the element's node count must be its type's.
+  expect_input_error([&] {
+    read_mesh(file("v1.msh", "$NOD\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$ENDNOD\n$ELM\n1\n1 2 1 1 2 1 2\n$ENDELM\n"));
+  }, {"v1.msh: line 9: $ELM: element 1 declares 2 nodes, its type has 3"});
+  expect_input_error([&] { read_mesh(file("bin40.msh", std::string("$MeshFormat\n4 1 8\n\x01\0\0\0\n$EndMeshFormat\n", 36))); },
+                     {"bin40.msh: binary MSH 4.0 files are not read"});
+  expect_input_error([&] {
+    read_mesh(file("type.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n"
+                               "$Elements\n1\n1 999 2 0 1 1 2 3\n$EndElements\n"));
+  }, {"type.msh: line 12: $Elements: unknown element type 999"});
+  // Binary 2.2: an element block whose tags per element cannot fit in the file.
+  std::string bin = std::string("$MeshFormat\n2.2 1 8\n") + std::string("\x01\0\0\0", 4) + "\n$EndMeshFormat\n$Nodes\n3\n";
+  auto put = [&bin](const auto& v) { bin.append(reinterpret_cast<const char*>(&v), sizeof v); };
+  for (int i = 1; i <= 3; ++i) {
+    put(std::int32_t{i});
+    for (double c : {double(i == 2), double(i == 3), 0.0}) put(c);
+  }
+  bin += "\n$EndNodes\n$Elements\n1\n";
+  for (std::int32_t v : {2, 1, 1000000, 1, 7, 1, 2, 3}) put(v);  // type count tags; tag, one tag, nodes
+  bin += "\n$EndElements\n";
+  expect_input_error([&] { read_mesh(file("tags.msh", bin)); },
+                     {"tags.msh: $Elements: 1000000 element tags declared, more than the rest of the file can hold"});
+  // The same file with one tag reads.
+  const std::size_t at = bin.find("$Elements\n1\n") + 12 + 8;
+  const std::int32_t one = 1;
+  std::memcpy(bin.data() + at, &one, 4);
+  EXPECT_EQ(read_mesh(file("tags1.msh", bin)).triangles.size(), 1u);
+}
+
+// gmsh reads a .msh file that does not start as a mesh as a .geo script, which can run
+// shell commands: such a file is refused before gmsh sees it.
+TEST_F(ReadersTest, MshFileThatIsAScriptIsNotRun) {
+  const std::string marker = dir_.file("ran");
+  for (const std::string& prefix : {std::string(""), std::string("\n$MeshFormat\n")}) {
+    const std::string script = prefix + "SystemCall \"touch " + marker + "\";\nPoint(1) = {0, 0, 0};\n";
+    expect_input_error([&] { read_mesh(file("script.msh", script)); },
+                       {"script.msh: not a gmsh mesh: the first line must be $MeshFormat"});
+    EXPECT_FALSE(std::filesystem::exists(marker));
+  }
+}
+
+// MSH 1.0 (gmsh's first format, still read): nodes and elements with their node count.
+TEST_F(ReadersTest, Msh10Ascii) {
+  const RawMesh m = read_mesh(file("v1.msh", "$NOD\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n$ENDNOD\n$ELM\n3\n"
+                                             "1 2 1 5 3 1 2 3\n2 2 1 5 3 1 3 4\n3 1 2 7 2 1 2\n$ENDELM\n"));
+  ASSERT_EQ(m.points.size(), 4u);
+  ASSERT_EQ(m.triangles.size(), 2u);
+  EXPECT_EQ(m.points[m.triangles[1][2]], Vec3(0, 1, 0));
+  EXPECT_EQ(m.triangle_tags, (std::vector<int>{5, 5}));
+  ASSERT_EQ(m.lines.size(), 1u);
+  EXPECT_EQ(m.line_tags, std::vector<int>{7});
+}
+
 TEST_F(ReadersTest, GeoMeshedWithSizeOverride) {
   const std::string geo = file("sq.GEO", kSquareGeo);  // extension case does not matter
   const RawMesh base = read_mesh(geo);
@@ -567,7 +728,7 @@ TEST_F(ReadersTest, GmshFailuresAreQuietInputErrorsAndLeaveGmshUsable) {
   std::string rnd;
   std::mt19937 gen(3);
   for (int i = 0; i < 3000; ++i) rnd.push_back(static_cast<char>(gen()));
-  expect_input_error([&] { read_mesh(file("garbage.msh", rnd)); }, {"garbage.msh", "gmsh could not read it", "syntax error"});
+  expect_input_error([&] { read_mesh(file("garbage.msh", rnd)); }, {"garbage.msh", "not a gmsh mesh", "first line"});
   expect_input_error([&] { read_mesh(file("g.geo", rnd)); }, {"g.geo", "gmsh could not read it"});
   expect_input_error([&] {
     read_mesh(file("trunc.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 5 1 5\n2 1 0 5\n1\n2\n"));
@@ -575,7 +736,7 @@ TEST_F(ReadersTest, GmshFailuresAreQuietInputErrorsAndLeaveGmshUsable) {
   expect_input_error([&] {
     read_mesh(file("idx.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n"
                               "$EndNodes\n$Elements\n1\n1 2 2 0 1 1 2 99\n$EndElements\n"));
-  }, {"idx.msh", "gmsh could not read it", "node"});
+  }, {"idx.msh", "line 12: $Elements: element 1 uses node 99, which is not a node of the file"});  // before gmsh
   expect_input_error([&] {
     read_mesh(file("nan.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 nan 0 0\n3 0 1 0\n"
                               "$EndNodes\n$Elements\n1\n1 2 2 0 1 1 2 3\n$EndElements\n"));

@@ -16,7 +16,10 @@
 #include <cstring>
 #include <filesystem>
 #include <functional>
+#include <initializer_list>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <new>
 #include <optional>
 #include <sstream>
@@ -288,8 +291,8 @@ void replace_all(std::string& s, const std::string& from, const std::string& to)
 // would take gigabytes. Checked: the counts on the first line of $Nodes, $Elements,
 // $Entities, $PartitionedEntities, $PhysicalNames, $Periodic and $*Data (ASCII, and the
 // ASCII counts of binary 2.2 files; the binary 4.x headers too). Each declared item
-// needs at least 2 bytes (ASCII) or 8 bytes (binary) of what follows. A file without
-// $MeshFormat is left to gmsh (which rejects or reads the old 1.0 format).
+// needs at least 2 bytes (ASCII) or 8 bytes (binary) of what follows. An MSH 1.0 file
+// (first line $NOD) has no header; its sections are walked by MshWalker.
 struct MshHeader {
   bool found = false;  // a $MeshFormat header
   double version = 0;
@@ -316,10 +319,23 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
   auto line_number = [&](std::size_t pos) {
     return 1 + static_cast<long long>(std::count(data.begin(), data.begin() + static_cast<long>(pos), '\n'));
   };
-  std::size_t start = data.find_first_not_of(" \t\r\n");
-  if (start == std::string::npos) throw InputError(path + ": file is empty (only blanks)");
-  const Line first = line_at(start);
-  if (text(first) != "$MeshFormat") return {};
+  if (data.find_first_not_of(" \t\r\n") == std::string::npos) throw InputError(path + ": file is empty (only blanks)");
+  // gmsh decides from the first line alone how to read a .msh file: as a mesh if it
+  // starts with $MeshFormat (or $NOD / $NOE: MSH 1.0), else as a .geo script, which
+  // may run commands (SystemCall). Only meshes go on.
+  const Line first = line_at(0);
+  const std::string_view head = text(first);
+  std::size_t formats = 0;
+  for (std::size_t p = data.find("$MeshFormat"); p != std::string::npos; p = data.find("$MeshFormat", p + 1)) ++formats;
+  if (head.substr(0, 4) == "$NOD" || head.substr(0, 4) == "$NOE") {
+    if (formats > 0) throw InputError(path + ": an MSH 1.0 file ($NOD) with a $MeshFormat section");
+    return {};
+  }
+  if (head.substr(0, 11) != "$MeshFormat")
+    throw InputError(path + ": not a gmsh mesh: the first line must be $MeshFormat (or $NOD for MSH 1.0), got '" +
+                     detail::printable(head.substr(0, 40)) + "'");
+  if (formats > 1)
+    throw InputError(path + ": " + std::to_string(formats) + " $MeshFormat sections (one expected)");
   const Line fmt = line_at(next_line(first));
   double version = 0;
   int file_type = 0, data_size = 8;
@@ -412,45 +428,93 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
   return {true, version, binary, swap, dsize};
 }
 
-// Walks the $Entities, $Nodes and $Elements sections of a 4.1 file, and the binary
-// element blocks of a 2.2 file, checking every count gmsh will allocate for (physical
-// and bounding tags of entities, nodes and elements per block) against the bytes left;
-// needs a GmshSession (element types' node counts). ASCII and binary (either byte
-// order). Stops quietly at anything it does not know, leaving the rest to gmsh.
+// Walks the $Entities, $Nodes ($ParametricNodes) and $Elements sections before gmsh
+// reads them, because gmsh 4.8's .msh readers trust what a file declares:
+//  - every count gmsh allocates for (physical and bounding tags of entities, nodes and
+//    elements per block) must fit in the bytes left;
+//  - in 4.x the blocks must hold exactly the node and element totals of the section
+//    header (gmsh fills arrays of the declared total with what the blocks hold, and
+//    wrote past their end on this file: tests/io/fuzz_regressions/msh-heap-*.msh);
+//  - node tags, and every node an element uses, must be a declared node tag within
+//    0..2147483647 (gmsh looks nodes up by an int index into its node array: a larger
+//    tag wraps to a negative index);
+//  - one $Nodes and one $Elements section at most.
+// Versions 1.0 (no $MeshFormat), 2.x and 4.x, ASCII and binary (either byte order).
+// Binary 4.0 and 3.0 files, which gmsh writes no more, are refused: they cannot be
+// checked. Needs a GmshSession (element types' node counts).
 class MshWalker {
  public:
   MshWalker(const std::string& path, const std::string& data, bool binary, bool swap, std::size_t dsize)
       : path_(path), data_(data), binary_(binary), swap_(swap), dsize_(dsize) {}
 
+  // `version` 0: an MSH 1.0 file (no $MeshFormat).
   void walk(double version) {
-    if (version >= 4.1) {
-      each("$Entities", &MshWalker::entities);
-      each("$Nodes", &MshWalker::nodes);
-      each("$Elements", &MshWalker::elements);
-    } else if (version >= 2 && version < 3 && binary_) {
-      each("$Elements", &MshWalker::elements_22);
+    if (version < 3) {
+      // gmsh's 1.0 / 2.x reader: nodes in a section whose line starts with $NO ($NOD,
+      // $NOE), $Nodes or $ParametricNodes, elements in $ELM or $Elements.
+      v_ = version <= 1.0 ? 1 : 2;
+      each("$NO", &MshWalker::nodes_2);
+      each("$Nodes", &MshWalker::nodes_2);
+      each("$ParametricNodes", &MshWalker::parametric_nodes_2);
+      at_most_one({"$NO", "$Nodes", "$ParametricNodes"}, "node");
+      each("$ELM", &MshWalker::elements_2);
+      each("$Elements", &MshWalker::elements_2);
+      at_most_one({"$ELM", "$Elements"}, "element");
+    } else if (version < 4) {
+      refuse("MSH 3");
+    } else {
+      v_ = version >= 4.1 ? 41 : 40;
+      if (v_ == 40 && binary_) refuse("binary MSH 4.0");
+      if (v_ == 41) each("$Entities", &MshWalker::entities);
+      each("$Nodes", &MshWalker::nodes_4);
+      at_most_one({"$Nodes"}, "node");
+      each("$Elements", &MshWalker::elements_4);
+      at_most_one({"$Elements"}, "element");
     }
   }
 
  private:
-  // Walks every section gmsh would take for `name`: a line starting with it (gmsh
-  // compares the first letters only, so "$ElementsXY" counts; "$ElementData" does not),
-  // from the line after it.
+  static constexpr unsigned long long kMaxTag = 2147483647ULL;
+
+  [[noreturn]] void refuse(const std::string& format) const {
+    throw InputError(path_ + ": " + format +
+                     " files are not read (save the mesh as MSH 4.1 or 2.2, e.g. gmsh FILE -save -format msh41)");
+  }
+
+  // Walks every section gmsh could take for `name`, from the line after it. gmsh
+  // compares the first letters of a line only ("$NodesXY" is $Nodes) and reads lines in
+  // chunks of 255 characters, so any occurrence counts, not only at a line start.
   void each(const char* name, void (MshWalker::*walker)()) {
-    const std::string key = std::string("\n") + name;
+    const std::string key = name;
     for (std::size_t p = data_.find(key); p != std::string::npos; p = data_.find(key, p + 1)) {
-      const std::size_t e = data_.find('\n', p + 1);
+      const std::size_t e = data_.find('\n', p);
       if (e == std::string::npos) return;
-      section_ = name;
+      std::size_t t = p;
+      while (t < e && t - p < 24 && static_cast<unsigned char>(data_[t]) > ' ') ++t;
+      section_ = detail::printable(std::string_view(data_).substr(p, t - p));
+      ++sections_[key];
       pos_ = e + 1;
       (this->*walker)();
     }
   }
 
+  // gmsh reads a second node or element section over the first: one at most.
+  void at_most_one(std::initializer_list<const char*> names, const char* what) {
+    int n = 0;
+    for (const char* k : names) n += sections_[k];
+    if (n > 1)
+      throw InputError(path_ + ": " + std::to_string(n) + " " + what + " sections (" + *names.begin() +
+                       (names.size() > 1 ? " and the like" : "") + "), one expected");
+  }
+
   [[noreturn]] void fail(const std::string& problem) const {
     std::string where = path_ + ": ";
-    if (!binary_) where += "line " + std::to_string(1 + std::count(data_.begin(), data_.begin() + static_cast<long>(std::min(pos_, data_.size())), '\n')) + ": ";
+    if (!binary_) where += "line " + std::to_string(line()) + ": ";
     throw InputError(where + section_ + ": " + problem);
+  }
+
+  long long line() const {
+    return 1 + std::count(data_.begin(), data_.begin() + static_cast<long>(std::min(pos_, data_.size())), '\n');
   }
 
   std::size_t left() const { return pos_ < data_.size() ? data_.size() - pos_ : 0; }
@@ -474,14 +538,33 @@ class MshWalker {
     return v;
   }
 
-  long long integer(const char* what) {
-    if (binary_) return static_cast<std::int32_t>(static_cast<std::uint32_t>(raw(4)));
-    const std::string_view t = token();
+  static std::optional<long long> parse_integer(std::string_view t) {
+    if (!t.empty() && t[0] == '+') t.remove_prefix(1);
     long long v = 0;
     const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (ec != std::errc() || ptr != t.data() + t.size())
-      fail(std::string("expected an integer (") + what + "), got '" + detail::printable(t) + "'");
+    if (ec != std::errc() || ptr != t.data() + t.size()) return std::nullopt;
     return v;
+  }
+
+  long long ascii_integer(const char* what) {
+    const std::string_view t = token();
+    const auto v = parse_integer(t);
+    if (!v) fail(std::string("expected an integer (") + what + "), got '" + detail::printable(t) + "'");
+    return *v;
+  }
+
+  // An int field (binary: 4 bytes).
+  long long integer(const char* what) {
+    if (binary_) return static_cast<std::int32_t>(static_cast<std::uint32_t>(raw(4)));
+    return ascii_integer(what);
+  }
+
+  // A size_t field of 4.x (binary: data-size bytes).
+  unsigned long long size_field(const char* what) {
+    if (binary_) return raw(dsize_);
+    const long long v = ascii_integer(what);
+    if (v < 0) fail(std::string("negative ") + what + " " + std::to_string(v));
+    return static_cast<unsigned long long>(v);
   }
 
   // A count of `what` whose items take at least `bytes` each (binary) or 2 (ASCII).
@@ -491,7 +574,7 @@ class MshWalker {
       n = raw(size_t_field ? dsize_ : 4);
       if (!size_t_field && n > 0x7fffffffULL) fail(std::string("negative ") + what + " count");
     } else {
-      const long long v = integer(what);
+      const long long v = ascii_integer(what);
       if (v < 0) fail(std::string("negative ") + what + " count " + std::to_string(v));
       n = static_cast<unsigned long long>(v);
     }
@@ -510,6 +593,51 @@ class MshWalker {
     }
   }
 
+  // ---- node tags
+
+  void check_tag(long long tag, const char* what) const {
+    if (tag < 0 || static_cast<unsigned long long>(tag) > kMaxTag)
+      fail(std::string(what) + " tag " + std::to_string(tag) + " out of range (0 to 2147483647)");
+  }
+
+  void add_node(long long tag) {
+    check_tag(tag, "node");
+    node_tags_.push_back(static_cast<std::uint32_t>(tag));
+    sorted_ = false;
+  }
+
+  void check_node_use(long long element, long long node) {
+    if (!sorted_) {
+      std::sort(node_tags_.begin(), node_tags_.end());
+      node_tags_.erase(std::unique(node_tags_.begin(), node_tags_.end()), node_tags_.end());
+      sorted_ = true;
+    }
+    if (node < 0 || static_cast<unsigned long long>(node) > kMaxTag ||
+        !std::binary_search(node_tags_.begin(), node_tags_.end(), static_cast<std::uint32_t>(node)))
+      fail("element " + std::to_string(element) + " uses node " + std::to_string(node) +
+           ", which is not a node of the file");
+  }
+
+  static long long as_signed(unsigned long long v) {
+    return v > static_cast<unsigned long long>(std::numeric_limits<long long>::max()) ? -1 : static_cast<long long>(v);
+  }
+
+  int nodes_per_element(long long type) {
+    std::string name;
+    int dim = 0, order = 0, nodes = 0, primary = 0;
+    std::vector<double> local;
+    try {
+      if (type > 0 && type <= 1000)
+        gmsh::model::mesh::getElementProperties(static_cast<int>(type), name, dim, order, nodes, local, primary);
+    } catch (...) {
+      nodes = 0;
+    }
+    if (type <= 0 || type > 1000 || nodes <= 0) fail("unknown element type " + std::to_string(type));
+    return nodes;
+  }
+
+  // ---- 4.x
+
   void entities() {
     unsigned long long n[4];
     for (int d = 0; d < 4; ++d) n[d] = count("entities", 4 + 3 * 8 + dsize_);
@@ -523,55 +651,140 @@ class MshWalker {
     }
   }
 
-  void nodes() {
+  // 4.1: blocks total min-tag max-tag; per block: dim tag parametric n, n tags, then n
+  // coordinate tuples. 4.0 (ASCII): blocks total; per block: tag dim parametric n, then
+  // n lines "tag x y z [u [v]]".
+  void nodes_4() {
     const unsigned long long blocks = count("node blocks", 3 * 4 + dsize_);
-    count("nodes", dsize_ + 3 * 8);
-    skip(2, dsize_);  // min and max tag
+    const unsigned long long total = count("nodes", dsize_ + 3 * 8);
+    if (v_ == 41) skip(2, dsize_);  // min and max tag
+    unsigned long long seen = 0;
     for (unsigned long long b = 0; b < blocks; ++b) {
-      const long long dim = integer("entity dimension");
-      integer("entity tag");
+      long long dim = integer("entity dimension");
+      long long tag = integer("entity tag");
+      if (v_ == 40) std::swap(dim, tag);
       const long long parametric = integer("parametric flag");
       if (dim < 0 || dim > 3) fail("entity dimension " + std::to_string(dim) + " (expected 0 to 3)");
       const std::size_t coords = 3 + (parametric ? static_cast<std::size_t>(dim) : 0);
       const unsigned long long n = count("nodes in a block", dsize_ + coords * 8);
-      skip(n, dsize_);
-      skip(n * coords, 8);
+      if (n > total - seen)
+        fail("the node blocks hold more nodes than the " + std::to_string(total) + " the section declares");
+      seen += n;
+      if (v_ == 41) {
+        for (unsigned long long i = 0; i < n; ++i) add_node(as_signed(size_field("node tag")));
+        skip(n * coords, 8);
+      } else {
+        for (unsigned long long i = 0; i < n; ++i) {
+          add_node(as_signed(size_field("node tag")));
+          skip(coords, 8);
+        }
+      }
     }
+    if (seen != total)
+      fail("the node blocks hold " + std::to_string(seen) + " nodes, the section declares " + std::to_string(total));
   }
 
-  int nodes_per_element(long long type) {
-    std::string name;
-    int dim = 0, order = 0, nodes = 0, primary = 0;
-    std::vector<double> local;
-    try {
-      gmsh::model::mesh::getElementProperties(static_cast<int>(type), name, dim, order, nodes, local, primary);
-    } catch (...) {
-      nodes = 0;
-    }
-    if (type <= 0 || type > 1000 || nodes <= 0) fail("unknown element type " + std::to_string(type));
-    return nodes;
-  }
-
-  void elements() {
+  // Per block: dim tag type n (4.0: tag dim type n); per element: its tag and node tags
+  // (ASCII: one element per line, as gmsh reads them).
+  void elements_4() {
     const unsigned long long blocks = count("element blocks", 3 * 4 + dsize_);
-    count("elements", 2 * dsize_);
-    skip(2, dsize_);
+    const unsigned long long total = count("elements", 2 * dsize_);
+    if (v_ == 41) skip(2, dsize_);
+    unsigned long long seen = 0;
     for (unsigned long long b = 0; b < blocks; ++b) {
       integer("entity dimension");
       integer("entity tag");
       const int nodes = nodes_per_element(integer("element type"));
       const unsigned long long n = count("elements in a block", (1 + nodes) * dsize_);
-      skip(n * (1 + nodes), dsize_);
+      if (n > total - seen)
+        fail("the element blocks hold more elements than the " + std::to_string(total) + " the section declares");
+      seen += n;
+      for (unsigned long long e = 0; e < n; ++e) {
+        const long long element = as_signed(size_field("element tag"));
+        check_tag(element, "element");
+        const long long at_line = binary_ ? 0 : line();
+        for (int k = 0; k < nodes; ++k) {
+          const long long node = as_signed(size_field("node tag"));
+          if (!binary_ && line() != at_line)
+            fail("element " + std::to_string(element) + ": expected its " + std::to_string(nodes) +
+                 " node tags on its line");
+          check_node_use(element, node);
+        }
+      }
+    }
+    if (seen != total)
+      fail("the element blocks hold " + std::to_string(seen) + " elements, the section declares " +
+           std::to_string(total));
+  }
+
+  // ---- 2.x and 1.0
+
+  // The count line (ASCII in every 2.x file).
+  long long count_line(const char* what) {
+    const bool was = binary_;
+    binary_ = false;
+    const long long n = ascii_integer(what);
+    binary_ = was;
+    if (n < 0) fail(std::string("negative ") + what + " " + std::to_string(n));
+    // Binary data starts after the end of that line.
+    if (binary_) {
+      const std::size_t e = data_.find('\n', pos_);
+      pos_ = e == std::string::npos ? data_.size() : e + 1;
+    }
+    return n;
+  }
+
+  // N, then per node: tag x y z (binary: int32 and three doubles).
+  void nodes_2() {
+    const long long n = count_line("node count");
+    const std::size_t bytes = binary_ ? 4 + 3 * 8 : 8;
+    if (static_cast<unsigned long long>(n) > left() / bytes)
+      fail(std::to_string(n) + " nodes declared, more than the rest of the file can hold (truncated file?)");
+    for (long long i = 0; i < n; ++i) {
+      add_node(integer("node tag"));
+      skip(3, 8);
     }
   }
 
-  // 2.2 binary: "N" in ASCII, then blocks (type, count, tags) of int32 headers.
-  void elements_22() {
-    const bool was = binary_;
-    binary_ = false;
-    const long long total = integer("element count");
-    binary_ = was;
-    while (pos_ < data_.size() && (data_[pos_] == '\n' || data_[pos_] == '\r')) ++pos_;
+  // N, then per node: tag x y z dim entity, u if dim is 1, u v if dim is 2.
+  void parametric_nodes_2() {
+    const long long n = count_line("node count");
+    const std::size_t bytes = binary_ ? 4 + 3 * 8 + 8 : 12;
+    if (static_cast<unsigned long long>(n) > left() / bytes)
+      fail(std::to_string(n) + " nodes declared, more than the rest of the file can hold (truncated file?)");
+    for (long long i = 0; i < n; ++i) {
+      add_node(integer("node tag"));
+      skip(3, 8);
+      const long long dim = integer("entity dimension");
+      integer("entity tag");
+      if (dim == 1 || dim == 2) skip(static_cast<unsigned long long>(dim), 8);
+    }
+  }
+
+  // ASCII: per element "tag type ntags tags... nodes..." (1.0: "tag type physical
+  // elementary node-count nodes..."). Binary: blocks of int32
+  // (type, count, ntags), then per element tag, tags, nodes.
+  void elements_2() {
+    const long long total = count_line("element count");
+    if (!binary_) {
+      if (static_cast<unsigned long long>(total) > left() / 8)
+        fail(std::to_string(total) + " elements declared, more than the rest of the file can hold (truncated file?)");
+      for (long long i = 0; i < total; ++i) {
+        const long long element = integer("element tag");
+        const int nodes = nodes_per_element(integer("element type"));
+        if (v_ == 1) {  // physical elementary node-count
+          skip(2, 0);
+          const long long declared = integer("node count");
+          if (declared != nodes)
+            fail("element " + std::to_string(element) + " declares " + std::to_string(declared) +
+                 " nodes, its type has " + std::to_string(nodes));
+        } else {
+          skip(count("element tags", 2), 0);
+        }
+        for (int k = 0; k < nodes; ++k) check_node_use(element, integer("node tag"));
+      }
+      return;
+    }
     long long seen = 0;
     while (seen < total) {
       const int nodes = nodes_per_element(integer("element type"));
@@ -580,7 +793,11 @@ class MshWalker {
       if (n == 0) fail("empty element block");
       if (n > left() / (4 * (1 + tags + nodes)))
         fail(std::to_string(n) + " elements declared in a block, more than the rest of the file can hold (truncated file?)");
-      skip(n * (1 + tags + nodes), 4);
+      for (unsigned long long e = 0; e < n; ++e) {
+        const long long element = integer("element tag");
+        skip(tags, 4);
+        for (int k = 0; k < nodes; ++k) check_node_use(element, integer("node tag"));
+      }
       seen += static_cast<long long>(n);
     }
   }
@@ -591,6 +808,10 @@ class MshWalker {
   std::size_t dsize_;
   std::size_t pos_ = 0;
   std::string section_;
+  int v_ = 0;  // 1, 2, 40 or 41
+  std::map<std::string, int> sections_;
+  std::vector<std::uint32_t> node_tags_;
+  bool sorted_ = true;
 };
 
 }  // namespace
@@ -603,7 +824,7 @@ RawMesh read_msh(const std::string& path) {
   RawMesh mesh;
   run_gmsh(session, path, "read", [&] {
     const ScopedModel model;
-    if (header.found) MshWalker(path, data, header.binary, header.swap, header.dsize).walk(header.version);
+    MshWalker(path, data, header.binary, header.swap, header.dsize).walk(header.found ? header.version : 0);
     gmsh::open(path);
     mesh = extract_mesh(path);
   });
