@@ -63,6 +63,14 @@ if(SKEWFRAME_BUILD_TESTS AND NOT SKEWFRAME_FUZZ)
 endif()
 if(SKEWFRAME_FUZZ)
   add_subdirectory(fuzz)
+else()
+  # The fuzz targets without libFuzzer or sanitizers, replaying saved inputs for
+  # valgrind (fuzz/replay_main.cpp; built on demand by scripts/fuzz).
+  foreach(t msh medit obj off vtk constraints_2d constraints_3d)
+    add_executable(fuzz_replay_${t} EXCLUDE_FROM_ALL fuzz/fuzz_${t}.cpp fuzz/replay_main.cpp)
+    target_include_directories(fuzz_replay_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(fuzz_replay_${t} PRIVATE skewframe_lib)
+  endforeach()
 endif()
 
 option(SKEWFRAME_BUILD_BENCH "Build the Google Benchmark micro-benchmarks in bench/ (scripts/bench turns it on)" OFF)
