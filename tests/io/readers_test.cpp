@@ -630,6 +630,18 @@ TEST_F(ReadersTest, MshFileThatIsAScriptIsNotRun) {
   }
 }
 
+// A $Comments section before the header is a mesh to gmsh too; a header that does not
+// start its line is not.
+TEST_F(ReadersTest, MshWithCommentsBeforeTheHeader) {
+  const std::string body = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n"
+                           "$Elements\n1\n1 2 2 0 1 1 2 3\n$EndElements\n";
+  EXPECT_EQ(read_mesh(file("c.msh", "$Comments\nwritten by hand\n$EndComments\n" + body)).triangles.size(), 1u);
+  expect_input_error([&] { read_mesh(file("d.msh", "$Comments\nsee $MeshFormat below\n$EndComments\n" + body)); },
+                     {"d.msh: 2 $MeshFormat sections (one expected)"});
+  expect_input_error([&] { read_mesh(file("e.msh", "$Comments\n$EndComments x $MeshFormat\n2.2 0 8\n")); },
+                     {"e.msh: line 2: $MeshFormat does not start its line"});
+}
+
 // MSH 1.0 (gmsh's first format, still read): nodes and elements with their node count.
 TEST_F(ReadersTest, Msh10Ascii) {
   const RawMesh m = read_mesh(file("v1.msh", "$NOD\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n$ENDNOD\n$ELM\n3\n"

@@ -331,12 +331,16 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
     if (formats > 0) throw InputError(path + ": an MSH 1.0 file ($NOD) with a $MeshFormat section");
     return {};
   }
-  if (head.substr(0, 11) != "$MeshFormat")
+  // $Comments first: gmsh reads the file as a mesh too, from its $MeshFormat on.
+  if (head.substr(0, 11) != "$MeshFormat" && head.substr(0, 9) != "$Comments")
     throw InputError(path + ": not a gmsh mesh: the first line must be $MeshFormat (or $NOD for MSH 1.0), got '" +
                      detail::printable(head.substr(0, 40)) + "'");
-  if (formats > 1)
+  if (formats != 1)
     throw InputError(path + ": " + std::to_string(formats) + " $MeshFormat sections (one expected)");
-  const Line fmt = line_at(next_line(first));
+  const std::size_t header = data.find("$MeshFormat");
+  if (header > 0 && data[header - 1] != '\n')
+    throw InputError(path + ": line " + std::to_string(line_number(header)) + ": $MeshFormat does not start its line");
+  const Line fmt = line_at(next_line(line_at(header)));
   double version = 0;
   int file_type = 0, data_size = 8;
   {
@@ -365,7 +369,7 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
                                           "$PhysicalNames", "$Periodic", "$NodeData", "$ElementData",
                                           "$ElementNodeData", "$GhostElements", "$Parametrizations",
                                           "$ParametricNodes"};
-  for (std::size_t pos = next_line(fmt); pos < data.size();) {
+  for (std::size_t pos = 0; pos < data.size();) {
     const Line l = line_at(pos);
     pos = next_line(l);
     if (l.end == l.begin || data[l.begin] != '$') continue;
