@@ -113,3 +113,13 @@ TEST(FuzzRegressions, MshElementNodeOnePastTheLast) {
   const std::string msg = message_of((kDir / "msh-heapread-0b297a3d.msh").string());
   EXPECT_NE(msg.find("$Elements: element 0 uses node 15, which is not a node of the file"), std::string::npos) << msg;
 }
+
+// 2.2 node line "11 0.6479166666-669074 0.64 0": gmsh's fscanf reads the coordinate as
+// two numbers, so the last node became node 0 and node 12 was missing; gmsh 4.8 then
+// built triangles on a null node and crashed (SEGV in
+// GModel::_associateEntityWithMeshVertices, without sanitizers too). The pre-read walk
+// reads numbers as fscanf does and finds the element using the missing node.
+TEST(FuzzRegressions, MshNumbersReadAsGmshReadsThem) {
+  const std::string msg = message_of((kDir / "msh-nullnode-93c98cd2.msh").string());
+  EXPECT_NE(msg.find("line 37: $Elements: element 17 uses node 12, which is not a node of the file"), std::string::npos) << msg;
+}

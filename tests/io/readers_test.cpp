@@ -573,6 +573,9 @@ TEST_F(ReadersTest, MshFilesGmshWouldMisreadAreRefusedFirst) {
   expect_input_error([&] {
     read_mesh(file("wrap.msh", head41 + nodes3 + "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 4294967297\n$EndElements\n"));
   }, {"wrap.msh: line 17: $Elements: element 1 uses node 4294967297, which is not a node of the file"});
+  expect_input_error([&] {  // gmsh's sscanf would read "2-3" as 2 and -3
+    read_mesh(file("dash.msh", head41 + nodes3 + "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2-3 3\n$EndElements\n"));
+  }, {"dash.msh: line 17: $Elements: expected an unsigned integer (node tag), got '2-3'"});
   expect_input_error([&] {
     read_mesh(file("split.msh", head41 + nodes3 + "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2\n3\n$EndElements\n"));
   }, {"split.msh", "element 1: expected its 3 node tags on its line"});

@@ -9,11 +9,13 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <initializer_list>
@@ -493,11 +495,11 @@ class MshWalker {
     for (std::size_t p = data_.find(key); p != std::string::npos; p = data_.find(key, p + 1)) {
       const std::size_t e = data_.find('\n', p);
       if (e == std::string::npos) return;
-      std::size_t t = p;
+      std::size_t t = p;  // the name, for messages
       while (t < e && t - p < 24 && static_cast<unsigned char>(data_[t]) > ' ') ++t;
       section_ = detail::printable(std::string_view(data_).substr(p, t - p));
       ++sections_[key];
-      pos_ = e + 1;
+      pos_ = std::min(e + 1, p + 255);  // gmsh's fgets reads 255 characters at most
       (this->*walker)();
     }
   }
@@ -550,11 +552,49 @@ class MshWalker {
     return v;
   }
 
+  // ASCII numbers are read as gmsh's fscanf reads them ("%d", "%zu": strtoll; "%lf":
+  // strtod), not as whitespace-separated tokens: "0.5-3" is two numbers to gmsh, and
+  // reading it as one would leave the walk out of step with gmsh's read.
   long long ascii_integer(const char* what) {
+    while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+    if (pos_ >= data_.size()) fail("unexpected end of file (truncated file?)");
+    const char* begin = data_.c_str() + pos_;
+    char* end = nullptr;
+    const long long v = std::strtoll(begin, &end, 10);
+    if (end == begin) {
+      std::size_t e = pos_;
+      while (e < data_.size() && e - pos_ < 24 && static_cast<unsigned char>(data_[e]) > ' ') ++e;
+      fail(std::string("expected an integer (") + what + "), got '" +
+           detail::printable(std::string_view(data_).substr(pos_, e - pos_)) + "'");
+    }
+    pos_ += static_cast<std::size_t>(end - begin);
+    return v;
+  }
+
+  void ascii_double(const char* what) {
+    while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
+    if (pos_ >= data_.size()) fail("unexpected end of file (truncated file?)");
+    const char* begin = data_.c_str() + pos_;
+    char* end = nullptr;
+    std::strtod(begin, &end);
+    if (end == begin) {
+      std::size_t e = pos_;
+      while (e < data_.size() && e - pos_ < 24 && static_cast<unsigned char>(data_[e]) > ' ') ++e;
+      fail(std::string("expected a number (") + what + "), got '" +
+           detail::printable(std::string_view(data_).substr(pos_, e - pos_)) + "'");
+    }
+    pos_ += static_cast<std::size_t>(end - begin);
+  }
+
+  // A node tag on a 4.x element line: gmsh parses the line with sscanf("%zu %[0-9- ]"),
+  // which reads "2-3" as 2 and then -3 (a wrapped tag): only plain digits are taken.
+  long long line_integer(const char* what) {
     const std::string_view t = token();
-    const auto v = parse_integer(t);
-    if (!v) fail(std::string("expected an integer (") + what + "), got '" + detail::printable(t) + "'");
-    return *v;
+    if (t.find_first_not_of("0123456789") != std::string_view::npos || t.size() > 18)
+      fail(std::string("expected an unsigned integer (") + what + "), got '" + detail::printable(t) + "'");
+    long long v = 0;
+    std::from_chars(t.data(), t.data() + t.size(), v);
+    return v;
   }
 
   // An int field (binary: 4 bytes).
@@ -588,12 +628,23 @@ class MshWalker {
     return n;
   }
 
-  void skip(unsigned long long n, std::size_t width) {  // n values of `width` bytes
+  // n integers of `width` bytes (binary) or as fscanf reads them (ASCII).
+  void skip_ints(unsigned long long n, std::size_t width) {
     if (binary_) {
       if (n > left() / width) fail("unexpected end of file in binary data (truncated file?)");
       pos_ += static_cast<std::size_t>(n) * width;
     } else {
-      for (unsigned long long i = 0; i < n; ++i) token();
+      for (unsigned long long i = 0; i < n; ++i) ascii_integer("tag");
+    }
+  }
+
+  // n doubles (binary: 8 bytes each).
+  void skip_doubles(unsigned long long n) {
+    if (binary_) {
+      if (n > left() / 8) fail("unexpected end of file in binary data (truncated file?)");
+      pos_ += static_cast<std::size_t>(n) * 8;
+    } else {
+      for (unsigned long long i = 0; i < n; ++i) ascii_double("coordinate");
     }
   }
 
@@ -648,9 +699,9 @@ class MshWalker {
     for (int d = 0; d < 4; ++d) {
       for (unsigned long long i = 0; i < n[d]; ++i) {
         integer("entity tag");
-        skip(d == 0 ? 3 : 6, 8);
-        skip(count("physical tags", 4), 4);
-        if (d > 0) skip(count("bounding entities", 4), 4);
+        skip_doubles(d == 0 ? 3 : 6);
+        skip_ints(count("physical tags", 4), 4);
+        if (d > 0) skip_ints(count("bounding entities", 4), 4);
       }
     }
   }
@@ -661,7 +712,7 @@ class MshWalker {
   void nodes_4() {
     const unsigned long long blocks = count("node blocks", 3 * 4 + dsize_);
     const unsigned long long total = count("nodes", dsize_ + 3 * 8);
-    if (v_ == 41) skip(2, dsize_);  // min and max tag
+    if (v_ == 41) skip_ints(2, dsize_);  // min and max tag
     unsigned long long seen = 0;
     for (unsigned long long b = 0; b < blocks; ++b) {
       long long dim = integer("entity dimension");
@@ -676,11 +727,11 @@ class MshWalker {
       seen += n;
       if (v_ == 41) {
         for (unsigned long long i = 0; i < n; ++i) add_node(as_signed(size_field("node tag")));
-        skip(n * coords, 8);
+        skip_doubles(n * coords);
       } else {
         for (unsigned long long i = 0; i < n; ++i) {
           add_node(as_signed(size_field("node tag")));
-          skip(coords, 8);
+          skip_doubles(coords);
         }
       }
     }
@@ -693,7 +744,7 @@ class MshWalker {
   void elements_4() {
     const unsigned long long blocks = count("element blocks", 3 * 4 + dsize_);
     const unsigned long long total = count("elements", 2 * dsize_);
-    if (v_ == 41) skip(2, dsize_);
+    if (v_ == 41) skip_ints(2, dsize_);
     unsigned long long seen = 0;
     for (unsigned long long b = 0; b < blocks; ++b) {
       integer("entity dimension");
@@ -706,10 +757,10 @@ class MshWalker {
       for (unsigned long long e = 0; e < n; ++e) {
         const long long element = as_signed(size_field("element tag"));
         check_tag(element, "element");
-        const long long at_line = binary_ ? 0 : line();
         for (int k = 0; k < nodes; ++k) {
-          const long long node = as_signed(size_field("node tag"));
-          if (!binary_ && line() != at_line)
+          const std::size_t from = pos_;
+          const long long node = binary_ ? as_signed(size_field("node tag")) : line_integer("node tag");
+          if (!binary_ && std::memchr(data_.data() + from, '\n', pos_ - from))
             fail("element " + std::to_string(element) + ": expected its " + std::to_string(nodes) +
                  " node tags on its line");
           check_node_use(element, node);
@@ -723,18 +774,17 @@ class MshWalker {
 
   // ---- 2.x and 1.0
 
-  // The count line (ASCII in every 2.x file).
+  // The count line of a 2.x section, which gmsh reads with fgets (255 characters at
+  // most) and sscanf("%d"), going on after what fgets took.
   long long count_line(const char* what) {
+    const std::size_t start = pos_;
     const bool was = binary_;
     binary_ = false;
     const long long n = ascii_integer(what);
     binary_ = was;
     if (n < 0) fail(std::string("negative ") + what + " " + std::to_string(n));
-    // Binary data starts after the end of that line.
-    if (binary_) {
-      const std::size_t e = data_.find('\n', pos_);
-      pos_ = e == std::string::npos ? data_.size() : e + 1;
-    }
+    const std::size_t e = data_.find('\n', start);
+    pos_ = std::min(e == std::string::npos ? data_.size() : e + 1, start + 255);
     return n;
   }
 
@@ -746,7 +796,7 @@ class MshWalker {
       fail(std::to_string(n) + " nodes declared, more than the rest of the file can hold (truncated file?)");
     for (long long i = 0; i < n; ++i) {
       add_node(integer("node tag"));
-      skip(3, 8);
+      skip_doubles(3);
     }
   }
 
@@ -758,10 +808,10 @@ class MshWalker {
       fail(std::to_string(n) + " nodes declared, more than the rest of the file can hold (truncated file?)");
     for (long long i = 0; i < n; ++i) {
       add_node(integer("node tag"));
-      skip(3, 8);
+      skip_doubles(3);
       const long long dim = integer("entity dimension");
       integer("entity tag");
-      if (dim == 1 || dim == 2) skip(static_cast<unsigned long long>(dim), 8);
+      if (dim == 1 || dim == 2) skip_doubles(static_cast<unsigned long long>(dim));
     }
   }
 
@@ -777,13 +827,13 @@ class MshWalker {
         const long long element = integer("element tag");
         const int nodes = nodes_per_element(integer("element type"));
         if (v_ == 1) {  // physical elementary node-count
-          skip(2, 0);
+          skip_ints(2, 4);
           const long long declared = integer("node count");
           if (declared != nodes)
             fail("element " + std::to_string(element) + " declares " + std::to_string(declared) +
                  " nodes, its type has " + std::to_string(nodes));
         } else {
-          skip(count("element tags", 2), 0);
+          skip_ints(count("element tags", 2), 4);
         }
         for (int k = 0; k < nodes; ++k) check_node_use(element, integer("node tag"));
       }
@@ -799,7 +849,7 @@ class MshWalker {
         fail(std::to_string(n) + " elements declared in a block, more than the rest of the file can hold (truncated file?)");
       for (unsigned long long e = 0; e < n; ++e) {
         const long long element = integer("element tag");
-        skip(tags, 4);
+        skip_ints(tags, 4);
         for (int k = 0; k < nodes; ++k) check_node_use(element, integer("node tag"));
       }
       seen += static_cast<long long>(n);
