@@ -123,3 +123,23 @@ TEST(FuzzRegressions, MshNumbersReadAsGmshReadsThem) {
   const std::string msg = message_of((kDir / "msh-nullnode-93c98cd2.msh").string());
   EXPECT_NE(msg.find("line 37: $Elements: element 17 uses node 12, which is not a node of the file"), std::string::npos) << msg;
 }
+
+// Binary 4.1 whose byte-order word is 48, not 1: gmsh swaps the bytes of every binary
+// value unless the word is exactly 1, so the entity counts it read were 2^58 (a 2^58
+// byte allocation). The pre-checks now decide the byte order as gmsh does.
+TEST(FuzzRegressions, MshByteOrderDecidedAsGmshDoes) {
+  const std::string msg = message_of((kDir / "msh-swap-4067c786.msh").string());
+  EXPECT_NE(msg.find("line 5: $Entities declares 288230376151711744 entities"), std::string::npos) << msg;
+}
+
+// 2.2 $ParametricNodes with entity dimension 4 (and 924856622): gmsh creates no node
+// for a dimension outside 0..3, stores the null one and dereferences it (SEGV in
+// GModel::_storeVerticesInEntities).
+TEST(FuzzRegressions, MshParametricNodeOfAnUnknownDimension) {
+  EXPECT_NE(message_of((kDir / "msh-nullnode-ce63ea28.msh").string())
+                .find("line 7: $ParametricNodes0: entity dimension 4 (expected 0 to 3)"),
+            std::string::npos);
+  EXPECT_NE(message_of((kDir / "msh-nullnode-61d281b9.msh").string())
+                .find("$ParametricNodes: entity dimension 924856622 (expected 0 to 3)"),
+            std::string::npos);
+}

@@ -355,11 +355,11 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
   const bool v4 = version >= 4;
   bool swap = false;
   if (binary) {
-    const std::size_t p = next_line(fmt);
+    const std::size_t p = std::min(next_line(fmt), fmt.begin + 255);  // after gmsh's fgets
     if (p + 4 <= data.size()) {
       std::uint32_t one = 0;
       std::memcpy(&one, data.data() + p, 4);
-      swap = one == 0x01000000u;
+      swap = one != 1;  // as gmsh decides it: any other value swaps every binary value
     }
   }
   const std::size_t dsize = data_size == 4 ? 4 : 8;
@@ -810,6 +810,8 @@ class MshWalker {
       add_node(integer("node tag"));
       skip_doubles(3);
       const long long dim = integer("entity dimension");
+      // gmsh creates no node for another dimension, and later dereferences it.
+      if (dim < 0 || dim > 3) fail("entity dimension " + std::to_string(dim) + " (expected 0 to 3)");
       integer("entity tag");
       if (dim == 1 || dim == 2) skip_doubles(static_cast<unsigned long long>(dim));
     }
