@@ -556,31 +556,27 @@ class MshWalker {
   // strtod), not as whitespace-separated tokens: "0.5-3" is two numbers to gmsh, and
   // reading it as one would leave the walk out of step with gmsh's read.
   long long ascii_integer(const char* what) {
-    while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
-    if (pos_ >= data_.size()) fail("unexpected end of file (truncated file?)");
-    const char* begin = data_.c_str() + pos_;
-    char* end = nullptr;
-    const long long v = std::strtoll(begin, &end, 10);
-    if (end == begin) {
-      std::size_t e = pos_;
-      while (e < data_.size() && e - pos_ < 24 && static_cast<unsigned char>(data_[e]) > ' ') ++e;
-      fail(std::string("expected an integer (") + what + "), got '" +
-           detail::printable(std::string_view(data_).substr(pos_, e - pos_)) + "'");
-    }
-    pos_ += static_cast<std::size_t>(end - begin);
+    long long v = 0;
+    scan(what, "an integer", [&v](const char* p, char** end) { v = std::strtoll(p, end, 10); });
     return v;
   }
 
   void ascii_double(const char* what) {
+    scan(what, "a number", [](const char* p, char** end) { std::strtod(p, end); });
+  }
+
+  // Skips blanks as fscanf does, then converts with `convert` (which sets its end).
+  template <class Convert>
+  void scan(const char* what, const char* kind, Convert convert) {
     while (pos_ < data_.size() && std::isspace(static_cast<unsigned char>(data_[pos_]))) ++pos_;
     if (pos_ >= data_.size()) fail("unexpected end of file (truncated file?)");
     const char* begin = data_.c_str() + pos_;
     char* end = nullptr;
-    std::strtod(begin, &end);
+    convert(begin, &end);
     if (end == begin) {
       std::size_t e = pos_;
       while (e < data_.size() && e - pos_ < 24 && static_cast<unsigned char>(data_[e]) > ' ') ++e;
-      fail(std::string("expected a number (") + what + "), got '" +
+      fail(std::string("expected ") + kind + " (" + what + "), got '" +
            detail::printable(std::string_view(data_).substr(pos_, e - pos_)) + "'");
     }
     pos_ += static_cast<std::size_t>(end - begin);
