@@ -108,10 +108,11 @@ TEST(FuzzRegressions, MshNodeBlocksBeyondTheDeclaredTotal) {
 }
 
 // 2.2 element naming node 15 of 14 dense nodes: gmsh 4.8's bound check is off by one
-// and read one past its node array.
+// and read one past its node array. This file is refused at an earlier element now, for
+// its partition tags; the node check itself is ReadersTest's past.msh.
 TEST(FuzzRegressions, MshElementNodeOnePastTheLast) {
   const std::string msg = message_of((kDir / "msh-heapread-0b297a3d.msh").string());
-  EXPECT_NE(msg.find("$Elements: element 0 uses node 15, which is not a node of the file"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("line 27: $Elements: element 0: 4 tags with a partition count of 2"), std::string::npos) << msg;
 }
 
 // 2.2 node line "11 0.6479166666-669074 0.64 0": gmsh's fscanf reads the coordinate as
@@ -142,4 +143,12 @@ TEST(FuzzRegressions, MshParametricNodeOfAnUnknownDimension) {
   EXPECT_NE(message_of((kDir / "msh-nullnode-61d281b9.msh").string())
                 .find("$ParametricNodes: entity dimension 924856622 (expected 0 to 3)"),
             std::string::npos);
+}
+
+// 2.2 element with 7 tags declaring 8 partitions (ghost partition 0 among them): gmsh
+// rebuilt partitions from the ids unchecked and crashed (SEGV in
+// PartitionUsingThisSplit).
+TEST(FuzzRegressions, MshPartitionTagsOfAnotherLayout) {
+  const std::string msg = message_of((kDir / "msh-partition-5b62bb57.msh").string());
+  EXPECT_NE(msg.find("line 30: $Elements: element 7: 7 tags with a partition count of 8"), std::string::npos) << msg;
 }

@@ -592,6 +592,13 @@ TEST_F(ReadersTest, MshFilesGmshWouldMisreadAreRefusedFirst) {
     read_mesh(file("past.msh", "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n"
                                "$Elements\n1\n1 2 2 0 1 1 2 4\n$EndElements\n"));
   }, {"past.msh: line 12: $Elements: element 1 uses node 4, which is not a node of the file"});
+  // 2.2 partition tags: count, owner (positive), ghosts (negative); gmsh's own
+  // partitioned files read (EveryMshVersionGmshWritesReadsAlike, v22p).
+  const std::string v22 = "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$EndNodes\n";
+  expect_input_error([&] { read_mesh(file("ghost0.msh", v22 + "$Elements\n1\n1 2 5 0 1 2 1 0 1 2 3\n$EndElements\n")); },
+                     {"ghost0.msh: line 12: $Elements: element 1: ghost partition 0"});
+  expect_input_error([&] { read_mesh(file("parent.msh", v22 + "$Elements\n1\n1 2 4 0 1 0 7 1 2 3\n$EndElements\n")); },
+                     {"parent.msh: line 12: $Elements: element 1: 4 tags with a partition count of 0"});
   // 1.0: the element's node count must be its type's.
   expect_input_error([&] {
     read_mesh(file("v1.msh", "$NOD\n3\n1 0 0 0\n2 1 0 0\n3 0 1 0\n$ENDNOD\n$ELM\n1\n1 2 1 1 2 1 2\n$ENDELM\n"));

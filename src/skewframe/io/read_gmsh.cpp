@@ -459,6 +459,7 @@ class MshWalker {
       // gmsh's 1.0 / 2.x reader: nodes in a section whose line starts with $NO ($NOD,
       // $NOE), $Nodes or $ParametricNodes, elements in $ELM or $Elements.
       v_ = version <= 1.0 ? 1 : 2;
+      version_ = version;
       each("$NO", &MshWalker::nodes_2);
       each("$Nodes", &MshWalker::nodes_2);
       each("$ParametricNodes", &MshWalker::parametric_nodes_2);
@@ -813,6 +814,35 @@ class MshWalker {
     }
   }
 
+  // The tags of a 2.x element: physical, elementary, then in 2.2 the partition count
+  // and the partitions (owner, then ghosts as negative ids), in 2.0 / 2.1 the partition.
+  // gmsh takes further tags as parent or domain elements and rebuilds partitions from
+  // these ids without checking them (a SEGV in PartitionUsingThisSplit on ghost
+  // partition 0), so only tags of that layout, with ids 1..100000, are taken.
+  void element_tags_2(long long element, unsigned long long n) {
+    if (n <= 2) return skip_ints(n, 4);
+    skip_ints(2, 4);
+    auto bad = [&](const std::string& why) {
+      fail("element " + std::to_string(element) + ": " + why + " (its tags: physical, elementary" +
+           (version_ >= 2.2 ? ", partition count, partitions)" : ", partition)"));
+    };
+    constexpr long long kMaxPartition = 100000;
+    const long long third = integer("element tag");
+    if (version_ < 2.2) {
+      if (n > 3) bad(std::to_string(n) + " tags");
+      if (third < 0 || third > kMaxPartition) bad("partition " + std::to_string(third));
+      return;
+    }
+    if (n == 3) return;  // a third tag alone is not read
+    if (third < 1 || static_cast<unsigned long long>(third) != n - 3)
+      bad(std::to_string(n) + " tags with a partition count of " + std::to_string(third));
+    for (long long k = 0; k < third; ++k) {
+      const long long id = integer("partition");
+      if (k == 0 ? id < 1 || id > kMaxPartition : id > -1 || id < -kMaxPartition)
+        bad((k == 0 ? "owner partition " : "ghost partition ") + std::to_string(id));
+    }
+  }
+
   // ASCII: per element "tag type ntags tags... nodes..." (1.0: "tag type physical
   // elementary node-count nodes..."). Binary: blocks of int32
   // (type, count, ntags), then per element tag, tags, nodes.
@@ -831,7 +861,7 @@ class MshWalker {
             fail("element " + std::to_string(element) + " declares " + std::to_string(declared) +
                  " nodes, its type has " + std::to_string(nodes));
         } else {
-          skip_ints(count("element tags", 2), 4);
+          element_tags_2(element, count("element tags", 2));
         }
         for (int k = 0; k < nodes; ++k) check_node_use(element, integer("node tag"));
       }
@@ -847,7 +877,7 @@ class MshWalker {
         fail(std::to_string(n) + " elements declared in a block, more than the rest of the file can hold (truncated file?)");
       for (unsigned long long e = 0; e < n; ++e) {
         const long long element = integer("element tag");
-        skip_ints(tags, 4);
+        element_tags_2(element, tags);
         for (int k = 0; k < nodes; ++k) check_node_use(element, integer("node tag"));
       }
       seen += static_cast<long long>(n);
@@ -861,6 +891,7 @@ class MshWalker {
   std::size_t pos_ = 0;
   std::string section_;
   int v_ = 0;  // 1, 2, 40 or 41
+  double version_ = 0;
   std::map<std::string, int> sections_;
   std::vector<std::uint32_t> node_tags_;
   bool sorted_ = true;
