@@ -152,3 +152,10 @@ TEST(FuzzRegressions, MshPartitionTagsOfAnotherLayout) {
   const std::string msg = message_of((kDir / "msh-partition-5b62bb57.msh").string());
   EXPECT_NE(msg.find("line 30: $Elements: element 7: 7 tags with a partition count of 8"), std::string::npos) << msg;
 }
+
+// Binary 2.2 elements with three tags: gmsh takes a binary element's third tag as its
+// parent element and asserts that the parent exists (abort in _readMSH2).
+TEST(FuzzRegressions, MshBinaryThirdTagIsAParent) {
+  const std::string msg = message_of((kDir / "msh-parent-41202efc.msh").string());
+  EXPECT_NE(msg.find("$Elements: element 0: a third tag of 15 (read as a parent element)"), std::string::npos) << msg;
+}

@@ -818,7 +818,8 @@ class MshWalker {
   // and the partitions (owner, then ghosts as negative ids), in 2.0 / 2.1 the partition.
   // gmsh takes further tags as parent or domain elements and rebuilds partitions from
   // these ids without checking them (a SEGV in PartitionUsingThisSplit on ghost
-  // partition 0), so only tags of that layout, with ids 1..100000, are taken.
+  // partition 0), and asserts that a parent exists, so only tags of that layout, with
+  // ids 1..100000, are taken.
   void element_tags_2(long long element, unsigned long long n) {
     if (n <= 2) return skip_ints(n, 4);
     skip_ints(2, 4);
@@ -833,7 +834,10 @@ class MshWalker {
       if (third < 0 || third > kMaxPartition) bad("partition " + std::to_string(third));
       return;
     }
-    if (n == 3) return;  // a third tag alone is not read
+    if (n == 3) {  // a third tag alone: ignored in ASCII, a parent element in binary files
+      if (binary_ && third != 0) bad("a third tag of " + std::to_string(third) + " (read as a parent element)");
+      return;
+    }
     if (third < 1 || static_cast<unsigned long long>(third) != n - 3)
       bad(std::to_string(n) + " tags with a partition count of " + std::to_string(third));
     for (long long k = 0; k < third; ++k) {
