@@ -45,16 +45,17 @@ TEST(FuzzRegressions, MshBinaryNodeBlockLargerThanTheFile) {
 
 // Binary 2.2 element block with 1.9e9 tags per element: gmsh allocated 7.7 GB.
 TEST(FuzzRegressions, MshBinary22ElementTagsLargerThanTheFile) {
-  // Its repeated $MeshFormat header is refused first now (gmsh's 2.x reader takes
-  // every header it meets).
+  // Its repeated, mangled $MeshFormat header is refused first now (gmsh's 2.x reader
+  // takes every header it meets).
   const std::string msg = message_of((kDir / "msh-oom-ab4988c2.msh").string());
-  EXPECT_NE(msg.find("4 $MeshFormat sections (one expected)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("line 13: $MeshFormat does not start its line"), std::string::npos) << msg;
 }
 
 // Every regression file, whatever its reader: an InputError, never a crash.
 TEST(FuzzRegressions, EveryKeptInputIsAnInputError) {
   int n = 0;
   for (const auto& e : fs::directory_iterator(kDir)) {
+    if (e.path().filename().string().rfind("msh-pview-", 0) == 0) continue;  // reads as its mesh
     ++n;
     EXPECT_FALSE(message_of(e.path().string()).empty()) << e.path();
   }
@@ -83,9 +84,9 @@ TEST(FuzzRegressions, MshBinary22ParametricNodesReads) {
 // (a 15 s timeout under ASan). The count is now read as gmsh reads it (leading
 // digits) and the element blocks are walked.
 TEST(FuzzRegressions, MshBinary22UnknownElementTypeBlock) {
-  // The file repeats its header and its node section: refused for that first now.
+  // The file repeats its header (mangled) and its node section: refused for that first.
   const std::string msg = message_of((kDir / "msh-timeout-fefe9db8.msh").string());
-  EXPECT_NE(msg.find("2 $MeshFormat sections (one expected)"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("line 43: $MeshFormat does not start its line"), std::string::npos) << msg;
 }
 
 // Binary 2.2 files whose "$Elements" count line is binary bytes: gmsh read an
@@ -158,4 +159,20 @@ TEST(FuzzRegressions, MshPartitionTagsOfAnotherLayout) {
 TEST(FuzzRegressions, MshBinaryThirdTagIsAParent) {
   const std::string msg = message_of((kDir / "msh-parent-41202efc.msh").string());
   EXPECT_NE(msg.find("$Elements: element 0: a third tag of 15 (read as a parent element)"), std::string::npos) << msg;
+}
+
+// 2.2 file where one element of 68 has partition tags (partition 10, none of 1..9):
+// gmsh's conversion of old partitions read freed memory (a SEGV without sanitizers).
+TEST(FuzzRegressions, MshPartitionsNotAsGmshWritesThem) {
+  const std::string msg = message_of((kDir / "msh-partition-767c4e31.msh").string());
+  EXPECT_NE(msg.find("line 90: $Elements: 1 of the 68 elements have partition tags (all or none expected)"),
+            std::string::npos) << msg;
+}
+
+// A $NodeData section gmsh's view reader (PView) overflowed a buffer on (heap
+// corruption without sanitizers: "malloc(): corrupted top size"). gmsh now reads a
+// copy without the post-processing sections: the file reads as its mesh.
+TEST(FuzzRegressions, MshViewSectionsAreNotReadByGmsh) {
+  const RawMesh m = read_mesh((kDir / "msh-pview-af95dfde.msh").string());
+  EXPECT_EQ(m.points.size(), 12u);
 }

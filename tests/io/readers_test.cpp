@@ -16,6 +16,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <random>
 #include <sstream>
 
@@ -583,9 +584,12 @@ TEST_F(ReadersTest, MshFilesGmshWouldMisreadAreRefusedFirst) {
   expect_input_error([&] {
     read_mesh(file("twice.msh", head41 + nodes3 + nodes3 + tri_elements));
   }, {"twice.msh: 2 node sections ($Nodes), one expected"});
+  // The header again (as gmsh writes it before appended views) is fine; another one is
+  // not (gmsh's 2.x reader would switch format on the way).
+  EXPECT_EQ(read_mesh(file("same_headers.msh", head41 + nodes3 + head41 + tri_elements)).triangles.size(), 1u);
   expect_input_error([&] {
-    read_mesh(file("two_headers.msh", head41 + nodes3 + head41 + tri_elements));
-  }, {"two_headers.msh: 2 $MeshFormat sections (one expected)"});
+    read_mesh(file("two_headers.msh", head41 + nodes3 + "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n" + tri_elements));
+  }, {"two_headers.msh: line 14: a $MeshFormat header unlike the first one"});
   // 2.2: an element naming a node one past the last (gmsh 4.8 checks its node array
   // bound off by one and read past it: tests/io/fuzz_regressions/msh-heapread-*).
   expect_input_error([&] {
@@ -628,6 +632,52 @@ TEST_F(ReadersTest, MshFilesGmshWouldMisreadAreRefusedFirst) {
   EXPECT_EQ(read_mesh(file("tags1.msh", bin)).triangles.size(), 1u);
 }
 
+// gmsh reads a private copy of a .msh file without its post-processing sections: a
+// mesh carrying views reads as the mesh alone, gmsh's errors name the input file, and
+// no copy is left behind.
+TEST_F(ReadersTest, MshIsReadFromAPrivateCopyWithoutItsViews) {
+  const std::string geo = file("sq.geo", kSquareGeo);
+  const std::string plain = dir_.file("plain.msh"), views = dir_.file("views.msh");
+  {
+    GmshSession session;
+    gmsh::open(geo);
+    gmsh::model::mesh::generate(2);
+    gmsh::write(plain);
+    std::vector<int> types;
+    std::vector<std::vector<std::size_t>> tags, nodes;
+    gmsh::model::mesh::getElements(types, tags, nodes, 2);
+    ASSERT_FALSE(tags.empty());
+    const int view = gmsh::view::add("u");
+    std::vector<std::vector<double>> data(tags[0].size(), std::vector<double>{1.5});
+    gmsh::view::addModelData(view, 0, "", "ElementData", tags[0], data);
+    gmsh::view::write(view, views);  // the mesh and the view
+  }
+  std::ifstream in(views);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_NE(text.find("$ElementData"), std::string::npos);
+  const RawMesh a = read_mesh(plain), b = read_mesh(views);
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.triangles, b.triangles);
+  EXPECT_EQ(b.source, views);
+  // An error of gmsh's own (an element block on an entity no node block made).
+  const std::string bad = file("entity.msh", "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n"
+                                             "0 0 0\n1 0 0\n0 1 0\n$EndNodes\n$Elements\n1 1 1 1\n2 99 2 1\n1 1 2 3\n"
+                                             "$EndElements\n");
+  try {
+    read_mesh(bad);
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    EXPECT_EQ(msg.rfind(bad + ": gmsh could not read it", 0), 0u) << msg;
+    std::string rest = msg;  // no other .msh path (the private copy) in it
+    for (std::size_t p = rest.find(bad); p != std::string::npos; p = rest.find(bad)) rest.erase(p, bad.size());
+    EXPECT_EQ(rest.find(".msh"), std::string::npos) << msg;
+  }
+  for (const auto& f : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
+    EXPECT_NE(f.path().filename().string().rfind("skewframe-", 0) == 0 && f.path().extension() == ".msh", true)
+        << f.path();
+}
+
 // gmsh reads a .msh file that does not start as a mesh as a .geo script, which can run
 // shell commands: such a file is refused before gmsh sees it.
 TEST_F(ReadersTest, MshFileThatIsAScriptIsNotRun) {
@@ -647,7 +697,7 @@ TEST_F(ReadersTest, MshWithCommentsBeforeTheHeader) {
                            "$Elements\n1\n1 2 2 0 1 1 2 3\n$EndElements\n";
   EXPECT_EQ(read_mesh(file("c.msh", "$Comments\nwritten by hand\n$EndComments\n" + body)).triangles.size(), 1u);
   expect_input_error([&] { read_mesh(file("d.msh", "$Comments\nsee $MeshFormat below\n$EndComments\n" + body)); },
-                     {"d.msh: 2 $MeshFormat sections (one expected)"});
+                     {"d.msh: line 2: $MeshFormat does not start its line"});
   expect_input_error([&] { read_mesh(file("e.msh", "$Comments\n$EndComments x $MeshFormat\n2.2 0 8\n")); },
                      {"e.msh: line 2: $MeshFormat does not start its line"});
 }

@@ -251,13 +251,14 @@ bool is_cad_file(const std::string& path) {
   return false;
 }
 
-// A uniquely named temporary file, removed when it goes out of scope.
-class TempGeoFile {
+// A uniquely named temporary file ending in `ext` (".geo", ".msh"), holding `content`,
+// removed when it goes out of scope.
+class TempFile {
  public:
-  explicit TempGeoFile(const std::string& content) {
-    std::string templ = (std::filesystem::temp_directory_path() / "skewframe-XXXXXX.geo").string();
-    const int fd = mkstemps(templ.data(), 4);
-    if (fd < 0) throw InputError("cannot create a temporary .geo file in " + templ);
+  TempFile(const std::string& content, const std::string& ext) {
+    std::string templ = (std::filesystem::temp_directory_path() / ("skewframe-XXXXXX" + ext)).string();
+    const int fd = mkstemps(templ.data(), static_cast<int>(ext.size()));
+    if (fd < 0) throw InputError("cannot create a temporary " + ext + " file in " + templ);
     path_ = templ;
     const char* p = content.data();
     std::size_t left = content.size();
@@ -268,14 +269,18 @@ class TempGeoFile {
       left -= static_cast<std::size_t>(n);
     }
     ::close(fd);
-    if (left > 0) throw InputError(path_ + ": cannot write the temporary .geo file");
+    if (left > 0) {
+      std::error_code ec;
+      std::filesystem::remove(path_, ec);
+      throw InputError(path_ + ": cannot write the temporary " + ext + " file (disk full?)");
+    }
   }
-  ~TempGeoFile() {
+  ~TempFile() {
     std::error_code ec;
     std::filesystem::remove(path_, ec);
   }
-  TempGeoFile(const TempGeoFile&) = delete;
-  TempGeoFile& operator=(const TempGeoFile&) = delete;
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
   const std::string& path() const { return path_; }
 
  private:
@@ -337,12 +342,24 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
   if (head.substr(0, 11) != "$MeshFormat" && head.substr(0, 9) != "$Comments")
     throw InputError(path + ": not a gmsh mesh: the first line must be $MeshFormat (or $NOD for MSH 1.0), got '" +
                      detail::printable(head.substr(0, 40)) + "'");
-  if (formats != 1)
-    throw InputError(path + ": " + std::to_string(formats) + " $MeshFormat sections (one expected)");
+  if (formats == 0) throw InputError(path + ": no $MeshFormat header");
+  // gmsh writes the header again before views it appends; gmsh's 2.x reader takes each
+  // header it meets (version, binary, byte order): every one must be the first one.
   const std::size_t header = data.find("$MeshFormat");
-  if (header > 0 && data[header - 1] != '\n')
-    throw InputError(path + ": line " + std::to_string(line_number(header)) + ": $MeshFormat does not start its line");
   const Line fmt = line_at(next_line(line_at(header)));
+  auto header_bytes = [&](std::size_t at) {  // the format line and the 4 bytes after it
+    const Line f = line_at(next_line(line_at(at)));
+    const std::size_t b = std::min(next_line(f), f.begin + 255);
+    return std::string(text(f)) + "|" + data.substr(std::min(b, data.size()), 4);
+  };
+  const std::string first_header = header_bytes(header);
+  for (std::size_t p = header; p != std::string::npos; p = data.find("$MeshFormat", p + 1)) {
+    if (p > 0 && data[p - 1] != '\n')
+      throw InputError(path + ": line " + std::to_string(line_number(p)) + ": $MeshFormat does not start its line");
+    if (header_bytes(p) != first_header)
+      throw InputError(path + ": line " + std::to_string(line_number(p)) +
+                       ": a $MeshFormat header unlike the first one (another version, type or byte order)");
+  }
   double version = 0;
   int file_type = 0, data_size = 8;
   {
@@ -511,7 +528,9 @@ class MshWalker {
     for (const char* k : names) n += sections_[k];
     if (n > 1)
       throw InputError(path_ + ": " + std::to_string(n) + " " + what + " sections (" + *names.begin() +
-                       (names.size() > 1 ? " and the like" : "") + "), one expected");
+                       (names.size() > 1 ? " and the like" : "") +
+                       "), one expected (gmsh would read the mesh twice: a view appended with its mesh? save the "
+                       "mesh alone)");
   }
 
   [[noreturn]] void fail(const std::string& problem) const {
@@ -844,7 +863,24 @@ class MshWalker {
       const long long id = integer("partition");
       if (k == 0 ? id < 1 || id > kMaxPartition : id > -1 || id < -kMaxPartition)
         bad((k == 0 ? "owner partition " : "ghost partition ") + std::to_string(id));
+      const auto part = static_cast<std::size_t>(k == 0 ? id : -id);
+      if (part >= owned_.size()) owned_.resize(part + 1, 0);
+      if (k == 0) owned_[part] = 1;
+      else if (owned_[part] == 0) owned_[part] = 2;  // a ghost partition, owner unknown yet
     }
+    ++partitioned_;
+  }
+
+  // Partitions as gmsh writes them, which its conversion of 2.2 partitions needs (it
+  // read freed memory otherwise): every element in a partition, and partitions 1..P
+  // each owning an element.
+  void check_partitions_2(long long elements) {
+    if (partitioned_ == 0) return;
+    if (partitioned_ != elements)
+      fail(std::to_string(partitioned_) + " of the " + std::to_string(elements) +
+           " elements have partition tags (all or none expected)");
+    for (std::size_t p = 1; p < owned_.size(); ++p)
+      if (owned_[p] != 1) fail("partition " + std::to_string(p) + " owns no element");
   }
 
   // ASCII: per element "tag type ntags tags... nodes..." (1.0: "tag type physical
@@ -869,6 +905,7 @@ class MshWalker {
         }
         for (int k = 0; k < nodes; ++k) check_node_use(element, integer("node tag"));
       }
+      if (v_ == 2) check_partitions_2(total);
       return;
     }
     long long seen = 0;
@@ -886,6 +923,7 @@ class MshWalker {
       }
       seen += static_cast<long long>(n);
     }
+    check_partitions_2(total);
   }
 
   const std::string& path_;
@@ -896,10 +934,27 @@ class MshWalker {
   std::string section_;
   int v_ = 0;  // 1, 2, 40 or 41
   double version_ = 0;
+  long long partitioned_ = 0;        // 2.x elements with partition tags
+  std::vector<unsigned char> owned_;  // per partition id: 1 owns an element, 2 ghost only
   std::map<std::string, int> sections_;
   std::vector<std::uint32_t> node_tags_;
   bool sorted_ = true;
 };
+
+}  // namespace
+
+namespace {
+
+// The bytes gmsh reads: the file as checked, with its post-processing sections
+// ($NodeData, $ElementData, $ElementNodeData, $InterpolationScheme) renamed out of
+// gmsh's sight. skewframe uses none of them, and gmsh 4.8's reader of them (PView)
+// overflows its buffers on bad input (fuzz finding: heap corruption).
+std::string mesh_sections_only(std::string data) {
+  for (const char* name : {"$NodeData", "$ElementData", "$ElementNodeData", "$InterpolationScheme", "$EndNodeData",
+                           "$EndElementData", "$EndElementNodeData", "$EndInterpolationScheme"})
+    for (std::size_t p = data.find(name); p != std::string::npos; p = data.find(name, p + 1)) data[p] = '#';
+  return data;
+}
 
 }  // namespace
 
@@ -909,12 +964,23 @@ RawMesh read_msh(const std::string& path) {
   const MshHeader header = check_msh_counts(path, data);
   GmshSession session;
   RawMesh mesh;
-  run_gmsh(session, path, "read", [&] {
-    const ScopedModel model;
-    MshWalker(path, data, header.binary, header.swap, header.dsize).walk(header.found ? header.version : 0);
-    gmsh::open(path);
-    mesh = extract_mesh(path);
-  });
+  // gmsh reads a private copy: exactly the bytes checked here (the file may change
+  // meanwhile), without the sections skewframe does not use.
+  std::optional<TempFile> copy;
+  try {
+    run_gmsh(session, path, "read", [&] {
+      const ScopedModel model;
+      MshWalker(path, data, header.binary, header.swap, header.dsize).walk(header.found ? header.version : 0);
+      copy.emplace(mesh_sections_only(data), ".msh");
+      gmsh::open(copy->path());
+      mesh = extract_mesh(path);
+    });
+  } catch (const InputError& e) {
+    if (!copy) throw;
+    std::string msg = e.what();  // gmsh's messages name the copy
+    replace_all(msg, copy->path(), path);
+    throw InputError(msg);
+  }
   return mesh;
 }
 
@@ -965,7 +1031,7 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
 
 RawMesh mesh_geo_source(const std::string& geo_source, const ReadOptions& opt,
                         const std::string& name) {
-  const TempGeoFile file(geo_source);
+  const TempFile file(geo_source, ".geo");
   try {
     RawMesh mesh = mesh_geo_file(file.path(), opt);
     mesh.source = name;
