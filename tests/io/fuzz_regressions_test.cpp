@@ -176,3 +176,10 @@ TEST(FuzzRegressions, MshViewSectionsAreNotReadByGmsh) {
   const RawMesh m = read_mesh((kDir / "msh-pview-af95dfde.msh").string());
   EXPECT_EQ(m.points.size(), 12u);
 }
+
+// A 2.2 element of type 84 ("Line 1", zero order: one node for a two-corner line):
+// gmsh 4.8 dereferenced a null element (SEGV in _readMSH2).
+TEST(FuzzRegressions, MshZeroOrderElementType) {
+  const std::string msg = message_of((kDir / "msh-zeroorder-405d7ce8.msh").string());
+  EXPECT_NE(msg.find("line 90: $Elements: element type 84 (Line 1) is not read"), std::string::npos) << msg;
+}

@@ -673,9 +673,18 @@ TEST_F(ReadersTest, MshIsReadFromAPrivateCopyWithoutItsViews) {
     for (std::size_t p = rest.find(bad); p != std::string::npos; p = rest.find(bad)) rest.erase(p, bad.size());
     EXPECT_EQ(rest.find(".msh"), std::string::npos) << msg;
   }
-  for (const auto& f : std::filesystem::directory_iterator(std::filesystem::temp_directory_path()))
-    EXPECT_NE(f.path().filename().string().rfind("skewframe-", 0) == 0 && f.path().extension() == ".msh", true)
-        << f.path();
+  // The copies go to TMPDIR: none is left there after reads that succeed or fail.
+  TempDir tmp;
+  const char* saved = std::getenv("TMPDIR");
+  const std::string before = saved ? saved : "";
+  setenv("TMPDIR", (tmp.path() / "missing").c_str(), 1);  // the copy is made there
+  expect_input_error([&] { read_mesh(views); }, {"cannot create a temporary .msh file"});
+  setenv("TMPDIR", tmp.path().c_str(), 1);
+  read_mesh(views);
+  EXPECT_THROW(read_mesh(bad), InputError);
+  if (saved) setenv("TMPDIR", before.c_str(), 1);
+  else unsetenv("TMPDIR");
+  EXPECT_TRUE(std::filesystem::is_empty(tmp.path()));
 }
 
 // gmsh reads a .msh file that does not start as a mesh as a .geo script, which can run

@@ -63,8 +63,8 @@ ElementKind element_kind(int type) {
   int dim = 0, order = 0, nodes = 0, primary = 0;
   std::vector<double> local;
   gmsh::model::mesh::getElementProperties(type, name, dim, order, nodes, local, primary);
-  const bool kept = (dim == 0 && primary == 1) || (dim == 1 && primary == 2) ||
-                    (dim == 2 && primary == 3) || (dim == 3 && primary == 4);
+  const bool kept = nodes >= primary && ((dim == 0 && primary == 1) || (dim == 1 && primary == 2) ||
+                                        (dim == 2 && primary == 3) || (dim == 3 && primary == 4));
   return {kept ? dim : -1, primary, nodes};
 }
 
@@ -256,9 +256,15 @@ bool is_cad_file(const std::string& path) {
 class TempFile {
  public:
   TempFile(const std::string& content, const std::string& ext) {
-    std::string templ = (std::filesystem::temp_directory_path() / ("skewframe-XXXXXX" + ext)).string();
+    std::error_code ec;
+    const std::filesystem::path dir = std::filesystem::temp_directory_path(ec);
+    if (ec) {
+      const char* env = std::getenv("TMPDIR");
+      throw InputError("cannot create a temporary " + ext + " file in " + (env ? env : "/tmp") + ": " + ec.message());
+    }
+    std::string templ = (dir / ("skewframe-XXXXXX" + ext)).string();
     const int fd = mkstemps(templ.data(), static_cast<int>(ext.size()));
-    if (fd < 0) throw InputError("cannot create a temporary " + ext + " file in " + templ);
+    if (fd < 0) throw InputError("cannot create a temporary " + ext + " file in " + dir.string() + ": " + std::strerror(errno));
     path_ = templ;
     const char* p = content.data();
     std::size_t left = content.size();
@@ -704,6 +710,10 @@ class MshWalker {
       nodes = 0;
     }
     if (type <= 0 || type > 1000 || nodes <= 0) fail("unknown element type " + std::to_string(type));
+    // Zero-order elements ("Line 1": one node, two corners) make gmsh 4.8 dereference
+    // a null element; no mesh writer uses them.
+    if (nodes < primary || (order < 1 && dim != 0))
+      fail("element type " + std::to_string(type) + " (" + name + ") is not read");
     return nodes;
   }
 
