@@ -463,11 +463,16 @@ MshHeader check_msh_counts(const std::string& path, const std::string& data) {
 //    elements per block) must fit in the bytes left;
 //  - in 4.x the blocks must hold exactly the node and element totals of the section
 //    header (gmsh fills arrays of the declared total with what the blocks hold, and
-//    wrote past their end on this file: tests/io/fuzz_regressions/msh-heap-*.msh);
+//    wrote past their end: tests/io/fuzz_regressions/msh-heapwrite-*.msh);
 //  - node tags, and every node an element uses, must be a declared node tag within
 //    0..2147483647 (gmsh looks nodes up by an int index into its node array: a larger
 //    tag wraps to a negative index);
-//  - one $Nodes and one $Elements section at most.
+//  - numbers are read as gmsh's fscanf reads them, so that the walk and gmsh's read
+//    see the same values;
+//  - 2.x element tags in the layout gmsh writes (partitions), known element types of
+//    order 1 or more, parametric nodes of dimension 0..3;
+//  - one node and one element section at most.
+// Each rule answers a crash of gmsh 4.8 found by fuzzing (tests/io/fuzz_regressions/).
 // Versions 1.0 (no $MeshFormat), 2.x and 4.x, ASCII and binary (either byte order).
 // Binary 4.0 and 3.0 files, which gmsh writes no more, are refused: they cannot be
 // checked. Needs a GmshSession (element types' node counts).
@@ -567,14 +572,6 @@ class MshWalker {
     if (swap_) std::reverse(b, b + width);
     unsigned long long v = 0;
     for (std::size_t j = width; j-- > 0;) v = (v << 8) | b[j];
-    return v;
-  }
-
-  static std::optional<long long> parse_integer(std::string_view t) {
-    if (!t.empty() && t[0] == '+') t.remove_prefix(1);
-    long long v = 0;
-    const auto [ptr, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
-    if (ec != std::errc() || ptr != t.data() + t.size()) return std::nullopt;
     return v;
   }
 
