@@ -12,7 +12,7 @@
 #include <unordered_map>
 
 #include "skewframe/io/field_outputs_2d.h"
-#include "skewframe/io/output_error.h"
+#include "skewframe/io/png_canvas.h"
 
 namespace skewframe {
 namespace {
@@ -189,15 +189,6 @@ void draw_legend(cairo_t* cr, const FieldView2D& view, const PixelMap& px, doubl
   box_item(kFixed2, "2 fixed / corner / user");
 }
 
-using Surface = std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)>;
-using Context = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
-
-cairo_status_t write_to_file(void* file, const unsigned char* data, unsigned int length) {
-  return std::fwrite(data, 1, length, static_cast<std::FILE*>(file)) == length
-             ? CAIRO_STATUS_SUCCESS
-             : CAIRO_STATUS_WRITE_ERROR;
-}
-
 }  // namespace
 
 // The grid spacing starts from the area per cross and grows by 10% until at most
@@ -239,31 +230,15 @@ void render_field_png_2d(const std::string& path, const FieldView2D& view,
                          const RenderOptions2D& opt) {
   const int long_side = std::clamp(opt.long_side_px, 1000, 16384);
   const PixelMap px(view.mesh, long_side);
-  Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, px.width, px.height),
-                  &cairo_surface_destroy);
-  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
-    throw OutputError(path, cairo_status_to_string(cairo_surface_status(surface.get())));
-  Context cr(cairo_create(surface.get()), &cairo_destroy);
-  cairo_set_line_cap(cr.get(), CAIRO_LINE_CAP_ROUND);
-  cairo_set_line_join(cr.get(), CAIRO_LINE_JOIN_ROUND);
-  cairo_set_source_rgb(cr.get(), 1, 1, 1);
-  cairo_paint(cr.get());
-
-  draw_facets(cr.get(), view, px);
-  draw_crosses(cr.get(), view, px, opt.max_crosses);
+  const PngCanvas canvas(path, px.width, px.height);
+  cairo_t* cr = canvas.cr();
+  draw_facets(cr, view, px);
+  draw_crosses(cr, view, px, opt.max_crosses);
   const double radius = 0.01 * long_side;
   for (const Singularity2D& s : view.singularities)
-    dot(cr.get(), px(s.position), radius, singularity_colour(s.index));
-  draw_legend(cr.get(), view, px, 0.6 * radius);
-  cairo_surface_flush(surface.get());
-
-  errno = 0;
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (!file) throw OutputError(path, errno ? std::strerror(errno) : "cannot open file");
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface.get(), write_to_file, file);
-  const bool closed = std::fclose(file) == 0;
-  if (status != CAIRO_STATUS_SUCCESS) throw OutputError(path, cairo_status_to_string(status));
-  if (!closed) throw OutputError(path, std::strerror(errno));
+    dot(cr, px(s.position), radius, singularity_colour(s.index));
+  draw_legend(cr, view, px, 0.6 * radius);
+  canvas.save();
 }
 
 }  // namespace skewframe

@@ -23,6 +23,7 @@
 #include "skewframe/core/errors.h"
 #include "skewframe/io/field_outputs_3d.h"
 #include "skewframe/io/output_error.h"
+#include "skewframe/io/png_canvas.h"
 
 namespace skewframe {
 namespace {
@@ -470,22 +471,6 @@ void draw_annotations(cairo_t* cr, const Layout& l) {
   }
 }
 
-cairo_status_t write_to_file(void* file, const unsigned char* data, unsigned int length) {
-  return std::fwrite(data, 1, length, static_cast<std::FILE*>(file)) == length
-             ? CAIRO_STATUS_SUCCESS
-             : CAIRO_STATUS_WRITE_ERROR;
-}
-
-void write_png(const std::string& path, cairo_surface_t* surface) {
-  errno = 0;
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (!file) throw OutputError(path, errno ? std::strerror(errno) : "cannot open file");
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface, write_to_file, file);
-  const bool closed = std::fclose(file) == 0;
-  if (status != CAIRO_STATUS_SUCCESS) throw OutputError(path, cairo_status_to_string(status));
-  if (!closed) throw OutputError(path, std::strerror(errno));
-}
-
 }  // namespace
 
 std::array<double, 3> angle_colour_3d(double angle_deg) {
@@ -506,22 +491,12 @@ void render_field_png_3d(const std::string& path, const FieldView3D& view,
   const Layout layout = make_layout(view, opt, scene);
   build_scene(view, scene);
 
-  Surface surface(cairo_image_surface_create(CAIRO_FORMAT_RGB24, layout.width, layout.height),
-                  &cairo_surface_destroy);
-  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
-    throw OutputError(path, cairo_status_to_string(cairo_surface_status(surface.get())));
-  Context cr(cairo_create(surface.get()), &cairo_destroy);
-  cairo_set_line_cap(cr.get(), CAIRO_LINE_CAP_ROUND);
-  cairo_set_line_join(cr.get(), CAIRO_LINE_JOIN_ROUND);
-  cairo_set_source_rgb(cr.get(), 1, 1, 1);
-  cairo_paint(cr.get());
-
-  PanelPainter painter(cr.get(), view, scene, layout);
+  const PngCanvas canvas(path, layout.width, layout.height);
+  PanelPainter painter(canvas.cr(), view, scene, layout);
   painter.grey_panel(0);
   painter.angle_panel(layout.panel);
-  draw_annotations(cr.get(), layout);
-  cairo_surface_flush(surface.get());
-  write_png(path, surface.get());
+  draw_annotations(canvas.cr(), layout);
+  canvas.save();
 }
 
 }  // namespace skewframe

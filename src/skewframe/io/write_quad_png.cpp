@@ -9,7 +9,7 @@
 #include <cstring>
 #include <memory>
 
-#include "skewframe/io/output_error.h"
+#include "skewframe/io/png_canvas.h"
 #include "skewframe/io/quad_outputs_2d.h"
 
 namespace skewframe {
@@ -106,10 +106,6 @@ void draw_panel(cairo_t* cr, const TriMesh2D& mesh, const TriTopology& topo,
   cairo_restore(cr);
 }
 
-cairo_status_t write_to_file(void* closure, const unsigned char* data, unsigned int length) {
-  return std::fwrite(data, 1, length, static_cast<std::FILE*>(closure)) == length ? CAIRO_STATUS_SUCCESS
-                                                                                   : CAIRO_STATUS_WRITE_ERROR;
-}
 
 }  // namespace
 
@@ -119,25 +115,10 @@ void render_quads_png_2d(const std::string& path, const TriMesh2D& domain, const
   const int long_side = std::clamp(long_side_px, 200, 16384);
   const PanelMap px = panel_map(domain, long_side);
   const int n = std::max<int>(1, static_cast<int>(panels.size()));
-  std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
-      cairo_image_surface_create(CAIRO_FORMAT_RGB24, px.width * n, px.height), &cairo_surface_destroy);
-  if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
-    throw OutputError(path, cairo_status_to_string(cairo_surface_status(surface.get())));
-  std::unique_ptr<cairo_t, decltype(&cairo_destroy)> cr(cairo_create(surface.get()), &cairo_destroy);
-  cairo_set_line_cap(cr.get(), CAIRO_LINE_CAP_ROUND);
-  cairo_set_line_join(cr.get(), CAIRO_LINE_JOIN_ROUND);
-  cairo_set_source_rgb(cr.get(), 1, 1, 1);
-  cairo_paint(cr.get());
+  const PngCanvas canvas(path, px.width * n, px.height);
   for (std::size_t i = 0; i < panels.size(); ++i)
-    if (panels[i].quads) draw_panel(cr.get(), domain, topo, corners, panels[i], px, double(i) * px.width);
-  cairo_surface_flush(surface.get());
-  errno = 0;
-  std::FILE* file = std::fopen(path.c_str(), "wb");
-  if (!file) throw OutputError(path, errno ? std::strerror(errno) : "cannot open file");
-  const cairo_status_t status = cairo_surface_write_to_png_stream(surface.get(), write_to_file, file);
-  const bool closed = std::fclose(file) == 0;
-  if (status != CAIRO_STATUS_SUCCESS) throw OutputError(path, cairo_status_to_string(status));
-  if (!closed) throw OutputError(path, std::strerror(errno));
+    if (panels[i].quads) draw_panel(canvas.cr(), domain, topo, corners, panels[i], px, double(i) * px.width);
+  canvas.save();
 }
 
 }  // namespace skewframe
