@@ -109,39 +109,36 @@ void report(benchmark::State& state, const P& p) {
       1e-9 * p.facets, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
-// state.range(0) = target edge length in units of 1e-3.
+// The energy with its gradient, and its value alone, on problem(h); state.range(0) is
+// the target edge length h in units of 1e-3.
+template <class P>
+void evaluate_with_gradient(benchmark::State& state, const P& p) {
+  Eigen::VectorXd grad(p.X.size());
+  for (auto _ : state) {
+    grad.setZero();
+    benchmark::DoNotOptimize(p.energy->evaluate(p.X, &grad));
+    benchmark::ClobberMemory();
+  }
+  report(state, p);
+}
+
+template <class P>
+void evaluate_value_only(benchmark::State& state, const P& p) {
+  for (auto _ : state) benchmark::DoNotOptimize(p.energy->evaluate(p.X, nullptr));
+  report(state, p);
+}
+
 void BM_Energy2D_EvaluateWithGradient(benchmark::State& state) {
-  const Problem2D& p = problem_2d(state.range(0) * 1e-3);
-  Eigen::VectorXd grad(p.X.size());
-  for (auto _ : state) {
-    grad.setZero();
-    benchmark::DoNotOptimize(p.energy->evaluate(p.X, &grad));
-    benchmark::ClobberMemory();
-  }
-  report(state, p);
+  evaluate_with_gradient(state, problem_2d(state.range(0) * 1e-3));
 }
-
 void BM_Energy2D_EvaluateValueOnly(benchmark::State& state) {
-  const Problem2D& p = problem_2d(state.range(0) * 1e-3);
-  for (auto _ : state) benchmark::DoNotOptimize(p.energy->evaluate(p.X, nullptr));
-  report(state, p);
+  evaluate_value_only(state, problem_2d(state.range(0) * 1e-3));
 }
-
 void BM_Energy3D_EvaluateWithGradient(benchmark::State& state) {
-  const Problem3D& p = problem_3d(state.range(0) * 1e-3);
-  Eigen::VectorXd grad(p.X.size());
-  for (auto _ : state) {
-    grad.setZero();
-    benchmark::DoNotOptimize(p.energy->evaluate(p.X, &grad));
-    benchmark::ClobberMemory();
-  }
-  report(state, p);
+  evaluate_with_gradient(state, problem_3d(state.range(0) * 1e-3));
 }
-
 void BM_Energy3D_EvaluateValueOnly(benchmark::State& state) {
-  const Problem3D& p = problem_3d(state.range(0) * 1e-3);
-  for (auto _ : state) benchmark::DoNotOptimize(p.energy->evaluate(p.X, nullptr));
-  report(state, p);
+  evaluate_value_only(state, problem_3d(state.range(0) * 1e-3));
 }
 
 // 2D: h = 0.15, 0.06, 0.03 (about 5.9k, 37k, 150k triangles).
