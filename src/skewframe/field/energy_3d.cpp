@@ -29,6 +29,20 @@ SmoothnessEnergy3D::SmoothnessEnergy3D(std::vector<TetPair> pairs, int num_facet
     : pairs_(std::move(pairs)), nf_(num_facets), lambda_(lambda) {}
 
 namespace {
+// One direction's band-2 and band-4 harmonic coefficients with their Jacobians.
+struct DirectionSh {
+  Vec5 v2;
+  Vec9 v4;
+  Mat53 J2;
+  Mat93 J4;
+};
+DirectionSh direction_sh(const Vec3& d) {
+  DirectionSh r;
+  sh2_with_gradient(d, r.v2, r.J2);
+  sh4_with_gradient(d, r.v4, r.J4);
+  return r;
+}
+
 struct Coeffs {
   Vec5 c2 = Vec5::Zero();
   Vec9 c4 = Vec9::Zero();
@@ -69,14 +83,8 @@ double SmoothnessEnergy3D::evaluate(const Eigen::VectorXd& X, Eigen::VectorXd* g
     SKEWFRAME_CHECK(grad->size() == X.size());
     for (int k = 0; k < nf_; ++k) {
       for (int i = 0; i < 3; ++i) {
-        const Vec3 d = X.segment<3>(9 * k + 3 * i);
-        Vec5 v2;
-        Vec9 v4;
-        Mat53 J2;
-        Mat93 J4;
-        sh2_with_gradient(d, v2, J2);
-        sh4_with_gradient(d, v4, J4);
-        grad->segment<3>(9 * k + 3 * i) += J2.transpose() * g[k].c2 + J4.transpose() * g[k].c4;
+        const DirectionSh h = direction_sh(X.segment<3>(9 * k + 3 * i));
+        grad->segment<3>(9 * k + 3 * i) += h.J2.transpose() * g[k].c2 + h.J4.transpose() * g[k].c4;
       }
     }
   }
@@ -123,17 +131,12 @@ SmoothnessModel SmoothnessEnergy3D::model() const {
     for (int i = 0; i < 3; ++i) {
       const Vec3 d(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
       if (J) {
-        Vec5 v2;
-        Vec9 v4;
-        Mat53 J2;
-        Mat93 J4;
-        sh2_with_gradient(d, v2, J2);
-        sh4_with_gradient(d, v4, J4);
-        cv.head<5>() += v2;
-        cv.tail<9>() += v4;
+        const DirectionSh h = direction_sh(d);
+        cv.head<5>() += h.v2;
+        cv.tail<9>() += h.v4;
         Eigen::Map<Eigen::Matrix<double, 14, 9>> Jm(J);
-        Jm.block<5, 3>(0, 3 * i) = J2;
-        Jm.block<9, 3>(5, 3 * i) = J4;
+        Jm.block<5, 3>(0, 3 * i) = h.J2;
+        Jm.block<9, 3>(5, 3 * i) = h.J4;
       } else {
         cv.head<5>() += sh2(d);
         cv.tail<9>() += sh4(d);
