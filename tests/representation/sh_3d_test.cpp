@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "skewframe/representation/sh_3d.h"
 
@@ -103,22 +104,87 @@ TEST(SphericalHarmonics, Band4RotationsAreOrthogonalAndCompose) {
   }
 }
 
-TEST(SphericalHarmonics, GradientsMatchFiniteDifferences) {
-  const Vec3 p(0.4, -0.8, 1.1);
-  Vec5 v2;
-  Mat53 J2;
-  Vec9 v4;
-  Mat93 J4;
-  sh2_with_gradient(p, v2, J2);
-  sh4_with_gradient(p, v4, J4);
-  EXPECT_LT((v2 - sh2(p)).norm(), 1e-15);
-  EXPECT_LT((v4 - sh4(p)).norm(), 1e-14);
-  const double h = 1e-6;
+namespace {
+
+// Points at which the Jacobians are checked: random directions at radii 0.3 to 3 (the
+// harmonics are evaluated off the unit sphere too), plus the scaled coordinate axes and
+// a few points on coordinate planes, where several partial derivatives vanish.
+std::vector<Vec3> jacobian_test_points() {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> N;
+  std::uniform_real_distribution<double> radius(0.3, 3.0);
+  std::vector<Vec3> pts;
+  for (int rep = 0; rep < 1000; ++rep) pts.push_back(radius(rng) * Vec3(N(rng), N(rng), N(rng)).normalized());
+  for (const double r : {0.3, 1.0, 3.0})
+    for (int k = 0; k < 3; ++k) {
+      pts.push_back(r * Vec3::Unit(k));
+      pts.push_back(-r * Vec3::Unit(k));
+    }
+  pts.emplace_back(0.7, -1.3, 0.0);
+  pts.emplace_back(0.0, 2.1, -0.4);
+  pts.emplace_back(-1.6, 0.0, 0.9);
+  return pts;
+}
+
+// Central differences with a step relative to |p|. For these polynomials of degree <= 4
+// the truncation error is h^2/6 f''' (about 1e-11 relative at h = 1e-5 |p|) and the
+// rounding error about 1e-16 / 1e-5: both far below the 1e-7 tolerance.
+template <class Mat, class F>
+void expect_jacobian_matches_central_differences(const Vec3& p, const Mat& J, F f) {
+  const double h = 1e-5 * p.norm();
+  Mat fd;
   for (int k = 0; k < 3; ++k) {
     Vec3 a = p, b = p;
     a[k] += h;
     b[k] -= h;
-    EXPECT_LT((J2.col(k) - (sh2(a) - sh2(b)) / (2 * h)).norm(), 1e-8);
-    EXPECT_LT((J4.col(k) - (sh4(a) - sh4(b)) / (2 * h)).norm(), 1e-7);
+    fd.col(k) = (f(a) - f(b)) / (2 * h);
+  }
+  EXPECT_LE((J - fd).norm(), 1e-7 * J.norm()) << "p = " << p.transpose();
+}
+
+}  // namespace
+
+TEST(SphericalHarmonics, JacobiansMatchCentralDifferencesOnAndOffTheUnitSphere) {
+  for (const Vec3& p : jacobian_test_points()) {
+    Vec5 v2;
+    Mat53 J2;
+    Vec9 v4;
+    Mat93 J4;
+    sh2_with_gradient(p, v2, J2);
+    sh4_with_gradient(p, v4, J4);
+    expect_jacobian_matches_central_differences(p, J2, [](const Vec3& q) { return sh2(q); });
+    expect_jacobian_matches_central_differences(p, J4, [](const Vec3& q) { return sh4(q); });
+  }
+}
+
+TEST(SphericalHarmonics, JacobiansSatisfyEulersIdentityForHomogeneousPolynomials) {
+  // Y_l is homogeneous of degree l, so J(p) p = l Y_l(p). By the addition theorem
+  // |Y_l(p)| = sqrt((2l+1)/(4pi)) |p|^l, never small away from 0: the relative test is
+  // well posed at every point.
+  for (const Vec3& p : jacobian_test_points()) {
+    Vec5 v2;
+    Mat53 J2;
+    Vec9 v4;
+    Mat93 J4;
+    sh2_with_gradient(p, v2, J2);
+    sh4_with_gradient(p, v4, J4);
+    const double r2 = p.squaredNorm();
+    EXPECT_NEAR(v2.norm(), std::sqrt(5 / (4 * kPi)) * r2, 1e-13 * r2);
+    EXPECT_NEAR(v4.norm(), std::sqrt(9 / (4 * kPi)) * r2 * r2, 1e-13 * r2 * r2);
+    EXPECT_LE((J2 * p - 2 * v2).norm(), 1e-12 * 2 * v2.norm()) << "p = " << p.transpose();
+    EXPECT_LE((J4 * p - 4 * v4).norm(), 1e-12 * 4 * v4.norm()) << "p = " << p.transpose();
+  }
+}
+
+TEST(SphericalHarmonics, ValuesReturnedWithTheJacobiansAreExactlyTheHarmonics) {
+  for (const Vec3& p : jacobian_test_points()) {
+    Vec5 v2;
+    Mat53 J2;
+    Vec9 v4;
+    Mat93 J4;
+    sh2_with_gradient(p, v2, J2);
+    sh4_with_gradient(p, v4, J4);
+    EXPECT_TRUE(v2 == sh2(p)) << "p = " << p.transpose();
+    EXPECT_TRUE(v4 == sh4(p)) << "p = " << p.transpose();
   }
 }
