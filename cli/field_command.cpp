@@ -42,7 +42,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
       {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
       {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
       {"explore_iterations", mbo.explore_iterations}, {"inner_iterations", mbo.inner_max_iterations},
-      {"solver", solver_name(mbo.solver)}, {"threads", omp_get_max_threads()}};
+      {"solver", solver_name(mbo.solver)}};
   if (dim == 2) {
     p["c4"] = a.c4;
     p["energy"] = a.energy;
@@ -186,7 +186,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
   cmd->add_option("--tolerance", a.opt.mbo.tolerance, "Stop when the mean relative energy decrease over the window falls below this")->capture_default_str();
   cmd->add_option("--window", a.opt.mbo.window, "Iterations the stop rule averages over")->capture_default_str();
   cmd->add_option("--explore-iterations", a.opt.mbo.explore_iterations, "Cap of the explore phase (plain MBO steps, may raise the energy); 0: descend only")->capture_default_str();
-  cmd->add_option("--solver", a.solver, "Diffusion-step solver: gauss-newton (matrix-free Gauss-Newton + CG, fastest) | lbfgs (truncated L-BFGS) | paper (the paper's scheme: plain MBO, L-BFGS to convergence in every step; the reference)")->capture_default_str();
+  cmd->add_option("--solver", a.solver, "Optimizer: manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
   cmd->add_option("--threads", a.threads, "Threads for the solver (0: all cores); results do not depend on it")->capture_default_str();
   cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step (--solver lbfgs)")->capture_default_str();
   cmd->add_option("--png-size", a.png_px, "Long side of field.png in pixels")->capture_default_str();
@@ -199,9 +199,9 @@ void apply_common_field_options(FieldArgs& a) {
   o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
   o.init.seed = a.seed;
   o.constraints_file = a.constraints;
-  o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
+  o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"manifold", MboSolver::Manifold}, {"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
   if (a.threads < 0) throw UsageError("--threads must be >= 0");
-  if (a.threads > 0) omp_set_num_threads(a.threads);
+  o.mbo.threads = a.threads;
   if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
   if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
   if (o.mbo.window < 1) throw UsageError("--window must be >= 1");

@@ -17,7 +17,7 @@ struct FieldArgs {
   std::string size;  // "" (default), an absolute length, or "P%" of the bounding box diagonal
   std::string c4 = "equivariant", energy = "ours", weights = "uniform", init = "smooth";
   std::string constraints;
-  std::string solver = "gauss-newton";
+  std::string solver = "manifold";
   int threads = 0;  // 0: all cores
   std::uint64_t seed = 1;
   int png_px = 1600;

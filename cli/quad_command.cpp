@@ -114,7 +114,7 @@ int run_quad(QuadArgs q) {
     nlohmann::json p = {{"input", a.input}, {"lambda", o.lambda}, {"tau", o.mbo.tau}, {"boundary_weight", o.mbo.b},
                         {"feature_angle_deg", o.constraints.feature_angle_deg}, {"c4", a.c4}, {"energy", a.energy},
                         {"weights", a.weights}, {"init", a.init}, {"seed", a.seed},
-                        {"solver", solver_name(o.mbo.solver)}, {"threads", omp_get_max_threads()}};
+                        {"solver", solver_name(o.mbo.solver)}};
     report = report_2d(R, p);
   } else {
     report["timings_s"] = R.timings_s;

@@ -22,7 +22,7 @@ FrameStats3D frame_stats_3d(const FrameField3D& F, const Constraints3D& C, doubl
     s.min_angle_deg = std::min(s.min_angle_deg, a);
     s.max_min_angle_deg = std::max(s.max_min_angle_deg, a);
     sum += a;
-    s.degenerate += a < degenerate_deg;
+    s.degenerate += degenerate_frame_3d(F.dirs[k], deg2rad(degenerate_deg));
     if (C.facets.empty()) continue;
     const auto& c = C.facets[k];
     for (int i = 0; i < c.count; ++i) {

@@ -1,5 +1,6 @@
 // Frame statistics of a 3D field (MATH.md sec. 6): the three pairwise acute angles per
-// tet, degenerate frames (smallest angle under 10 deg), constraint residuals.
+// tet, degenerate frames (a pairwise angle under 10 deg, or a direction within 10 deg
+// of the plane of the other two), constraint residuals.
 #pragma once
 #include "skewframe/field/constraints_3d.h"
 #include "skewframe/field/frame_field_3d.h"
@@ -10,7 +11,8 @@ struct FrameStats3D {
   double min_angle_deg = 0;       // smallest pairwise angle over all tets
   double mean_min_angle_deg = 0;  // mean over tets of each tet's smallest angle
   double max_min_angle_deg = 0;
-  int degenerate = 0;             // tets whose smallest angle is under degenerate_deg
+  int degenerate = 0;             // tets whose frame is degenerate_frame_3d at degenerate_deg:
+                                  // a pairwise angle under it, or flat
   double max_residual = 0;        // largest 1 - |<fixed, field dir>| over fixed directions
   int fixed_directions = 0;
 };

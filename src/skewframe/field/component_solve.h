@@ -11,7 +11,8 @@ namespace skewframe {
 struct ComponentSolve {
   int facets = 0;
   double initial_energy = 0, final_energy = 0;
-  int iterations = 0;
+  int iterations = 0;      // iterations of the final stage kept in its history
+  int iterations_run = 0;  // every iteration run: continuation stage and rejected steps included
   std::string stop_reason;
 };
 

@@ -26,4 +26,22 @@ inline std::array<double, 3> frame_angles_3d(const std::array<Vec3, 3>& f) {
   return {line_angle_3d(f[0], f[1]), line_angle_3d(f[0], f[2]), line_angle_3d(f[1], f[2])};
 }
 
+// Sine of the angle between x and the plane spanned by a and b (0 when a, b are parallel).
+inline double sin_to_plane(const Vec3& x, const Vec3& a, const Vec3& b) {
+  const Vec3 nrm = a.cross(b);
+  const double nn = nrm.norm();
+  if (nn == 0) return 0;
+  return std::abs(nrm.dot(x)) / (nn * x.norm());
+}
+
+// A frame a hex mesher cannot use (MATH.md sec. 6): two of its lines closer than
+// `angle` (radians), or a direction within `angle` of the plane of the other two (a
+// flat frame, whose pairwise angles may all be large).
+inline bool degenerate_frame_3d(const std::array<Vec3, 3>& f, double angle) {
+  const auto a = frame_angles_3d(f);
+  if (a[0] < angle || a[1] < angle || a[2] < angle) return true;
+  const double s = std::sin(angle);
+  return sin_to_plane(f[0], f[1], f[2]) < s || sin_to_plane(f[1], f[0], f[2]) < s || sin_to_plane(f[2], f[0], f[1]) < s;
+}
+
 }  // namespace skewframe

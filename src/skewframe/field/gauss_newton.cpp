@@ -73,13 +73,15 @@ struct GnKernels {
   using MatKV = Eigen::Matrix<double, K, V>;
   using MatVV = Eigen::Matrix<double, V, V>;
 
+  // relaxed: the diffusion objective (E_s + b E_b + tau |x - xn|^2, with the
+  // preconditioner blocks); otherwise E_s alone (Xn and tau unused).
   static double evaluate(const GaussNewtonDiffusion& S, const Eigen::VectorXd& X, const Eigen::VectorXd& Xn,
-                         double tau, Eigen::VectorXd* grad) {
+                         double tau, Eigen::VectorXd* grad, bool relaxed = true) {
     const int nf = S.nf_, dim = S.dim_, slots = V / S.dim_;
     const bool g = grad != nullptr;
     if (g) {
       S.J_.resize(static_cast<std::size_t>(nf) * K * V);
-      S.Pinv_.resize(static_cast<std::size_t>(nf) * V * V);
+      if (relaxed) S.Pinv_.resize(static_cast<std::size_t>(nf) * V * V);
       grad->setZero(X.size());
     }
 #pragma omp parallel for schedule(static)
@@ -100,9 +102,16 @@ struct GnKernels {
         r += S.nbr_[e].w * d;
         ft += 0.5 * S.nbr_[e].w * d.dot(bw.cwiseProduct(d));
       }
+      const VecV fr = S.free_.segment<V>(static_cast<Eigen::Index>(t) * V);
+      if (!relaxed) {
+        if (g) {
+          const Eigen::Map<const MatKV> J(S.J_.data() + static_cast<std::size_t>(t) * K * V);
+          grad->segment<V>(static_cast<Eigen::Index>(t) * V) = (2 * J.transpose() * bw.cwiseProduct(r)).cwiseProduct(fr);
+        }
+        return ft;
+      }
       const VecV x = X.segment<V>(static_cast<Eigen::Index>(t) * V);
       const VecV xn = Xn.segment<V>(static_cast<Eigen::Index>(t) * V);
-      const VecV fr = S.free_.segment<V>(static_cast<Eigen::Index>(t) * V);
       ft += tau * (x - xn).cwiseProduct(fr).squaredNorm();
       for (int s = 0; s < slots; ++s) {
         if (!S.bnd_[static_cast<std::size_t>(t) * slots + s]) continue;
@@ -194,6 +203,12 @@ void GaussNewtonDiffusion::apply(const Eigen::VectorXd& X, double tau, const Eig
 void GaussNewtonDiffusion::precondition(const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
   if (K_ == 4 && V_ == 4) return GnKernels<4, 4>::precondition(*this, in, out);
   return GnKernels<14, 9>::precondition(*this, in, out);
+}
+
+double GaussNewtonDiffusion::smoothness(const Eigen::VectorXd& X, Eigen::VectorXd* grad) const {
+  if (K_ == 4 && V_ == 4) return GnKernels<4, 4>::evaluate(*this, X, X, 0, grad, false);
+  if (K_ == 14 && V_ == 9) return GnKernels<14, 9>::evaluate(*this, X, X, 0, grad, false);
+  throw std::logic_error("Gauss-Newton: unsupported coefficient layout");
 }
 
 double GaussNewtonDiffusion::objective(const Eigen::VectorXd& X, const Eigen::VectorXd& Xn, double tau) const {

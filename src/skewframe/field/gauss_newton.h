@@ -36,6 +36,9 @@ class GaussNewtonDiffusion {
   // Lowers the diffusion objective from X (= x_n) in place; returns the number of
   // CG iterations used. Fixed entries of X never change.
   int solve(Eigen::VectorXd& X, double tau, const GaussNewtonOptions& opt) const;
+  // E_s at X alone (the sum over pairs, in the same fixed-chunk order); with grad, its
+  // gradient (set, not added) with the fixed entries zeroed.
+  double smoothness(const Eigen::VectorXd& X, Eigen::VectorXd* grad) const;
   // The diffusion objective at X for the proximal centre Xn (for tests).
   double objective(const Eigen::VectorXd& X, const Eigen::VectorXd& Xn, double tau) const;
 

@@ -327,20 +327,8 @@ namespace {
 
 const double kDegenerateAngle = deg2rad(10.0);
 
-// Sine of the angle between x and the plane spanned by a and b.
-double sin_to_plane(const Vec3& x, const Vec3& a, const Vec3& b) {
-  const Vec3 nrm = a.cross(b);
-  const double nn = nrm.norm();
-  if (nn == 0) return 0;
-  return std::abs(nrm.dot(x)) / (nn * x.norm());
-}
-
 bool degenerate_frame(const Vec3& u, const Vec3& v, const Vec3& w) {
-  const double s = std::sin(kDegenerateAngle);
-  if (line_angle_3d(u, v) < kDegenerateAngle || line_angle_3d(u, w) < kDegenerateAngle ||
-      line_angle_3d(v, w) < kDegenerateAngle)
-    return true;
-  return sin_to_plane(u, v, w) < s || sin_to_plane(v, u, w) < s || sin_to_plane(w, u, v) < s;
+  return degenerate_frame_3d({u, v, w}, kDegenerateAngle);
 }
 
 Vec3 safe_normalized(const Vec3& v) {

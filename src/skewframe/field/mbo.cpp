@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/field/descend.h"
 #include "skewframe/field/energy_2d.h"
 
 namespace skewframe {
@@ -61,6 +62,7 @@ void renormalize(Eigen::VectorXd& X, const MboProblem& P) {
 
 const char* solver_name(MboSolver s) {
   switch (s) {
+    case MboSolver::Manifold: return "manifold";
     case MboSolver::GaussNewton: return "gauss-newton";
     case MboSolver::Lbfgs: return "lbfgs";
     case MboSolver::Paper: return "paper";
@@ -87,9 +89,10 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   param.epsilon = 1e-12;
   param.epsilon_rel = opt.inner_tolerance;
   const bool paper = opt.solver == MboSolver::Paper;
+  const bool manifold = opt.solver == MboSolver::Manifold;
   // Gauss-Newton needs the least-squares structure of the energy; a problem without it
   // is solved by L-BFGS.
-  const bool gn = opt.solver == MboSolver::GaussNewton && P.model.coeffs > 0;
+  const bool gn = (opt.solver == MboSolver::GaussNewton || manifold) && P.model.coeffs > 0;
   // The paper solves every diffusion step to convergence.
   param.max_iterations = paper ? 100000 : opt.inner_max_iterations;
   param.past = 1;
@@ -146,11 +149,11 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     }
   };
   // Mean decrease over the last `window` entries of h is below the tolerance.
-  auto stalled = [&](const std::vector<double>& h) {
+  auto stalled = [&](const std::vector<double>& h, double tolerance) {
     const int n = static_cast<int>(h.size()) - 1;
     if (n < opt.window) return false;
     const double mean_dec = (h[n - opt.window] - h[n]) / opt.window;
-    return mean_dec <= opt.tolerance * h[n] + opt.absolute_tolerance * E0;
+    return mean_dec <= tolerance * h[n] + opt.absolute_tolerance * E0;
   };
 
   R.stop_reason = "iteration cap";
@@ -159,16 +162,39 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     R.stop_reason = free_idx.empty() ? "fully constrained" : "zero energy";
     it = opt.max_iterations;  // nothing to do
   }
+  R.initial_gradient_norm = R.gradient_norm = free_idx.empty() ? 0.0 : projected_gradient_norm(X, P);
+  auto finish = [&](Eigen::VectorXd Xf, double Ef) {
+    R.X = std::move(Xf);
+    R.final_energy = Ef;
+    R.gradient_norm = free_idx.empty() ? 0.0 : projected_gradient_norm(R.X, P);
+    return R;
+  };
+  if (paper) {
+    // The paper's scheme as printed (Eq. 6): plain MBO steps at the nominal tau, each
+    // diffusion solved by L-BFGS to convergence, until the energy at unit vectors stops
+    // decreasing by more than the relative tolerance from one step to the next (or the
+    // cap); the last iterate is returned.
+    while (it < opt.max_iterations) {
+      ++it;
+      auto [Xn, En] = mbo_step(X, opt.tau, it);
+      report(it, En, E);
+      const double prev = E;
+      X = std::move(Xn);
+      E = En;
+      R.iterations.push_back({it, E, opt.tau, inner, false, elapsed()});
+      if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
+      if (prev - E <= opt.tolerance * prev) { R.stop_reason = "stalled"; break; }
+    }
+    return finish(X, E);
+  }
   // Phase 1, explore: the plain scheme at the nominal tau. Its steps may raise the
   // energy for a while (they jump across barriers, e.g. to annihilate singularity
-  // pairs); the best iterate is kept. The paper's scheme is this phase alone, each step
-  // solved to convergence, until the stop rule holds (the rule of the other solvers, so
-  // that the comparison differs only in the scheme and the inner solver).
+  // pairs); the best iterate is kept. It ends when the mean change over `window`
+  // iterations stops decreasing E_s.
   Eigen::VectorXd Xbest = X;
   double Ebest = E;
   std::vector<double> hist{E};
-  const int explore_cap = paper ? opt.max_iterations : opt.explore_iterations;
-  for (int k = 0; k < explore_cap && it < opt.max_iterations; ++k) {
+  for (int k = 0; k < opt.explore_iterations && it < opt.max_iterations; ++k) {
     ++it;
     auto [Xn, En] = mbo_step(X, opt.tau, it);
     report(it, En, E);
@@ -178,24 +204,18 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     hist.push_back(E);
     if (E < Ebest) { Ebest = E; Xbest = X; }
     if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
-    if (stalled(hist)) {
-      if (paper) R.stop_reason = "converged";
-      break;
-    }
-  }
-  if (paper) {
-    R.X = Xbest;
-    R.final_energy = Ebest;
-    return R;
+    if (stalled(hist, opt.tolerance)) break;
   }
   X = Xbest;
   E = Ebest;
-  // Phase 2, descend: steps that raise the energy are undone and retried with tau
-  // doubled; after a run of accepted steps tau is halved back toward the nominal value.
+  if (R.stop_reason == "zero energy" || it >= opt.max_iterations) return finish(X, E);
+  // Phase 2, descend (two-phase MBO solvers): steps that raise the energy are undone
+  // and retried with tau doubled; after a run of accepted steps tau is halved back
+  // toward the nominal value. Its stop rule is the window rule ("stalled").
   hist.assign(1, E);
   double tau = opt.tau;
   int accepted_run = 0;
-  while (R.stop_reason != "zero energy" && it < opt.max_iterations) {
+  while (it < opt.max_iterations) {
     ++it;
     Eigen::VectorXd Xn;
     double En = E;
@@ -213,11 +233,29 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     hist.push_back(E);
     if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
     if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
-    if (stalled(hist)) { R.stop_reason = "converged"; break; }
+    if (stalled(hist, manifold ? opt.settle_tolerance : opt.tolerance)) { R.stop_reason = "stalled"; break; }
   }
-  R.X = X;
-  R.final_energy = E;
-  return R;
+  if (manifold && R.stop_reason != "zero energy" && it < opt.max_iterations) {
+    // Phase 2: the Riemannian L-BFGS on the true E_s (descend.h), to a stationary point.
+    DescendOptions d = opt.descend;
+    d.max_iterations = std::min(d.max_iterations, opt.max_iterations - it);
+    const double t_explore = elapsed();
+    const int it0 = it;
+    double prev = E;
+    if (opt.on_iteration) {
+      d.on_iteration = [&](int k, double e, double, double) {
+        opt.on_iteration(it0 + k, e, prev > 0 ? (prev - e) / prev : 0.0, elapsed());
+        prev = e;
+      };
+    }
+    DescendResult D = descend(X, P, d, E0);
+    for (int k = 0; k < D.iterations; ++k)
+      R.iterations.push_back({it0 + k + 1, D.energies[k], 0.0, 0, true, t_explore + D.seconds[k]});
+    R.evaluations = D.evaluations;
+    R.stop_reason = D.stop_reason;
+    return finish(std::move(D.X), D.final_energy);
+  }
+  return finish(X, E);
 }
 
 }  // namespace skewframe

@@ -1,39 +1,46 @@
-// MBO optimization of a non-orthogonal frame field, 2D or 3D (Desobry et al., Eq. 6;
-// MATH.md sec. 4). Each iteration:
+// The field optimizer, 2D or 3D: the MBO scheme of Desobry et al. (Eq. 6; MATH.md sec.
+// 4) and the solvers built on it. An MBO iteration is
 //   1. diffusion: x_{n+1} = argmin_x E_s(x) + b E_b(x) + tau |x - x_n|^2 over the free
-//      directions (fixed ones held exactly), by L-BFGS (LBFGSpp);
+//      directions (fixed ones held exactly);
 //   2. renormalization of every free direction to unit length.
-// Two phases (ours; MATH.md sec. 7 asks for a rule that neither stops on a plateau
-// nor mistakes slow progress for convergence):
-//  - explore: the plain scheme at the nominal tau, as in the paper. Its steps may raise
-//    E_s (at unit vectors) for a while: that is how it jumps across barriers, e.g. when
-//    singularity pairs annihilate. It ends when the mean change over `window`
-//    iterations stops decreasing E_s; the best iterate is kept.
-//  - descend: from the best iterate, a step that raises E_s is undone and retried with
-//    tau doubled (a shorter step); after a run of 5 accepted steps tau is halved back
-//    toward its nominal value. E_s never rises in this phase.
-// The diffusion step is solved by Gauss-Newton with matrix-free preconditioned CG
-// (field/gauss_newton.h, the default) or by truncated L-BFGS. `MboSolver::Paper` is the
-// paper's scheme as printed, kept as the reference for speed and quality: plain MBO
-// iterations at the nominal tau with L-BFGS to convergence in each, until the stop rule
-// below holds; the best iterate is returned.
-// Stop rule (both phases): the mean decrease over the last `window` iterations falls
-// below `tolerance * E + absolute_tolerance * E_0`; or E <= absolute_tolerance * E_0;
-// or the iteration cap. The window keeps the scheme going across plateaus where the
-// energy decreases slowly but steadily (the 30 deg rhombus).
+// Solvers (MboSolver):
+//  - Manifold (the default): explore, then descend to a stationary point.
+//      explore: plain MBO iterations at the nominal tau, each diffusion step taken by
+//        Gauss-Newton with matrix-free preconditioned CG (field/gauss_newton.h). Its
+//        steps may raise E_s for a while: that is how it jumps across barriers, e.g.
+//        when singularity pairs annihilate (MATH.md sec. 7), and where it places the
+//        singularities (sec. 8). It ends when the mean change over `window`
+//        iterations stops decreasing E_s, or at `explore_iterations`; the best iterate
+//        is kept.
+//      descend: a Riemannian L-BFGS on the unit directions with a line search on the
+//        true E_s, stopped by the projected-gradient test (field/descend.h).
+//  - GaussNewton, Lbfgs (the former two-phase solvers, kept for comparison): the same
+//    explore phase (diffusion by Gauss-Newton or truncated L-BFGS), then a descend
+//    phase of MBO steps in which a step that raises E_s is undone and retried with tau
+//    doubled, tau halved back after 5 accepted steps, stopped by the window rule below.
+//  - Paper: the paper's scheme as printed, the reference for speed and quality: plain
+//    MBO iterations at the nominal tau with L-BFGS (LBFGSpp) to convergence in every
+//    diffusion step, until one step lowers E_s by less than `tolerance` relative (or
+//    raises it); the last iterate is returned.
+// Window rule (explore phase, two-phase descend): the mean decrease over the last
+// `window` iterations falls below `tolerance * E + absolute_tolerance * E_0`. Every
+// solver also stops at E <= absolute_tolerance * E_0 ("zero energy") and at the
+// iteration cap, which counts explore and descend iterations together.
 #pragma once
 #include <Eigen/Core>
 #include <functional>
 #include <string>
 #include <vector>
 
+#include "skewframe/field/descend_options.h"
 #include "skewframe/field/gauss_newton.h"
 #include "skewframe/field/smoothness_model.h"
 
 namespace skewframe {
 
 enum class MboSolver {
-  GaussNewton,  // two phases, Gauss-Newton + CG diffusion steps (default)
+  Manifold,     // explore with Gauss-Newton MBO steps, then Riemannian L-BFGS (default)
+  GaussNewton,  // two phases, Gauss-Newton + CG diffusion steps (the former default)
   Lbfgs,        // two phases, L-BFGS diffusion steps truncated at inner_max_iterations
   Paper,        // the paper's scheme: plain MBO, L-BFGS to convergence every step
 };
@@ -47,7 +54,12 @@ struct MboOptions {
   double absolute_tolerance = 1e-12;  // relative to the initial energy
   int window = 10;                  // iterations the mean decrease is taken over
   int explore_iterations = 200;     // cap of the explore phase (0: descend only)
-  MboSolver solver = MboSolver::GaussNewton;
+  MboSolver solver = MboSolver::Manifold;
+  int threads = 0;                  // OpenMP threads of the computation (0: every core)
+  DescendOptions descend;           // the Riemannian L-BFGS of MboSolver::Manifold
+  // Manifold: the window tolerance of its MBO descend steps, after which the Riemannian
+  // L-BFGS (when `polish`) takes over. 3e-4 was chosen by measurement (docs/design-2d.md).
+  double settle_tolerance = 3e-4;
   GaussNewtonOptions gauss_newton;  // Gauss-Newton steps, CG iterations and tolerance
   int inner_max_iterations = 50;    // L-BFGS iterations per diffusion step (Lbfgs)
   double inner_tolerance = 1e-8;    // L-BFGS relative gradient tolerance (Lbfgs, Paper)
@@ -81,9 +93,19 @@ struct MboResult {
   Eigen::VectorXd X;
   double initial_energy = 0;
   double final_energy = 0;
+  // Every iteration that ran and was kept: explore (MBO) steps, then descend steps
+  // (MBO steps of the two-phase solvers, Riemannian L-BFGS iterations of Manifold).
   std::vector<MboIteration> iterations;
-  int rejected_steps = 0;
-  std::string stop_reason;  // "converged", "zero energy", "iteration cap", "no descent", "fully constrained"
+  int rejected_steps = 0;   // descend MBO steps undone (two-phase solvers)
+  int evaluations = 0;      // energy evaluations of the Riemannian descent
+  // The Riemannian gradient norm of E_s (over the free directions, at unit vectors) at
+  // the start and at the returned field: the stationarity measure.
+  double initial_gradient_norm = 0, gradient_norm = 0;
+  // "converged" (the projected-gradient test held), "zero energy", "stalled" (relative
+  // decrease below the tolerance: not a stationarity check), "iteration cap",
+  // "no descent", "line search failed", "fully constrained".
+  std::string stop_reason;
+  int iterations_run() const { return static_cast<int>(iterations.size()) + rejected_steps; }
 };
 
 MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& problem, const MboOptions& opt);

@@ -21,6 +21,9 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   R.final_energy = r.final_energy;
   R.iterations = std::move(r.iterations);
   R.rejected_steps = r.rejected_steps;
+  R.evaluations = r.evaluations;
+  R.initial_gradient_norm = r.initial_gradient_norm;
+  R.gradient_norm = r.gradient_norm;
   R.stop_reason = std::move(r.stop_reason);
   return R;
 }

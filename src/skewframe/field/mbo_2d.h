@@ -19,6 +19,8 @@ struct MboResult2D {
   double final_energy = 0;
   std::vector<MboIteration> iterations;
   int rejected_steps = 0;
+  int evaluations = 0;
+  double initial_gradient_norm = 0, gradient_norm = 0;  // see MboResult
   std::string stop_reason;  // see MboResult
 };
 

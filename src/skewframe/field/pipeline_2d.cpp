@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/core/threads.h"
 #include "skewframe/mesh/components.h"
 
 namespace skewframe {
@@ -24,6 +25,7 @@ struct Stopwatch {
 // since it is a sum over adjacent pairs, but the stop rule and the explore phase's best
 // iterate hold per component. The field starts from R.initial and R.constraints.
 MboResult2D optimize_by_component_2d(FieldResult2D& R, const FieldOptions2D& opt) {
+  double g0 = 0, g1 = 0;
   MboResult2D M;
   M.field = R.initial;
   std::vector<std::vector<MboIteration>> histories;
@@ -47,19 +49,28 @@ MboResult2D optimize_by_component_2d(FieldResult2D& R, const FieldOptions2D& opt
     M.initial_energy += r.initial_energy;
     M.final_energy += r.final_energy;
     M.rejected_steps += r.rejected_steps;
+    M.evaluations += r.evaluations;
+    g0 += r.initial_gradient_norm * r.initial_gradient_norm;
+    g1 += r.gradient_norm * r.gradient_norm;
     R.component_solves.push_back({c.mesh.num_facets(), r.initial_energy, r.final_energy,
-                                  static_cast<int>(r.iterations.size()), r.stop_reason});
+                                  static_cast<int>(r.iterations.size()),
+                                  static_cast<int>(r.iterations.size()) + r.rejected_steps, r.stop_reason});
     histories.push_back(std::move(r.iterations));
     finals.push_back(r.final_energy);
   }
   M.iterations = merge_iterations(histories, finals);
+  M.initial_gradient_norm = std::sqrt(g0);
+  M.gradient_norm = std::sqrt(g1);
   M.stop_reason = merge_stop_reasons(R.component_solves);
   return M;
 }
 
 }  // namespace
 
-FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& opt) {
+FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& options) {
+  FieldOptions2D opt = options;
+  // The paper's scheme as printed uses its own c4 form (Eq. 5).
+  if (opt.mbo.solver == MboSolver::Paper) opt.fourier.c4 = C4Form::Paper;
   if (!(opt.lambda >= 0) || !std::isfinite(opt.lambda)) throw UsageError("lambda must be a finite number >= 0");
   if (!(opt.mbo.tau > 0) || !std::isfinite(opt.mbo.tau)) throw UsageError("tau must be a finite number > 0");
   if (!(opt.mbo.b >= 0) || !std::isfinite(opt.mbo.b)) throw UsageError("the boundary weight b must be a finite number >= 0");
@@ -67,6 +78,9 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& opt) {
     throw UsageError("the feature angle must be in (0, 180) degrees");
   }
   FieldResult2D R;
+  const ScopedThreads threads(opt.mbo.threads);
+  R.threads = threads.used();
+  R.c4 = opt.fourier.c4;
   Stopwatch sw;
   R.mesh = std::move(mesh);
   R.topo = build_tri_topology(R.mesh);
@@ -87,7 +101,8 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& opt) {
     const auto bslots = boundary_free_slots_2d(R.topo, R.constraints);
     R.mbo = optimize_mbo_2d(R.initial, energy, bslots, R.constraints, opt.mbo);
     R.component_solves = {{R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
-                           static_cast<int>(R.mbo.iterations.size()), R.mbo.stop_reason}};
+                           static_cast<int>(R.mbo.iterations.size()),
+                           static_cast<int>(R.mbo.iterations.size()) + R.mbo.rejected_steps, R.mbo.stop_reason}};
   }
   R.field = R.mbo.field;
   R.timings_s["optimize"] = sw.lap();

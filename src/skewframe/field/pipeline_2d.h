@@ -42,6 +42,8 @@ struct FieldResult2D {
   double corner_terms = 0;
   FrameStats2D stats;
   std::map<std::string, double> timings_s;  // constraints, init, optimize, analysis
+  int threads = 0;      // OpenMP threads the computation ran with (read back)
+  C4Form c4 = C4Form::Equivariant;  // the c4 form in effect (--solver paper: Eq. 5)
   // One entry per connected component, each optimized on its own (mbo then sums their
   // energies and merges their histories, see component_solve.h).
   std::vector<ComponentSolve> component_solves;

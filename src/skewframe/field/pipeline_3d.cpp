@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/core/threads.h"
 #include "skewframe/mesh/components.h"
 
 namespace skewframe {
@@ -21,11 +22,22 @@ double lap(std::chrono::steady_clock::time_point& t) {
 struct MboStages3D {
   MboResult continuation, final;  // X cleared in both
   FrameField3D field;
+  bool continuation_accepted = false;
 };
+
+int degenerate_frames(const Eigen::VectorXd& X) {
+  const FrameField3D F = unpack_field_3d(X);
+  int n = 0;
+  for (const auto& f : F.dirs) n += degenerate_frame_3d(f, deg2rad(10.0));
+  return n;
+}
 
 // The MBO of one mesh (the whole domain, or one component): at continuation_lambda
 // first when it is > 0, then at opt.lambda; final.initial_energy is the energy of
-// `initial` at opt.lambda.
+// `initial` at opt.lambda. The continuation's field is the start of the final stage
+// only when it has no more degenerate frames than the initial field (MATH.md sec. 8:
+// at a lower lambda, frames of round parts may collapse, and the final stage does not
+// undo it); otherwise the final stage starts from `initial`.
 MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Constraints3D& C,
                        const FrameField3D& initial, const FieldOptions3D& opt, double continuation_lambda) {
   const auto pairs = facet_pairs_3d(mesh, topo, opt.weights);
@@ -43,7 +55,8 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     P.energy = [&relaxed](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return relaxed.evaluate(X, g); };
     P.model = relaxed.model();
     S.continuation = optimize_mbo(X0, P, opt.mbo);
-    X0 = std::move(S.continuation.X);
+    S.continuation_accepted = degenerate_frames(S.continuation.X) <= degenerate_frames(X0);
+    if (S.continuation_accepted) X0 = std::move(S.continuation.X);
     S.continuation.X = Eigen::VectorXd();
   }
   P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
@@ -69,6 +82,8 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     throw UsageError("the feature angle must be in (0, 180) degrees");
   }
   FieldResult3D R;
+  const ScopedThreads threads(opt.mbo.threads);
+  R.threads = threads.used();
   auto t = std::chrono::steady_clock::now();
   R.mesh = std::move(mesh);
   R.topo = build_tet_topology(R.mesh);
@@ -83,12 +98,15 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   R.initial_bands = energy.bands(pack_field_3d(R.initial));
   R.timings_s["init"] = lap(t);
 
-  if (opt.continuation > 0 && opt.continuation < 1 && opt.lambda > 0)
+  // The paper's scheme as printed has no continuation.
+  if (opt.continuation > 0 && opt.continuation < 1 && opt.lambda > 0 && opt.mbo.solver != MboSolver::Paper)
     R.continuation_lambda = opt.continuation * opt.lambda;
   if (R.topo.num_components > 1) {
     // Each connected component on its own (components.h), merged back.
     std::vector<std::vector<MboIteration>> histories, cont_histories;
     std::vector<double> finals, cont_finals;
+    double g0 = 0, g1 = 0;
+    R.continuation_accepted = R.continuation_lambda > 0;
     R.field = R.initial;
     for (const Component3D& c : split_components_3d(R.mesh, R.topo)) {
       const TetTopology topo = build_tet_topology(c.mesh);
@@ -103,26 +121,35 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
       R.mbo.initial_energy += s.final.initial_energy;
       R.mbo.final_energy += s.final.final_energy;
       R.mbo.rejected_steps += s.final.rejected_steps;
+      R.mbo.evaluations += s.final.evaluations;
+      g0 += s.final.initial_gradient_norm * s.final.initial_gradient_norm;
+      g1 += s.final.gradient_norm * s.final.gradient_norm;
+      R.continuation_accepted = R.continuation_accepted && s.continuation_accepted;
       R.continuation_mbo.initial_energy += s.continuation.initial_energy;
       R.continuation_mbo.final_energy += s.continuation.final_energy;
       R.continuation_mbo.rejected_steps += s.continuation.rejected_steps;
       R.component_solves.push_back({c.mesh.num_facets(), s.final.initial_energy, s.final.final_energy,
-                                    static_cast<int>(s.final.iterations.size()), s.final.stop_reason});
+                                    static_cast<int>(s.final.iterations.size()),
+                                    s.continuation.iterations_run() + s.final.iterations_run(), s.final.stop_reason});
       histories.push_back(std::move(s.final.iterations));
       finals.push_back(s.final.final_energy);
       cont_histories.push_back(std::move(s.continuation.iterations));
       cont_finals.push_back(s.continuation.final_energy);
     }
     R.mbo.iterations = merge_iterations(histories, finals);
+    R.mbo.initial_gradient_norm = std::sqrt(g0);
+    R.mbo.gradient_norm = std::sqrt(g1);
     R.mbo.stop_reason = merge_stop_reasons(R.component_solves);
     R.continuation_mbo.iterations = merge_iterations(cont_histories, cont_finals);
   } else {
     MboStages3D s = run_mbo_3d(R.mesh, R.topo, R.constraints, R.initial, opt, R.continuation_lambda);
     R.mbo = std::move(s.final);
     R.continuation_mbo = std::move(s.continuation);
+    R.continuation_accepted = s.continuation_accepted;
     R.field = std::move(s.field);
     R.component_solves = {{R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
-                           static_cast<int>(R.mbo.iterations.size()), R.mbo.stop_reason}};
+                           static_cast<int>(R.mbo.iterations.size()),
+                           R.continuation_mbo.iterations_run() + R.mbo.iterations_run(), R.mbo.stop_reason}};
   }
   R.timings_s["optimize"] = lap(t);
 

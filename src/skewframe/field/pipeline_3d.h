@@ -49,6 +49,10 @@ struct FieldResult3D {
   MboResult mbo;  // the final stage at lambda; mbo.X is cleared (the field is in `field`)
   MboResult continuation_mbo;  // the stage at continuation * lambda (empty when disabled)
   double continuation_lambda = 0;
+  // The final stage started from the continuation's field (false: it made degenerate
+  // frames and the final stage started from the initial field; or no continuation ran).
+  bool continuation_accepted = false;
+  int threads = 0;  // OpenMP threads the computation ran with (read back)
   EnergyBands initial_bands, final_bands;
   std::vector<double> energy_density;
   SingularEdges3D singular;

@@ -35,15 +35,27 @@ nlohmann::json component_solves_json(const std::vector<ComponentSolve>& solves) 
   nlohmann::json list = nlohmann::json::array();
   for (const auto& c : solves)
     list.push_back({{"facets", c.facets}, {"initial_energy", c.initial_energy}, {"final_energy", c.final_energy},
-                    {"iterations", c.iterations}, {"stop_reason", c.stop_reason}});
+                    {"iterations", c.iterations}, {"iterations_run", c.iterations_run}, {"stop_reason", c.stop_reason}});
   return list;
 }
 
-// iterations, mbo and timings_s: the same keys in 2D and 3D.
-void add_run(nlohmann::json& j, const std::vector<MboIteration>& iterations, int rejected,
-             const std::string& stop_reason, const std::map<std::string, double>& timings) {
-  j["iterations"] = iterations_json(iterations);
-  j["mbo"] = {{"iterations", iterations.size()}, {"rejected_steps", rejected}, {"stop_reason", stop_reason}};
+// iterations, mbo, stop_reason, optimality, threads and timings_s: the same keys in 2D
+// and 3D. mbo.iterations_run counts every iteration that ran (continuation stage and
+// rejected steps included), summed over the components.
+template <class Mbo>
+void add_run(nlohmann::json& j, const Mbo& mbo, const std::vector<ComponentSolve>& solves, int threads,
+             const std::map<std::string, double>& timings) {
+  int run = 0;
+  for (const auto& c : solves) run += c.iterations_run;
+  j["iterations"] = iterations_json(mbo.iterations);
+  j["mbo"] = {{"iterations", mbo.iterations.size()}, {"iterations_run", run},
+              {"rejected_steps", mbo.rejected_steps}, {"descent_evaluations", mbo.evaluations},
+              {"stop_reason", mbo.stop_reason}};
+  j["stop_reason"] = mbo.stop_reason;
+  // The Riemannian gradient norm of E_s over the free directions (at unit vectors).
+  j["optimality"] = {{"projected_gradient_norm", mbo.gradient_norm},
+                     {"initial_projected_gradient_norm", mbo.initial_gradient_norm}};
+  j["parameters"]["threads"] = threads;  // read back from OpenMP during the run
   j["timings_s"] = timings_json(timings);
 }
 
@@ -61,7 +73,8 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   j["boundary_loops"] = R.topo.boundary_loops.size();
   j["parameters"] = parameters;
   j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
-  add_run(j, R.mbo.iterations, R.mbo.rejected_steps, R.mbo.stop_reason, R.timings_s);
+  add_run(j, R.mbo, R.component_solves, R.threads, R.timings_s);
+  j["parameters"]["c4"] = R.c4 == C4Form::Paper ? "paper" : "equivariant";  // the form in effect
   j["frames"] = {{"min_angle_deg", R.stats.min_angle_deg},
                  {"mean_angle_deg", R.stats.mean_angle_deg},
                  {"max_angle_deg", R.stats.max_angle_deg},
@@ -103,8 +116,11 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
   j["reoriented_tets"] = R.mesh.reoriented;
   j["parameters"] = parameters;
   j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
-  add_run(j, R.mbo.iterations, R.mbo.rejected_steps, R.mbo.stop_reason, R.timings_s);
+  add_run(j, R.mbo, R.component_solves, R.threads, R.timings_s);
   j["continuation"] = {{"lambda", R.continuation_lambda},
+                       {"accepted", R.continuation_accepted},
+                       {"iterations_run", R.continuation_mbo.iterations_run()},
+                       {"rejected_steps", R.continuation_mbo.rejected_steps},
                        {"iterations", iterations_json(R.continuation_mbo.iterations)},
                        {"final_energy_at_its_lambda", R.continuation_mbo.final_energy}};
   j["frames"] = {{"min_angle_deg", R.stats.min_angle_deg},

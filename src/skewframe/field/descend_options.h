@@ -1,0 +1,19 @@
+// Options of the Riemannian L-BFGS descent (field/descend.h), each stop rule beside
+// its parameter.
+#pragma once
+#include <functional>
+
+namespace skewframe {
+
+struct DescendOptions {
+  int max_iterations = 3000;          // "iteration cap"
+  int memory = 10;                    // (s, y) pairs kept by the L-BFGS
+  double gradient_tolerance = 1e-6;   // "converged": |g| <= this * |g_0| (projected gradients)
+  double absolute_tolerance = 1e-12;  // "zero energy": E <= this * E_ref
+  double energy_tolerance = 1e-10;    // "stalled": E_{k-window} - E_k <= this * window * E_k
+  int window = 20;
+  // Per iteration: index (1-based, within the phase), E_s, |g|, seconds since the phase began.
+  std::function<void(int, double, double, double)> on_iteration;
+};
+
+}  // namespace skewframe
