@@ -1,5 +1,6 @@
 // Initial fields: smooth cross field by one sparse Laplace solve in the complex
-// representation z = e^{4ia}, and random starts (Desobry et al. Sec. 2.3 and Fig. 13).
+// representation z = e^{4ia}, and random starts (Desobry et al. Sec. 2.3 and Fig. 13);
+// the PolyVector start lives in polyvector_init_2d.cpp.
 #include "skewframe/field/init_2d.h"
 
 #include <Eigen/Sparse>
@@ -9,6 +10,7 @@
 #include <random>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/field/polyvector_init_2d.h"
 
 namespace skewframe {
 
@@ -25,9 +27,7 @@ void apply_constraints_2d(FrameField2D& F, const Constraints2D& C) {
   }
 }
 
-namespace {
-
-FrameField2D smooth_cross_field(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C) {
+FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C) {
   // Dirichlet data: z = e^{4ia} of the first fixed direction.
   std::vector<std::complex<double>> z(nf, 0.0);
   std::vector<char> fixed(nf, 0);
@@ -87,13 +87,14 @@ FrameField2D smooth_cross_field(int nf, const std::vector<FacetPair>& pairs, con
   return F;
 }
 
-}  // namespace
-
 FrameField2D init_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C,
                            const InitOptions2D& opt) {
+  if (opt.kind == InitKind::PolyVector) {
+    return polyvector_start_2d(nf, pairs, C).field;  // constraints already imposed
+  }
   FrameField2D F;
   if (opt.kind == InitKind::Smooth) {
-    F = smooth_cross_field(nf, pairs, C);
+    F = smooth_cross_field_2d(nf, pairs, C);
   } else {
     F.resize(nf);
     std::mt19937_64 rng(opt.seed);

@@ -7,6 +7,9 @@
 //  - RandomOrthogonal: a random cross per facet (the paper's Fig. 13, "random").
 //  - Random: two independent random directions per facet, possibly nearly flat
 //    (Fig. 13, the degenerate start).
+//  - PolyVector: the smoothest PolyVector field under the constraints, already skewed
+//    where one-direction constraints ask for it (MATH.md sec. 8; polyvector_init_2d.h),
+//    with the Smooth cross field where its roots degenerate. 2D only.
 // Fixed directions are then imposed exactly (apply_constraints_2d).
 #pragma once
 #include <cstdint>
@@ -18,7 +21,7 @@
 
 namespace skewframe {
 
-enum class InitKind { Smooth, RandomOrthogonal, Random };
+enum class InitKind { Smooth, RandomOrthogonal, Random, PolyVector };
 
 struct InitOptions2D {
   InitKind kind = InitKind::Smooth;
@@ -27,6 +30,11 @@ struct InitOptions2D {
 
 FrameField2D init_field_2d(int num_facets, const std::vector<FacetPair>& pairs,
                            const Constraints2D& constraints, const InitOptions2D& opt);
+
+// The Smooth start before the constraints are imposed: frames {a, a + pi/2} from the
+// smoothest z = e^{4ia} with z = dir^4 on constrained facets (their first fixed
+// direction); a component without constraints is pinned to the x axis at one facet.
+FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C);
 
 // Sets the fixed directions of every constrained facet; a facet with one fixed
 // direction keeps its other direction unless it would coincide with the fixed one

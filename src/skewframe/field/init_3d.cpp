@@ -578,6 +578,7 @@ FrameField3D init_field_3d(const TetMesh& mesh, const TetTopology& /*topo*/,
                            const InitOptions2D& opt) {
   const int nk = mesh.num_facets();
   SKEWFRAME_CHECK(static_cast<int>(C.facets.size()) == nk);
+  if (opt.kind == InitKind::PolyVector) throw UsageError("the PolyVector start is for 2D fields only");
   FrameField3D F;
   if (opt.kind == InitKind::Smooth) {
     F = smooth_octahedral_field(nk, pairs, C);

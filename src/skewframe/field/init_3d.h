@@ -24,7 +24,7 @@
 //  - Random: three independent random unit directions per tet, possibly nearly flat
 //    (Fig. 13, the degenerate start).
 // Fixed directions are then imposed exactly (apply_constraints_3d). Deterministic for a
-// given seed.
+// given seed. InitKind::PolyVector is a 2D start: UsageError here.
 #pragma once
 #include <Eigen/Core>
 #include <array>
