@@ -38,7 +38,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
                                double feature_angle) {
   nlohmann::json p = {
       {"input", a.input}, {"dim", dim}, {"size", a.size.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.size)}, {"lambda", lambda},
-      {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init},
+      {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init.empty() ? (dim == 2 ? "polyvector" : "smooth") : a.init},
       {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
       {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
       {"explore_iterations", mbo.explore_iterations}, {"inner_iterations", mbo.inner_max_iterations},
@@ -108,6 +108,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   o.constraints.feature_angle_deg = a.opt.constraints.feature_angle_deg;
   o.constraints_file = a.constraints;
   o.init = a.opt.init;
+  if (a.init.empty()) o.init.kind = InitKind::Smooth;  // the 3D default start
   const MboOptions defaults = default_mbo_options_3d();
   o.mbo = a.opt.mbo;  // iteration controls and progress from the command line
   o.mbo.tau = a.tau ? *a.tau : defaults.tau;
@@ -178,7 +179,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
   cmd->add_option("--c4", a.c4, "c4 coefficient form: equivariant | paper (Eq. 5)")->capture_default_str();
   cmd->add_option("--energy", a.energy, "Coefficients: ours | polyvector (Eqs. 7-8)")->capture_default_str();
   cmd->add_option("--weights", a.weights, "Pair weights: uniform (Eq. 2) | geometric (edge length / centroid distance)")->capture_default_str();
-  cmd->add_option("--init", a.init, "Initial field: smooth | random-orthogonal | random")->capture_default_str();
+  cmd->add_option("--init", a.init, "Initial field: polyvector (2D default: the smoothest PolyVector field holding the boundary tangents) | smooth (the smoothest orthogonal cross field; the 3D default, Ray et al. 2016) | random-orthogonal | random");
   cmd->add_option("--seed", a.seed, "Seed of the random initial fields")->capture_default_str();
   cmd->add_option("--feature-angle", a.opt.constraints.feature_angle_deg, "Boundary turning angle (deg) from which a vertex is a sharp corner")->capture_default_str();
   cmd->add_option("--constraints", a.constraints, "User constraints file: lines 'facet_id angle_deg [angle_deg]'");
@@ -196,7 +197,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
 void apply_common_field_options(FieldArgs& a) {
   auto& o = a.opt;
   o.weights = parse_choice<PairWeighting>(a.weights, {{"uniform", PairWeighting::Uniform}, {"geometric", PairWeighting::Geometric}}, "--weights");
-  o.init.kind = parse_choice<InitKind>(a.init, {{"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
+  if (!a.init.empty()) o.init.kind = parse_choice<InitKind>(a.init, {{"polyvector", InitKind::PolyVector}, {"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
   o.init.seed = a.seed;
   o.constraints_file = a.constraints;
   o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"manifold", MboSolver::Manifold}, {"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");

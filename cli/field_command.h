@@ -15,7 +15,7 @@ struct FieldArgs {
   std::string input, output = "out";
   int dim = 0;
   std::string size;  // "" (default), an absolute length, or "P%" of the bounding box diagonal
-  std::string c4 = "equivariant", energy = "ours", weights = "uniform", init = "smooth";
+  std::string c4 = "equivariant", energy = "ours", weights = "uniform", init;  // init "": the dimension's default
   std::string constraints;
   std::string solver = "manifold";
   int threads = 0;  // 0: all cores

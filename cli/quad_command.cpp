@@ -113,7 +113,7 @@ int run_quad(QuadArgs q) {
   if (q.field_file.empty()) {
     nlohmann::json p = {{"input", a.input}, {"lambda", o.lambda}, {"tau", o.mbo.tau}, {"boundary_weight", o.mbo.b},
                         {"feature_angle_deg", o.constraints.feature_angle_deg}, {"c4", a.c4}, {"energy", a.energy},
-                        {"weights", a.weights}, {"init", a.init}, {"seed", a.seed},
+                        {"weights", a.weights}, {"init", a.init.empty() ? "polyvector" : a.init}, {"seed", a.seed},
                         {"solver", solver_name(o.mbo.solver)}};
     report = report_2d(R, p);
   } else {

@@ -71,7 +71,8 @@ double projected_gradient_norm(const Eigen::VectorXd& X, const MboProblem& P) {
   return g.norm();
 }
 
-DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const DescendOptions& opt, double E_ref) {
+DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const DescendOptions& opt, double E_zero,
+                      double g_ref) {
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   Smoothness S(P);
@@ -85,8 +86,8 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   double gn = g.norm();
   R.initial_energy = R.final_energy = E;
   R.initial_gradient_norm = R.gradient_norm = gn;
-  const double g_stop = opt.gradient_tolerance * gn;
-  const double e_zero = opt.absolute_tolerance * std::max(E_ref, E);
+  const double g_stop = opt.gradient_tolerance * std::max(g_ref, gn);
+  const double e_zero = E_zero;
   auto stop_now = [&]() -> const char* {
     if (E <= e_zero) return "zero energy";
     if (gn <= g_stop || gn == 0) return "converged";
@@ -159,6 +160,7 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     ++R.iterations;
     R.energies.push_back(E);
     R.seconds.push_back(elapsed());
+    R.gradient_norms.push_back(gn);
     if (opt.on_iteration) opt.on_iteration(R.iterations, E, gn, R.seconds.back());
     if (const char* why = stop_now()) { R.stop_reason = why; break; }
     const int n = static_cast<int>(R.energies.size());

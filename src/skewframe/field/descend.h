@@ -22,8 +22,8 @@
 // retraction and transport, and give no per-iteration record.
 //
 // Stop rules, each beside its parameter in DescendOptions; `stop_reason` says which held:
-//   "converged"       |g| <= gradient_tolerance * |g_0|   (the stationarity check)
-//   "zero energy"     E <= absolute_tolerance * E_ref
+//   "converged"       |g| <= gradient_tolerance * max(g_ref, |g_0|)  (the stationarity check)
+//   "zero energy"     E <= E_zero (the caller's threshold)
 //   "stalled"         the relative decrease over `window` iterations fell below
 //                     energy_tolerance (with |g| still above its bound: a plateau)
 //   "line search failed"  no step along p lowered E_s (round-off at a minimum)
@@ -49,15 +49,16 @@ struct DescendResult {
   int evaluations = 0;  // energy evaluations (with or without gradient)
   std::vector<double> energies;  // after each iteration
   std::vector<double> seconds;   // after each iteration, since the start of the phase
+  std::vector<double> gradient_norms;  // after each iteration
   std::string stop_reason;
 };
 
 // Minimizes E_s over the free slots of P (P.energy, or P.model when it has one: the
-// parallel kernel) from X0 (free slots renormalized first). E_ref scales the
-// zero-energy test (the caller passes the energy of its orthogonal start, so that a
-// field that starts near zero is judged against a meaningful scale).
+// parallel kernel) from X0 (free slots renormalized first); stops as "zero energy" at
+// E <= E_zero, and as "converged" at |g| <= gradient_tolerance * max(g_ref, |g_0|)
+// (the caller passes the gradient norm at the start of the whole optimization).
 DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const DescendOptions& opt,
-                      double E_ref);
+                      double E_zero, double g_ref = 0);
 
 // The Riemannian gradient norm of E_s at X over the free slots of P (X unit on them).
 double projected_gradient_norm(const Eigen::VectorXd& X, const MboProblem& P);

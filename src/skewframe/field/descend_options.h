@@ -8,8 +8,9 @@ namespace skewframe {
 struct DescendOptions {
   int max_iterations = 3000;          // "iteration cap"
   int memory = 10;                    // (s, y) pairs kept by the L-BFGS
-  double gradient_tolerance = 1e-6;   // "converged": |g| <= this * |g_0| (projected gradients)
-  double absolute_tolerance = 1e-12;  // "zero energy": E <= this * E_ref
+  // "converged": |g| <= this * |g_ref| (projected gradients; g_ref: at the start of the
+  // optimization). At 1e-4 the energy is within about 1e-6 of its limit on the plate.
+  double gradient_tolerance = 1e-4;
   double energy_tolerance = 1e-10;    // "stalled": E_{k-window} - E_k <= this * window * E_k
   int window = 20;
   // Per iteration: index (1-based, within the phase), E_s, |g|, seconds since the phase began.

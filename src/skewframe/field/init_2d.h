@@ -24,7 +24,7 @@ namespace skewframe {
 enum class InitKind { Smooth, RandomOrthogonal, Random, PolyVector };
 
 struct InitOptions2D {
-  InitKind kind = InitKind::Smooth;
+  InitKind kind = InitKind::PolyVector;  // 2D default; the 3D pipeline's default is Smooth
   std::uint64_t seed = 1;
 };
 

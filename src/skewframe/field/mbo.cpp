@@ -84,6 +84,12 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   if (!std::isfinite(E)) throw NumericalError("the initial field has a non-finite energy");
   R.initial_energy = E;
   const double E0 = E;
+  // "Zero energy" is judged on a scale that does not depend on the start (which may be
+  // exact already): the total pair weight, i.e. a mean squared coefficient difference
+  // per pair of absolute_tolerance.
+  double scale = 0;
+  for (const auto& p : P.model.pairs) scale += p.w;
+  const double E_zero = opt.absolute_tolerance * (scale > 0 ? scale : E0);
   DiffusionObjective obj{P, free_idx, X, {}, opt.b, opt.tau, {}, INFINITY, {}};
   LBFGSpp::LBFGSParam<double> param;
   param.epsilon = 1e-12;
@@ -153,12 +159,12 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     const int n = static_cast<int>(h.size()) - 1;
     if (n < opt.window) return false;
     const double mean_dec = (h[n - opt.window] - h[n]) / opt.window;
-    return mean_dec <= tolerance * h[n] + opt.absolute_tolerance * E0;
+    return mean_dec <= tolerance * h[n] + E_zero;
   };
 
   R.stop_reason = "iteration cap";
   int it = 0;
-  if (free_idx.empty() || E <= 0) {
+  if (free_idx.empty() || E <= E_zero) {
     R.stop_reason = free_idx.empty() ? "fully constrained" : "zero energy";
     it = opt.max_iterations;  // nothing to do
   }
@@ -182,7 +188,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
       X = std::move(Xn);
       E = En;
       R.iterations.push_back({it, E, opt.tau, inner, false, elapsed()});
-      if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
+      if (E <= E_zero) { R.stop_reason = "zero energy"; break; }
       if (prev - E <= opt.tolerance * prev) { R.stop_reason = "stalled"; break; }
     }
     return finish(X, E);
@@ -203,7 +209,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     R.iterations.push_back({it, E, opt.tau, inner, false, elapsed()});
     hist.push_back(E);
     if (E < Ebest) { Ebest = E; Xbest = X; }
-    if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
+    if (E <= E_zero) { R.stop_reason = "zero energy"; break; }
     if (stalled(hist, opt.tolerance)) break;
   }
   X = Xbest;
@@ -232,7 +238,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     R.iterations.push_back({it, E, tau, inner, true, elapsed()});
     hist.push_back(E);
     if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
-    if (E <= opt.absolute_tolerance * E0) { R.stop_reason = "zero energy"; break; }
+    if (E <= E_zero) { R.stop_reason = "zero energy"; break; }
     if (stalled(hist, manifold ? opt.settle_tolerance : opt.tolerance)) { R.stop_reason = "stalled"; break; }
   }
   if (manifold && R.stop_reason != "zero energy" && it < opt.max_iterations) {
@@ -248,9 +254,9 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
         prev = e;
       };
     }
-    DescendResult D = descend(X, P, d, E0);
+    DescendResult D = descend(X, P, d, E_zero, R.initial_gradient_norm);
     for (int k = 0; k < D.iterations; ++k)
-      R.iterations.push_back({it0 + k + 1, D.energies[k], 0.0, 0, true, t_explore + D.seconds[k]});
+      R.iterations.push_back({it0 + k + 1, D.energies[k], 0.0, 0, true, t_explore + D.seconds[k], D.gradient_norms[k]});
     R.evaluations = D.evaluations;
     R.stop_reason = D.stop_reason;
     return finish(std::move(D.X), D.final_energy);

@@ -23,8 +23,9 @@
 //    diffusion step, until one step lowers E_s by less than `tolerance` relative (or
 //    raises it); the last iterate is returned.
 // Window rule (explore phase, two-phase descend): the mean decrease over the last
-// `window` iterations falls below `tolerance * E + absolute_tolerance * E_0`. Every
-// solver also stops at E <= absolute_tolerance * E_0 ("zero energy") and at the
+// `window` iterations falls below `tolerance * E + E_zero`. Every solver also stops at
+// E <= E_zero = absolute_tolerance * (the total pair weight) ("zero energy": a mean
+// squared coefficient difference of absolute_tolerance per pair) and at the
 // iteration cap, which counts explore and descend iterations together.
 #pragma once
 #include <Eigen/Core>
@@ -51,7 +52,7 @@ struct MboOptions {
   double b = 10;                    // unit-norm weight on boundary facets (paper: 10)
   int max_iterations = 1000;        // MBO iteration cap
   double tolerance = 1e-5;          // relative mean decrease per iteration to stop at
-  double absolute_tolerance = 1e-12;  // relative to the initial energy
+  double absolute_tolerance = 1e-12;  // per unit of pair weight (see above)
   int window = 10;                  // iterations the mean decrease is taken over
   int explore_iterations = 200;     // cap of the explore phase (0: descend only)
   MboSolver solver = MboSolver::Manifold;
@@ -73,6 +74,7 @@ struct MboIteration {
   int inner_iterations;  // L-BFGS iterations, or CG iterations (Gauss-Newton)
   bool descend;     // false in the explore phase, true in the monotone descend phase
   double seconds = 0;  // since the start of this optimization
+  double gradient_norm = -1;  // the projected gradient norm (Riemannian descent; -1: not computed)
 };
 
 // The state X holds `dim` components per direction; direction slot s is

@@ -31,7 +31,7 @@ struct FieldOptions3D {
   PairWeighting weights = PairWeighting::Uniform;
   ConstraintOptions3D constraints;
   std::string constraints_file;
-  InitOptions2D init;
+  InitOptions2D init{InitKind::Smooth, 1};  // Smooth: Ray et al. 2016 (PolyVector is 2D only)
   MboOptions mbo = default_mbo_options_3d();
   // Continuation in lambda (MATH.md sec. 7: the 3D energy has real local minima). The
   // MBO first runs at continuation * lambda, where skewing the frames costs less, then

@@ -18,9 +18,11 @@ nlohmann::json energy_json(double initial, double final, const EnergyBands& ib, 
 nlohmann::json iterations_json(const std::vector<MboIteration>& iterations) {
   nlohmann::json its = nlohmann::json::array();
   for (const auto& it : iterations) {
-    its.push_back({{"iteration", it.iteration}, {"energy", it.energy}, {"tau", it.tau},
-                   {"inner_iterations", it.inner_iterations}, {"seconds", it.seconds},
-                   {"phase", it.descend ? "descend" : "explore"}});
+    nlohmann::json j = {{"iteration", it.iteration}, {"energy", it.energy}, {"tau", it.tau},
+                        {"inner_iterations", it.inner_iterations}, {"seconds", it.seconds},
+                        {"phase", it.descend ? "descend" : "explore"}};
+    if (it.gradient_norm >= 0) j["projected_gradient_norm"] = it.gradient_norm;
+    its.push_back(j);
   }
   return its;
 }
