@@ -1,0 +1,98 @@
+// The 3D optimizer at its defaults (lambda 1, continuation at 0.3 lambda, smooth start,
+// manifold solver):
+//  - where a constant skewed frame fits every constraint (a parallelepiped, a rhombus
+//    prism) it finds it: final energy at most 1e-6 of the initial one, the exact skew
+//    (mean smallest pairwise frame angle within 0.5 deg of the domain's), no singular
+//    edge; at two mesh sizes each;
+//  - on round parts (a cylinder, a tube, a ball), where the continuation's lower lambda
+//    lets frames collapse (MATH.md sec. 8), the result has no degenerate frame and no
+//    singular edge of a kind a hex mesh cannot have ("other").
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdio>
+#include <string>
+
+#include "skewframe/field/pipeline_3d.h"
+#include "support/round_solids.h"
+#include "support/tet_domains.h"
+
+using namespace skewframe;
+
+namespace {
+
+// The defaults, on one thread: the tests share a two-core machine, and OpenMP threads
+// that wait actively for a busy core slow the solver by orders of magnitude. Results do
+// not depend on the thread count (cli_optimizer_test checks it).
+FieldOptions3D defaults() {
+  FieldOptions3D o;
+  o.mbo.threads = 1;
+  return o;
+}
+
+FieldResult3D run(const RawMesh& raw, const std::string& what) {
+  const auto t0 = std::chrono::steady_clock::now();
+  FieldResult3D R = compute_field_3d(build_tet_mesh(raw), defaults());
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("[ %s ] %d tets: E %.6g -> %.6g (ratio %.3g), stop %s, continuation %s (E %.6g at lambda %.2g), "
+              "%zu + %zu iterations; frames: min %.2f mean-min %.3f deg, %d degenerate; singular edges: %d val3, "
+              "%d val5, %d other; %.2f s\n",
+              what.c_str(), R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
+              R.mbo.final_energy / R.mbo.initial_energy, R.mbo.stop_reason.c_str(),
+              R.continuation_accepted ? "accepted" : "rejected", R.continuation_mbo.final_energy,
+              R.continuation_lambda, R.continuation_mbo.iterations.size(), R.mbo.iterations.size(),
+              R.stats.min_angle_deg, R.stats.mean_min_angle_deg, R.stats.degenerate, R.singular.valence3,
+              R.singular.valence5, R.singular.other, s);
+  return R;
+}
+
+void expect_constant_skewed_field(const FieldResult3D& R, double expected_deg, const std::string& what) {
+  EXPECT_GT(R.mbo.initial_energy, 0.0) << what;
+  EXPECT_LE(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy)
+      << what << ": E " << R.mbo.initial_energy << " -> " << R.mbo.final_energy;
+  EXPECT_NEAR(R.stats.mean_min_angle_deg, expected_deg, 0.5) << what;
+  EXPECT_EQ(R.singular.edges.size(), 0u) << what;
+  EXPECT_EQ(R.stats.degenerate, 0) << what;
+  EXPECT_LT(R.stats.max_residual, 1e-12) << what;
+}
+
+void expect_valid_round_field(const FieldResult3D& R, const std::string& what) {
+  EXPECT_EQ(R.stats.degenerate, 0) << what << ": smallest frame angle " << R.stats.min_angle_deg << " deg";
+  EXPECT_EQ(R.singular.other, 0) << what;
+  EXPECT_LE(R.mbo.final_energy, R.mbo.initial_energy) << what;
+  EXPECT_LT(R.stats.max_residual, 1e-12) << what;
+}
+
+}  // namespace
+
+TEST(Optimizer3D, ShearedBoxReachesItsConstantFrameAtTwoMeshSizes) {
+  // Face normals pairwise 60 deg apart: the frame of the three normals, smallest angle 60.
+  for (double h : {0.2, 0.14}) {
+    const std::string what = "sheared box 60 deg, h " + std::to_string(h);
+    expect_constant_skewed_field(run(test::sheared_box(60, h), what), 60.0, what);
+  }
+}
+
+TEST(Optimizer3D, RhombusPrismReachesItsConstantFrameAtTwoMeshSizes) {
+  // A 30 deg rhombus extruded by 0.5: the side normals are 30 deg apart, the third
+  // direction is the axis; smallest angle 30.
+  for (double h : {0.09, 0.065}) {
+    const std::string what = "rhombus prism 30 deg, h " + std::to_string(h);
+    expect_constant_skewed_field(run(test::extruded_rhombus(30, h, 0.5), what), 30.0, what);
+  }
+}
+
+TEST(Optimizer3D, CylinderHasNoDegenerateFrameNorInvalidSingularEdge) {
+  const std::string what = "cylinder r 0.5, height 1";
+  expect_valid_round_field(run(test::cylinder(0.5, 1.0, 0.1), what), what);
+}
+
+TEST(Optimizer3D, TubeHasNoDegenerateFrameNorInvalidSingularEdge) {
+  const std::string what = "tube r 0.3-0.6, height 1";
+  expect_valid_round_field(run(test::tube(0.3, 0.6, 1.0, 0.09), what), what);
+}
+
+TEST(Optimizer3D, BallHasNoDegenerateFrameNorInvalidSingularEdge) {
+  const std::string what = "ball r 1";
+  expect_valid_round_field(run(test::ball(1.0, 0.2), what), what);
+}
