@@ -1,15 +1,35 @@
 #!/usr/bin/env python3
-"""The skewframe benchmark (issue 5): meshes the bench models at several sizes, runs
-`skewframe field` on each with the default solver and (up to a size cap) with
-`--solver paper`, and writes results.csv, results.md and scaling.png.
+"""The skewframe benchmark (issue 5): meshes the bench models at several sizes and runs
+`skewframe field` on each mesh with three solvers, to compare them on the same meshes:
+
+- `--solver manifold`, the default (MBO explore and settle steps, then a Riemannian
+  L-BFGS), on every mesh; the targets of issue 5 are judged on these runs;
+- `--solver gauss-newton`, the former default, on every mesh (or up to
+  --former-max-facets): the default must end at or below its energy on every mesh;
+- `--solver paper`, the paper's scheme as printed, up to --paper-max-2d / --paper-max-3d
+  facets: the default must be >= 10x faster at equal or lower energy.
+
+It writes results.csv (one row per run), results.md (the runs; per mesh the default
+against gauss-newton and against paper: wall-time speedup, energy ratio, the targets met
+or missed; the fitted exponents; every target) and scaling.png (time and memory against
+facets, one series per model and solver).
 
 Normally started by scripts/bench, which installs python3 and gnuplot, builds with
 -DSKEWFRAME_BUILD_BENCH=ON and then calls this file with its own arguments. Plain
 python3 standard library; the plot is drawn by gnuplot.
 
-Per run it records the phase times of report.json (timings_s), the wall time of the
-whole process, MBO iterations, the final energy, degenerate frames and the peak RSS of
-the child (getrusage of the child through os.wait4: ru_maxrss, in KiB on Linux).
+Per run it records the phase times of report.json (timings_s), the wall and CPU time of
+the whole process, the iterations run (mbo.iterations_run: every MBO iteration, the 3D
+continuation stage and rejected steps included; len(iterations) for reports without
+it), the stop reason, the final projected gradient norm and its ratio to the initial
+one (optimality), the thread count read back (parameters.threads), the final energy,
+degenerate frames and the peak RSS of the child (getrusage of the child through
+os.wait4: ru_maxrss, in KiB on Linux).
+
+--resume also takes a results.csv of the earlier two-solver benchmark: its `default`
+rows count as the solver their report named (solver_reported: manifold or
+gauss-newton; rows without it run again), their iteration count is the accepted MBO
+iterations of that version and the new columns stay empty.
 """
 import argparse
 import csv
@@ -48,8 +68,26 @@ TIME_TARGETS = [(2, "36k", 0.5), (2, "256k", 5.0), (2, "1M", 15.0),
                 (3, "13k", 1.5), (3, "520k", 27.0), (3, "1M", 60.0)]
 KB_TARGET = {2: 0.5, 3: 1.0}
 SPEEDUP_TARGET = 10.0
+# The default must end at or below the former default's energy on every mesh; this much
+# relative slack only absorbs round-off of the printed energies.
+FORMER_ENERGY_SLACK = 1e-9
 EXPONENT_TARGET = 1.15
 ENERGY_TOLERANCE = 0.005
+
+# The solvers compared, in run order: the default, the former default, the paper's scheme.
+DEFAULT_SOLVER = "manifold"
+FORMER_SOLVER = "gauss-newton"
+PAPER_SOLVER = "paper"
+SOLVERS = [DEFAULT_SOLVER, FORMER_SOLVER, PAPER_SOLVER]
+SOLVER_LABELS = {DEFAULT_SOLVER: "manifold (default)", FORMER_SOLVER: "gauss-newton", PAPER_SOLVER: "paper"}
+
+
+def plural(n, word):
+    return "%d %s%s" % (n, word, "" if n == 1 else "es" if word.endswith("sh") else "s")
+
+
+def label_of(solver):
+    return SOLVER_LABELS.get(solver, solver)
 
 
 def log(msg):
@@ -177,9 +215,14 @@ def run_child(cmd, timeout, pid_out=None):
     return code, wall, rusage.ru_maxrss, rusage.ru_utime + rusage.ru_stime, " | ".join(tail)
 
 
-def supports_solver_flag(exe):
+def available_solvers(exe):
+    """The solvers of SOLVERS that `skewframe field --help` lists under --solver (none
+    when the binary has no --solver option)."""
     r = subprocess.run([exe, "field", "--help"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    return "--solver" in r.stdout
+    line = next((l for l in r.stdout.splitlines() if "--solver" in l), None)
+    if line is None:
+        return []
+    return [s for s in SOLVERS if re.search(r"(?<![\w-])%s(?![\w-])" % re.escape(s), line)]
 
 
 def trace_path(outdir, model, label, solver):
@@ -201,10 +244,8 @@ def seconds_to_reach(outdir, model, label, solver, energy):
 
 def run_field(exe, msh, meta, solver, outdir, timeout, keep):
     out = os.path.join(outdir, "runs", "%s_%s_%s" % (meta["model"], meta["label"], solver))
-    cmd = [exe, "field", msh, "-o", out, "-q"]
-    if solver != "default":
-        cmd += ["--solver", solver]
-    log("run %-14s %-5s %-8s (%d facets) ..." % (meta["model"], meta["label"], solver, meta["facets"]))
+    cmd = [exe, "field", msh, "-o", out, "-q", "--solver", solver]
+    log("run %-14s %-5s %-12s (%d facets) ..." % (meta["model"], meta["label"], solver, meta["facets"]))
     load = os.getloadavg()[0]
     pid = []
     code, wall, rss_kb, cpu, err = run_child(cmd, timeout, pid)
@@ -223,12 +264,22 @@ def run_field(exe, msh, meta, solver, outdir, timeout, keep):
         for ph in PHASES + ["total"]:
             row[ph + "_s"] = t.get(ph)
         row["facets"] = rep.get("facets", row["facets"])
-        row["mbo_iterations"] = rep.get("mbo", {}).get("iterations", len(rep.get("iterations", [])))
-        row["mbo_stop"] = rep.get("mbo", {}).get("stop_reason")
+        mbo = rep.get("mbo", {})
+        # every iteration that ran (3D continuation stage and rejected steps included);
+        # reports from before mbo.iterations_run: the recorded iterations
+        row["iterations_run"] = mbo.get("iterations_run", len(rep.get("iterations", [])))
+        row["stop_reason"] = rep.get("stop_reason", mbo.get("stop_reason"))
+        opt = rep.get("optimality", {})
+        g, g0 = opt.get("projected_gradient_norm"), opt.get("initial_projected_gradient_norm")
+        row["projected_gradient_norm"] = g
+        row["projected_gradient_ratio"] = g / g0 if g is not None and g0 else None
+        row["threads"] = rep.get("parameters", {}).get("threads")
         row["energy_final"] = rep.get("energy", {}).get("final")
         row["degenerate"] = rep.get("frames", {}).get("degenerate")
         if "solver" in rep:
             row["solver_reported"] = rep["solver"] if isinstance(rep["solver"], str) else json.dumps(rep["solver"])
+            if row["solver_reported"] != solver:
+                log("    report.json names the solver %s, not %s" % (row["solver_reported"], solver))
         mem = rep.get("memory", {})
         if isinstance(mem, dict) and "peak_rss_mb" in mem:
             row["reported_rss_mb"] = mem["peak_rss_mb"]
@@ -289,8 +340,8 @@ def fit_runs(rs):
         return None
     # only models with at least two sizes count
     rs = [r for r in rs if len(set(q["facets"] for q in rs if q["model"] == r["model"])) >= 2]
-    per_it = [(r["model"], r["facets"], r["optimize_s"] / r["mbo_iterations"]) for r in rs
-              if r.get("optimize_s") and r.get("mbo_iterations")]
+    per_it = [(r["model"], r["facets"], r["optimize_s"] / r["iterations_run"]) for r in rs
+              if r.get("optimize_s") and r.get("iterations_run")]
     return {"time": fit_loglog([(r["model"], r["facets"], r["wall_s"]) for r in rs]),
             "per_iteration": fit_loglog(per_it) if len(per_it) == len(rs) else None,
             "rss": fit_loglog([(r["model"], r["facets"], r["peak_rss_mb"]) for r in rs]),
@@ -310,11 +361,95 @@ def fmt(v, spec):
         return str(v)
 
 
+def energy_ratio(e, e_ref):
+    """e / e_ref; with e_ref = 0: 1 when e is 0 too, else infinity; None when one is missing."""
+    if e is None or e_ref is None:
+        return None
+    if e_ref == 0:
+        return 1.0 if e == 0 else float("inf")
+    return e / e_ref
+
+
+def compare(rows, outdir, other):
+    """Per mesh with a successful default run and a successful `other` run: the default
+    against `other` (wall and CPU speedup other / default, energy ratio default / other,
+    how much sooner the default's optimize phase reaches other's final energy (within
+    ENERGY_TOLERANCE), degenerate frames and iterations run of both)."""
+    comps = []
+    for d in ok_rows(rows, solver=DEFAULT_SOLVER):
+        for o in ok_rows(rows, solver=other, model=d["model"], size=d["size"]):
+            ratio = energy_ratio(d.get("energy_final"), o.get("energy_final"))
+            reach = None
+            if outdir and o.get("energy_final") and o.get("optimize_s"):
+                t = seconds_to_reach(outdir, d["model"], d["size"], DEFAULT_SOLVER, o["energy_final"] * (1 + ENERGY_TOLERANCE))
+                reach = float(o["optimize_s"]) / t if t else None
+            comps.append({"model": d["model"], "dim": d["dim"], "size": d["size"], "facets": d["facets"],
+                          "wall_default": d["wall_s"], "wall_other": o["wall_s"],
+                          "speedup": o["wall_s"] / d["wall_s"], "energy_ratio": ratio, "reach_speedup": reach,
+                          "cpu_speedup": o["cpu_s"] / d["cpu_s"] if o.get("cpu_s") and d.get("cpu_s") else None,
+                          "energy_default": d.get("energy_final"), "energy_other": o.get("energy_final"),
+                          "deg_default": d.get("degenerate"), "deg_other": o.get("degenerate"),
+                          "it_default": d.get("iterations_run"), "it_other": o.get("iterations_run")})
+    return comps
+
+
+def former_energy_ok(c):
+    return c["energy_ratio"] is not None and c["energy_ratio"] <= 1 + FORMER_ENERGY_SLACK
+
+
+def paper_speed_ok(c):
+    return c["speedup"] >= SPEEDUP_TARGET
+
+
+def paper_quality_ok(c):
+    return (c["energy_ratio"] is not None and c["energy_ratio"] <= 1 + ENERGY_TOLERANCE
+            and (c["deg_default"] or 0) <= (c["deg_other"] or 0))
+
+
+def former_target(rows, comps):
+    """Target (a): the default's final energy at or below the former default's
+    (gauss-newton) on every mesh the default ran on. Meshes without a successful
+    gauss-newton run (above --former-max-facets, failed, timed out) are listed; with some
+    left out the status says "partial"."""
+    name = ("final energy at or below the former default (%s) on every benchmark mesh (ratio <= 1, %g relative "
+            "round-off)" % (FORMER_SOLVER, FORMER_ENERGY_SLACK))
+    compared = set((c["model"], c["size"]) for c in comps)
+    left = []
+    for d in ok_rows(rows, solver=DEFAULT_SOLVER):
+        if (d["model"], d["size"]) in compared:
+            continue
+        o = [r for r in rows if r["solver"] == FORMER_SOLVER and r["model"] == d["model"] and r["size"] == d["size"]]
+        left.append("%s %s (%s)" % (d["model"], d["size"], o[0]["status"] if o else "not run"))
+    # a mesh where gauss-newton ended and the default failed or timed out misses the target
+    failed = ["%s %s (default: %s)" % (r["model"], r["size"], r["status"]) for r in rows
+              if r["solver"] == DEFAULT_SOLVER and r["status"] != "ok"
+              and ok_rows(rows, solver=FORMER_SOLVER, model=r["model"], size=r["size"])]
+    if not comps and not failed:
+        return (name, "not measured", "no mesh run with both the default and %s%s" %
+                (FORMER_SOLVER, ("; default runs without it: " + ", ".join(left)) if left else ""))
+    if not comps:
+        return (name, "missed", "; ".join(failed))
+    bad = [c for c in comps if not former_energy_ok(c)]
+    worst = max(comps, key=lambda c: c["energy_ratio"] if c["energy_ratio"] is not None else float("inf"))
+    status = "missed" if bad or failed else "met"
+    if left and status == "met":
+        status += " (partial: %d of %d meshes)" % (len(comps), len(comps) + len(left))
+    note = "highest ratio %s (%s %s), %s, %d above" % (fmt(worst["energy_ratio"], ".6f"), worst["model"],
+                                                       worst["size"], plural(len(comps), "mesh"), len(bad))
+    if bad:
+        note += ": " + ", ".join("%s %s %s" % (c["model"], c["size"], fmt(c["energy_ratio"], ".6f")) for c in bad)
+    if failed:
+        note += "; " + ", ".join(failed)
+    if left:
+        note += "; not compared: " + ", ".join(left)
+    return (name, status, note)
+
+
 def summarize(rows, outdir=None):
-    """Returns (fits, comparison rows, target rows)."""
+    """Returns (fits, comparisons {solver: comparison rows}, target rows)."""
     fits = {}
     for dim in (2, 3):
-        for solver in ("default", "paper"):
+        for solver in SOLVERS:
             models = sorted(set(r["model"] for r in ok_rows(rows, dim=dim, solver=solver)))
             for model in ["all"] + (models if len(models) > 1 else []):
                 rs = ok_rows(rows, dim=dim, solver=solver)
@@ -323,23 +458,12 @@ def summarize(rows, outdir=None):
                 f = fit_runs(rs)
                 if f:
                     fits[(dim, solver, model)] = f
-    comps = []
-    for d in ok_rows(rows, solver="default"):
-        for p in ok_rows(rows, solver="paper", model=d["model"], size=d["size"]):
-            ratio = d["energy_final"] / p["energy_final"] if p.get("energy_final") else None
-            reach = None
-            if outdir and p.get("energy_final") and p.get("optimize_s"):
-                t = seconds_to_reach(outdir, d["model"], d["size"], "default", p["energy_final"] * (1 + ENERGY_TOLERANCE))
-                reach = float(p["optimize_s"]) / t if t else None
-            comps.append({"model": d["model"], "size": d["size"], "facets": d["facets"],
-                          "speedup": p["wall_s"] / d["wall_s"], "energy_ratio": ratio, "reach_speedup": reach,
-                          "cpu_speedup": p["cpu_s"] / d["cpu_s"] if p.get("cpu_s") and d.get("cpu_s") else None,
-                          "deg_default": d.get("degenerate"), "deg_paper": p.get("degenerate")})
-    targets = []
+    comps = {FORMER_SOLVER: compare(rows, outdir, FORMER_SOLVER), PAPER_SOLVER: compare(rows, outdir, PAPER_SOLVER)}
+    targets = [former_target(rows, comps[FORMER_SOLVER])]
     for dim, label, limit in TIME_TARGETS:
-        rs = [r for r in ok_rows(rows, dim=dim, solver="default") if r["size"] == label]
+        rs = [r for r in ok_rows(rows, dim=dim, solver=DEFAULT_SOLVER) if r["size"] == label]
         name = "%dD %s %s: whole run < %g s" % (dim, label, "triangles" if dim == 2 else "tets", limit)
-        timeouts = [r for r in rows if r["dim"] == dim and r["solver"] == "default" and r["size"] == label
+        timeouts = [r for r in rows if r["dim"] == dim and r["solver"] == DEFAULT_SOLVER and r["size"] == label
                     and r["status"].startswith("timeout")]
         if timeouts:
             targets.append((name, "missed", "; ".join("%s %d: > %.0f s (killed by the timeout)" %
@@ -350,16 +474,18 @@ def summarize(rows, outdir=None):
             continue
         status = "met" if all(r["wall_s"] < limit for r in rs) else "missed"
         targets.append((name, status, "; ".join("%s %d: %.2f s" % (r["model"], r["facets"], r["wall_s"]) for r in rs)))
-    if comps:
-        worst = min(comps, key=lambda c: c["speedup"])
+    paper = comps[PAPER_SOLVER]
+    if paper:
+        worst = min(paper, key=lambda c: c["speedup"])
         targets.append(("default >= %gx faster than --solver paper (every mesh run with both)" % SPEEDUP_TARGET,
-                        "met" if worst["speedup"] >= SPEEDUP_TARGET else "missed",
-                        "lowest %.2fx (%s %s), %d meshes" % (worst["speedup"], worst["model"], worst["size"], len(comps))))
+                        "met" if all(paper_speed_ok(c) for c in paper) else "missed",
+                        "lowest %.2fx (%s %s), %s" % (worst["speedup"], worst["model"], worst["size"],
+                                                      plural(len(paper), "mesh"))))
     else:
         targets.append(("default >= %gx faster than --solver paper" % SPEEDUP_TARGET, "not measured",
-                        "no paper runs (binary without --solver, or above the cap)"))
+                        "no paper runs (binary without --solver paper, or above the cap)"))
     for dim in (2, 3):
-        f = fits.get((dim, "default", "all"))
+        f = fits.get((dim, DEFAULT_SOLVER, "all"))
         name = "%dD growth exponent of time vs facets <= %g (10k to 1M)" % (dim, EXPONENT_TARGET)
         if not f or not f["time"]:
             targets.append((name, "not measured", ""))
@@ -372,26 +498,26 @@ def summarize(rows, outdir=None):
     for dim in (2, 3):
         unit = "triangle" if dim == 2 else "tet"
         name = "%dD peak memory < %g KB per %s at 1M" % (dim, KB_TARGET[dim], unit)
-        rs = [r for r in ok_rows(rows, dim=dim, solver="default") if r["size"] == "1M"]
+        rs = [r for r in ok_rows(rows, dim=dim, solver=DEFAULT_SOLVER) if r["size"] == "1M"]
         if rs:
             worst = max(r["kb_per_facet"] for r in rs)
             targets.append((name, "met" if worst < KB_TARGET[dim] else "missed", "%.3f KB/%s" % (worst, unit)))
         else:
-            rs = ok_rows(rows, dim=dim, solver="default")
+            rs = ok_rows(rows, dim=dim, solver=DEFAULT_SOLVER)
             note = ""
             if rs:
                 big = max(rs, key=lambda r: r["facets"])
                 note = "largest measured: %.3f KB/%s at %d (%s)" % (big["kb_per_facet"], unit, big["facets"], big["model"])
             targets.append((name, "not measured", note))
-    qual = [c for c in comps if c["energy_ratio"] is not None]
+    qual = [c for c in paper if c["energy_ratio"] is not None]
     if qual:
         bad_e = [c for c in qual if c["energy_ratio"] > 1 + ENERGY_TOLERANCE]
-        bad_d = [c for c in qual if (c["deg_default"] or 0) > (c["deg_paper"] or 0)]
+        bad_d = [c for c in qual if (c["deg_default"] or 0) > (c["deg_other"] or 0)]
         worst = max(qual, key=lambda c: c["energy_ratio"])
         targets.append(("final energy within %g%% of (or below) paper's, no more degenerate frames" % (100 * ENERGY_TOLERANCE),
                         "met" if not bad_e and not bad_d else "missed",
-                        "highest ratio %.4f (%s %s); %d meshes with more degenerate frames" %
-                        (worst["energy_ratio"], worst["model"], worst["size"], len(bad_d))))
+                        "highest ratio %.4f (%s %s), %s; %d with more degenerate frames" %
+                        (worst["energy_ratio"], worst["model"], worst["size"], plural(len(qual), "mesh"), len(bad_d))))
     else:
         targets.append(("final energy within %g%% of paper's, no more degenerate frames" % (100 * ENERGY_TOLERANCE),
                         "not measured", "no paper runs"))
@@ -400,9 +526,15 @@ def summarize(rows, outdir=None):
 
 # ---------------------------------------------------------------- outputs ------------
 
-CSV_FIELDS = ["model", "dim", "size", "facets", "solver", "status", "wall_s", "cpu_s", "load_1min"] + [p + "_s" for p in PHASES] + \
-             ["total_s", "mbo_iterations", "mbo_stop", "energy_final", "degenerate", "peak_rss_mb", "kb_per_facet",
-              "reported_rss_mb", "solver_reported"]
+CSV_FIELDS = ["model", "dim", "size", "facets", "solver", "status", "wall_s", "cpu_s", "load_1min", "threads"] + \
+             [p + "_s" for p in PHASES] + \
+             ["total_s", "iterations_run", "stop_reason", "projected_gradient_norm", "projected_gradient_ratio",
+              "energy_final", "degenerate", "peak_rss_mb", "kb_per_facet", "reported_rss_mb", "solver_reported"]
+INT_FIELDS = ("dim", "facets", "iterations_run", "degenerate", "threads")
+FLOAT_FIELDS = ("peak_rss_mb", "kb_per_facet", "energy_final", "load_1min", "reported_rss_mb",
+                "projected_gradient_norm", "projected_gradient_ratio")
+# columns of the earlier two-solver results.csv under their new names
+OLD_CSV_NAMES = {"mbo_iterations": "iterations_run", "mbo_stop": "stop_reason"}
 
 
 def write_csv(path, rows):
@@ -414,22 +546,46 @@ def write_csv(path, rows):
 
 
 def read_csv(path):
-    """Rows of an earlier results.csv (for --resume), numbers converted back."""
+    """Rows of an earlier results.csv (for --resume, --report-only), numbers converted
+    back. A results.csv of the two-solver benchmark (solvers `default` and `paper`) is
+    read too: its columns mbo_iterations and mbo_stop become iterations_run and
+    stop_reason, and a `default` row becomes the solver its report named
+    (solver_reported) when that is one of SOLVERS; other `default` rows are dropped (so
+    run again)."""
     rows = []
+    dropped = 0
     with open(path, newline="") as f:
         for r in csv.DictReader(f):
             row = {}
             for k, v in r.items():
-                if v == "":
-                    row[k] = None
-                elif k in ("dim", "facets", "mbo_iterations", "degenerate"):
-                    row[k] = int(v)
-                elif k.endswith("_s") or k in ("peak_rss_mb", "kb_per_facet", "energy_final", "load_1min", "reported_rss_mb"):
+                k = OLD_CSV_NAMES.get(k, k) if k not in CSV_FIELDS else k
+                if v is None or v == "":
+                    row.setdefault(k, None)
+                elif k in INT_FIELDS:
+                    row[k] = int(float(v))
+                elif k.endswith("_s") or k in FLOAT_FIELDS:
                     row[k] = float(v)
                 else:
                     row[k] = v
+            if row.get("solver") == "default":
+                if row.get("solver_reported") in SOLVERS:
+                    row["solver"] = row["solver_reported"]
+                    rename_old_trace(os.path.dirname(path), row)
+                else:
+                    dropped += 1
+                    continue
             rows.append(row)
+    if dropped:
+        log("%s: %s of an unnamed default solver left out (--resume runs them again)" % (path, plural(dropped, "run")))
     return rows
+
+
+def rename_old_trace(outdir, row):
+    """The energy trace of an old `default` row under its solver's name."""
+    old = trace_path(outdir, row["model"], row["size"], "default")
+    new = trace_path(outdir, row["model"], row["size"], row["solver"])
+    if os.path.exists(old) and not os.path.exists(new):
+        os.replace(old, new)
 
 
 def machine_info():
@@ -459,66 +615,123 @@ def build_info():
     return "%s %s%s" % (git("rev-parse", "--abbrev-ref", "HEAD"), commit, dirty)
 
 
+def md_cell(v):
+    return str(v).replace("|", "/") if v is not None else ""
+
+
+def comparison_table(L, rows, comps, other, marks):
+    """One row per mesh run with the default and `other`; `marks` are (column title,
+    test of a comparison row) for the per-mesh target columns. Then the default runs
+    without a successful `other` run."""
+    o = label_of(other)
+    if not comps:
+        L.append("No mesh was run with both the default and %s." % o)
+        L.append("")
+    else:
+        comparison_rows(L, comps, o, marks)
+    compared = set((c["model"], c["size"]) for c in comps)
+    left = []
+    for d in ok_rows(rows, solver=DEFAULT_SOLVER):
+        if (d["model"], d["size"]) not in compared:
+            r = [q for q in rows if q["solver"] == other and q["model"] == d["model"] and q["size"] == d["size"]]
+            left.append("%s %s (%s)" % (d["model"], d["size"], md_cell(r[0]["status"]) if r else "not run"))
+    if left:
+        L.append("Default runs without a successful %s run: %s." % (o, ", ".join(left)))
+        L.append("")
+
+
+def comparison_rows(L, comps, o, marks):
+    L.append("| mesh | facets | wall default / %s (s) | speedup (%s wall / default wall) | CPU time ratio | "
+             "optimize speedup to %s's energy | final E default / %s | energy ratio (default / %s) | "
+             "iterations run default / %s | degenerate default / %s |%s" %
+             (o, o, o, o, o, o, o, "".join(" %s |" % m[0] for m in marks)))
+    L.append("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|" + "---|" * len(marks))
+    for c in comps:
+        L.append("| %s %s | %d | %s / %s | %s | %s | %s | %s / %s | %s | %s / %s | %s / %s |%s" % (
+            c["model"], c["size"], c["facets"], fmt(c["wall_default"], ".2f"), fmt(c["wall_other"], ".2f"),
+            fmt(c["speedup"], ".2f") + "x", fmt(c["cpu_speedup"], ".2f"), fmt(c.get("reach_speedup"), ".1f"),
+            fmt(c["energy_default"], ".6g"), fmt(c["energy_other"], ".6g"), fmt(c["energy_ratio"], ".6f"),
+            fmt(c["it_default"], "d"), fmt(c["it_other"], "d"), fmt(c["deg_default"], "d"), fmt(c["deg_other"], "d"),
+            "".join(" %s |" % ("met" if m[1](c) else "missed") for m in marks)))
+    L.append("")
+
+
 def write_markdown(path, rows, fits, comps, targets, micro, context):
     L = []
     L.append("# skewframe benchmark results")
     L.append("")
     L.append("- date: %s" % context["date"])
     L.append("- machine: %s" % context["machine"])
-    L.append("- build: %s; `--solver` flag: %s" % (context["build"], "yes" if context["has_solver"] else
-                                                   "no (paper runs skipped)"))
+    L.append("- build: %s; solvers of `skewframe field --solver`: %s" % (context["build"], context["has_solver"]))
     L.append("- command: `%s`" % context["command"])
-    L.append("- total = wall seconds of the whole `skewframe field MESH -o DIR -q` process, CPU = its user + "
-             "system seconds; the phase columns are report.json `timings_s` (wall); RSS is the child's peak "
-             "resident set (getrusage); 1-min load average at the start of the runs: %s" % context.get("loads", ""))
+    L.append("- solvers compared: %s" % context["plan"])
+    L.append("- total = wall seconds of the whole `skewframe field MESH -o DIR -q --solver S` process, CPU = its "
+             "user + system seconds; the phase columns are report.json `timings_s` (wall); threads = "
+             "`parameters.threads` (read back); it. run = `mbo.iterations_run` (every MBO iteration that ran, the 3D "
+             "continuation stage and rejected steps included); proj. grad. = `optimality.projected_gradient_norm` at "
+             "the end and its ratio to the initial one; RSS is the child's peak resident set (getrusage); 1-min "
+             "load average at the start of the runs: %s" % context.get("loads", ""))
     L.append("")
-    L.append("| model | facets | solver | read | constraints | init | optimize | analysis | write | total (s) | CPU (s) | MBO it. | optimize s/it. | final E | degenerate | peak RSS MB | KB/facet |")
-    L.append("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    L.append("| model | facets | solver | read | constraints | init | optimize | analysis | write | total (s) | CPU (s) | threads | it. run | optimize s/it. | stop reason | final E | proj. grad. | / initial | degenerate | peak RSS MB | KB/facet |")
+    L.append("|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|")
     for r in rows:
         if r["status"] != "ok":
-            L.append("| %s %s | %d | %s | %s |  |  |  |  |  | %s | %s |  |  |  |  | %s |  |" %
-                     (r["model"], r["size"], r["facets"], r["solver"], r["status"], fmt(r["wall_s"], ".2f"),
-                      fmt(r.get("cpu_s"), ".2f"),
-                      fmt(r["peak_rss_mb"], ".1f")))
+            L.append("| %s %s | %d | %s | %s |  |  |  |  |  | %s | %s |  |  |  |  |  |  |  |  | %s |  |" %
+                     (r["model"], r["size"], r["facets"], label_of(r["solver"]), md_cell(r["status"]),
+                      fmt(r["wall_s"], ".2f"), fmt(r.get("cpu_s"), ".2f"), fmt(r["peak_rss_mb"], ".1f")))
             continue
-        per_it = r["optimize_s"] / r["mbo_iterations"] if r.get("optimize_s") and r.get("mbo_iterations") else None
-        L.append("| %s %s | %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-            r["model"], r["size"], r["facets"], r["solver"],
-            *[fmt(r.get(p + "_s"), ".3f") for p in PHASES], fmt(r["wall_s"], ".2f"), fmt(r.get("cpu_s"), ".2f"),
-            fmt(r.get("mbo_iterations"), "d"), fmt(per_it, ".4f"), fmt(r.get("energy_final"), ".5g"), fmt(r.get("degenerate"), "d"),
-            fmt(r["peak_rss_mb"], ".1f"), fmt(r["kb_per_facet"], ".2f")))
+        per_it = r["optimize_s"] / r["iterations_run"] if r.get("optimize_s") and r.get("iterations_run") else None
+        cells = ["%s %s" % (r["model"], r["size"]), "%d" % r["facets"], label_of(r["solver"])]
+        cells += [fmt(r.get(p + "_s"), ".3f") for p in PHASES]
+        cells += [fmt(r["wall_s"], ".2f"), fmt(r.get("cpu_s"), ".2f"), fmt(r.get("threads"), "d"),
+                  fmt(r.get("iterations_run"), "d"), fmt(per_it, ".4f"), md_cell(r.get("stop_reason")),
+                  fmt(r.get("energy_final"), ".6g"), fmt(r.get("projected_gradient_norm"), ".3g"),
+                  fmt(r.get("projected_gradient_ratio"), ".2e"), fmt(r.get("degenerate"), "d"),
+                  fmt(r["peak_rss_mb"], ".1f"), fmt(r["kb_per_facet"], ".2f")]
+        L.append("| " + " | ".join(cells) + " |")
     L.append("")
-    L.append("## Default vs paper")
+    L.append("## Default (manifold) against gauss-newton and paper, per mesh")
     L.append("")
-    if comps:
-        L.append("| model | facets | speedup (paper wall / default wall) | CPU time ratio | optimize speedup to the paper's energy | energy ratio (default / paper) | degenerate default / paper |")
-        L.append("|---|---:|---:|---:|---:|---:|---:|")
-        for c in comps:
-            L.append("| %s %s | %d | %.2fx | %s | %s | %s | %s / %s |" % (c["model"], c["size"], c["facets"], c["speedup"],
-                                                              fmt(c["cpu_speedup"], ".2f"), fmt(c.get("reach_speedup"), ".1f"),
-                                                              fmt(c["energy_ratio"], ".4f"), c["deg_default"], c["deg_paper"]))
-    else:
-        L.append("No mesh was run with both solvers.")
+    L.append("Speedup = the other solver's wall time / the default's (whole process); energy ratio = the "
+             "default's final energy / the other's; optimize speedup to the other's energy = the other's "
+             "optimize seconds / the optimize seconds at which the default's energy first fell to the other's "
+             "final energy + %g%% (report.json `iterations`). The last columns mark the per-mesh targets." %
+             (100 * ENERGY_TOLERANCE))
     L.append("")
+    L.append("### Against gauss-newton (the former default)")
+    L.append("")
+    comparison_table(L, rows, comps[FORMER_SOLVER], FORMER_SOLVER,
+                     [("E <= gauss-newton", former_energy_ok)])
+    L.append("### Against paper (the paper's scheme as printed)")
+    L.append("")
+    comparison_table(L, rows, comps[PAPER_SOLVER], PAPER_SOLVER,
+                     [(">= %gx faster" % SPEEDUP_TARGET, paper_speed_ok),
+                      ("E within %g%%, no more degenerate" % (100 * ENERGY_TOLERANCE), paper_quality_ok)])
     L.append("## Fitted exponents")
     L.append("")
     L.append("Least squares on log-log over the runs with >= 8k facets (all runs when those do not span a "
              "factor 2 within a model); the `all` rows fit one exponent with one intercept per model.")
     L.append("")
-    L.append("| dim | solver | models | runs | facets | time ~ facets^b | optimize time per MBO iteration ~ facets^b | peak RSS ~ facets^b |")
-    L.append("|---|---|---|---:|---|---:|---:|---:|")
-    for (dim, solver, model), f in sorted(fits.items(), key=lambda kv: (kv[0][0], kv[0][1], kv[0][2] != "all", kv[0][2])):
-        L.append("| %dD | %s | %s | %d | %d - %d | %s | %s | %s |" % (dim, solver, model, f["n"], f["range"][0], f["range"][1],
+    if not fits:
+        L.append("No model has runs of one solver spanning a factor 2 in size: nothing to fit.")
+    else:
+        L.append("| dim | solver | models | runs | facets | time ~ facets^b | optimize time per iteration run ~ facets^b | peak RSS ~ facets^b |")
+        L.append("|---|---|---|---:|---|---:|---:|---:|")
+    for (dim, solver, model), f in sorted(fits.items(), key=lambda kv: (kv[0][0], SOLVERS.index(kv[0][1]), kv[0][2] != "all", kv[0][2])):
+        L.append("| %dD | %s | %s | %d | %d - %d | %s | %s | %s |" % (dim, label_of(solver), model, f["n"], f["range"][0], f["range"][1],
                                                          fmt(f["time"][1] if f["time"] else None, ".3f"),
                                                          fmt(f["per_iteration"][1] if f.get("per_iteration") else None, ".3f"),
                                                          fmt(f["rss"][1] if f["rss"] else None, ".3f")))
     L.append("")
     L.append("## Targets (issue 5)")
     L.append("")
+    L.append("Judged on the default (`--solver manifold`) runs; \"partial\": the runs do not cover the target's "
+             "whole range or every mesh.")
+    L.append("")
     L.append("| target | status | figure |")
     L.append("|---|---|---|")
     for name, status, note in targets:
-        L.append("| %s | %s | %s |" % (name, status, note))
+        L.append("| %s | %s | %s |" % (name, status, md_cell(note)))
     L.append("")
     if micro:
         L.append("## Micro-benchmarks (Google Benchmark, `build/bench/skewframe_energy_bench`)")
@@ -537,19 +750,25 @@ def write_markdown(path, rows, fits, comps, targets, micro, context):
 
 def write_plot(outdir, rows, fits):
     """scaling.png: log-log wall time (left) and peak RSS (right) against facets, one
-    series per model and solver, and per dimension and solver the least-squares fit
-    (dashed) with its exponent in the legend. Drawn by gnuplot from plot_*.dat."""
+    series per model and solver (manifold, the default: circles; gauss-newton: triangles;
+    paper: squares), and per dimension and solver the least-squares fit (dashed) with its
+    exponent in the legend. Drawn by gnuplot from plot_*.dat."""
     gp = shutil.which("gnuplot")
     if not gp:
         log("gnuplot not found: no scaling.png")
         return False
-    colors = {("plate", "default"): "#1f77b4", ("plate", "paper"): "#17becf",
-              ("notched_block", "default"): "#d62728", ("notched_block", "paper"): "#ff7f0e",
-              ("twisted_bar", "default"): "#2ca02c", ("twisted_bar", "paper"): "#bcbd22"}
-    fit_colors = {(2, "default"): "#1f77b4", (2, "paper"): "#17becf", (3, "default"): "#8b0000", (3, "paper"): "#ff7f0e"}
+    colors = {("plate", DEFAULT_SOLVER): "#1f77b4", ("plate", FORMER_SOLVER): "#9467bd", ("plate", PAPER_SOLVER): "#17becf",
+              ("notched_block", DEFAULT_SOLVER): "#d62728", ("notched_block", FORMER_SOLVER): "#e377c2",
+              ("notched_block", PAPER_SOLVER): "#ff7f0e",
+              ("twisted_bar", DEFAULT_SOLVER): "#2ca02c", ("twisted_bar", FORMER_SOLVER): "#8c564b",
+              ("twisted_bar", PAPER_SOLVER): "#bcbd22"}
+    fit_colors = {(2, DEFAULT_SOLVER): "#1f77b4", (2, FORMER_SOLVER): "#9467bd", (2, PAPER_SOLVER): "#17becf",
+                  (3, DEFAULT_SOLVER): "#8b0000", (3, FORMER_SOLVER): "#e377c2", (3, PAPER_SOLVER): "#ff7f0e"}
+    points = {DEFAULT_SOLVER: 7, FORMER_SOLVER: 9, PAPER_SOLVER: 5}  # circle, triangle, square
+    dashes = {DEFAULT_SOLVER: 2, FORMER_SOLVER: 3, PAPER_SOLVER: 4}
     series = []
     for model, dim, _ in MODEL_LIST:
-        for solver in ("default", "paper"):
+        for solver in SOLVERS:
             rs = sorted(ok_rows(rows, model=model, solver=solver), key=lambda r: r["facets"])
             if not rs:
                 continue
@@ -566,9 +785,9 @@ def write_plot(outdir, rows, fits):
         parts = []
         for name, model, dim, solver in series:
             parts.append("'plot_%s.dat' using 1:%d with linespoints pt %d lc rgb '%s' title '%dD %s, %s'" %
-                         (name, column, 7 if solver == "default" else 5, colors.get((model, solver), "black"),
-                          dim, model.replace("_", " "), solver))
-        for (dim, solver, model), f in sorted(fits.items()):
+                         (name, column, points.get(solver, 1), colors.get((model, solver), "black"),
+                          dim, model.replace("_", " "), label_of(solver)))
+        for (dim, solver, model), f in sorted(fits.items(), key=lambda kv: (kv[0][0], SOLVERS.index(kv[0][1]), kv[0][2])):
             if model != "all" or not f[key]:
                 continue
             fit_file = "fit_%dd_%s_%s.dat" % (dim, solver, key)
@@ -576,8 +795,9 @@ def write_plot(outdir, rows, fits):
                 lo, hi = f["range"]
                 for x in (lo, hi):
                     out.write("%d %g\n" % (x, f[key][0] * x ** f[key][1]))
-            parts.append("'%s' using 1:2 with lines dt 2 lw 2 lc rgb '%s' title '%dD %s fit: b = %.2f'" %
-                         (fit_file, fit_colors[(dim, solver)], dim, solver, f[key][1]))
+            parts.append("'%s' using 1:2 with lines dt %d lw 2 lc rgb '%s' title '%dD %s fit: b = %.2f'" %
+                         (fit_file, dashes.get(solver, 2), fit_colors.get((dim, solver), "black"), dim, label_of(solver),
+                          f[key][1]))
         return "plot " + ", ".join(parts)
 
     script = "\n".join([
@@ -587,7 +807,7 @@ def write_plot(outdir, rows, fits):
         "set grid",
         "set key top left box opaque",
         "set format x '10^{%L}'",
-        "set multiplot layout 1,2 title 'skewframe field: time and memory against mesh size (log-log; dashed: least-squares fit a facets^b)'",
+        "set multiplot layout 1,2 title 'skewframe field, solvers manifold (default), gauss-newton, paper: time and memory against mesh size (log-log; dashed: least-squares fit a facets^b)'",
         "set xlabel 'facets (triangles in 2D, tets in 3D)'",
         "set ylabel 'wall time of the whole run (s)'",
         plot_cmd(2, "time"),
@@ -643,15 +863,27 @@ def main():
                     help="largest target size to mesh and run (default 60000: 2D 10k, 36k; 3D 5k, 13k, 50k)")
     ap.add_argument("--quick", action="store_true", help="--max-facets 15000 (2D 10k; 3D 5k, 13k) and short micro-benchmarks")
     ap.add_argument("--full", action="store_true", help="every size up to 1M facets")
-    ap.add_argument("--smoke", action="store_true", help="one tiny 2D mesh, default solver only, no micro-benchmarks (seconds)")
+    ap.add_argument("--smoke", action="store_true",
+                    help="one tiny 2D mesh (about 1.5k triangles), no micro-benchmarks (seconds); only the default "
+                         "solver unless --solvers is given")
     ap.add_argument("--models", default="plate,notched_block,twisted_bar", help="comma-separated subset of the models")
     ap.add_argument("--paper-max-2d", type=int, default=40_000, help="largest 2D mesh run with --solver paper (default 40000)")
     ap.add_argument("--paper-max-3d", type=int, default=15_000, help="largest 3D mesh run with --solver paper (default 15000)")
-    ap.add_argument("--solvers", default="default,paper", help="solvers to run (default: default,paper)")
+    ap.add_argument("--former-max-facets", type=int, default=0,
+                    help="largest mesh (2D or 3D) run with --solver gauss-newton, the former default; 0 (default): "
+                         "every mesh, as the target 'final energy at or below the former default on every benchmark "
+                         "mesh' asks. Its runs take about as long as the default's did before the manifold solver "
+                         "(minutes at 256k triangles, far more at 1M), so with --full a cap can save hours; that "
+                         "target is then judged on the meshes up to the cap and marked partial")
+    ap.add_argument("--solvers", default=None,
+                    help="comma-separated subset of manifold (the default; 'default' is taken for it), gauss-newton, "
+                         "paper, run in that order on each mesh (default: all three; with --smoke: manifold)")
     ap.add_argument("--timeout", type=int, default=3600, help="seconds before a run is killed (default 3600)")
     ap.add_argument("--no-micro", action="store_true", help="skip the micro-benchmarks")
     ap.add_argument("--resume", action="store_true",
-                    help="keep the successful and timed-out runs of OUT/results.csv and run only the others")
+                    help="keep the successful and timed-out runs of OUT/results.csv and run only the others; a "
+                         "results.csv of the earlier default-vs-paper benchmark is taken too (its 'default' rows as "
+                         "the solver their report named, the others run again; see above)")
     ap.add_argument("--report-only", action="store_true",
                     help="run nothing: rewrite results.md and scaling.png from OUT/results.csv (and micro.json)")
     ap.add_argument("--keep-outputs", action="store_true", help="keep each run's output folder under OUT/runs/")
@@ -668,11 +900,20 @@ def main():
     outdir = os.path.abspath(a.output)
     os.makedirs(outdir, exist_ok=True)
     cache = os.path.join(a.build_dir, "bench-meshes")
-    has_solver = supports_solver_flag(exe)
-    solvers = [s for s in a.solvers.split(",") if s]
-    if not has_solver and any(s != "default" for s in solvers):
-        log("this skewframe has no --solver option: only the default solver is run")
-        solvers = ["default"]
+    has_solver = available_solvers(exe)
+    if a.solvers:
+        asked = [DEFAULT_SOLVER if x.strip() == "default" else x.strip() for x in a.solvers.split(",") if x.strip()]
+        unknown = [x for x in asked if x not in SOLVERS]
+        if unknown:
+            sys.exit("bench: unknown solver %s (choose from %s)" % (", ".join(unknown), ", ".join(SOLVERS)))
+    else:
+        asked = [DEFAULT_SOLVER] if a.smoke else list(SOLVERS)
+    solvers = [x for x in SOLVERS if x in asked and x in has_solver]
+    missing = [x for x in SOLVERS if x in asked and x not in has_solver]
+    if missing and not a.report_only:
+        log("%s lists no --solver %s: those runs are skipped" % (exe, ", ".join(missing)))
+    if not solvers and not a.report_only:
+        sys.exit("bench: %s has none of the solvers asked for (%s)" % (exe, ", ".join(asked)))
     wanted = set(a.models.split(","))
 
     plan = []
@@ -687,7 +928,6 @@ def main():
             if target <= max_facets:
                 plan.append((model, dim, label, target))
     if a.smoke:
-        solvers = ["default"]
         a.no_micro = True
     if a.report_only:
         plan = []
@@ -703,8 +943,9 @@ def main():
     for model, dim, label, target in plan:
         msh, meta = mesh_model(cache, model, dim, label, target)
         for solver in solvers:
-            cap = a.paper_max_2d if dim == 2 else a.paper_max_3d
-            if solver != "default" and meta["facets"] > cap:
+            if solver == PAPER_SOLVER and meta["facets"] > (a.paper_max_2d if dim == 2 else a.paper_max_3d):
+                continue
+            if solver == FORMER_SOLVER and a.former_max_facets and meta["facets"] > a.former_max_facets:
                 continue
             if (model, label, solver) in done:
                 continue
@@ -719,13 +960,30 @@ def main():
         micro = parse_micro(micro_json)  # from the earlier run
     else:
         micro = []
+    order = [m[0] for m in MODEL_LIST]
+    rows.sort(key=lambda r: (order.index(r["model"]) if r["model"] in order else len(order), r["facets"],
+                             SOLVERS.index(r["solver"]) if r["solver"] in SOLVERS else len(SOLVERS)))
     fits, comps, targets = summarize(rows, outdir)
+    plan_text = []
+    for x in SOLVERS:
+        n = plural(len(set((r["model"], r["size"]) for r in rows if r["solver"] == x)), "mesh")
+        if a.report_only or x not in solvers:
+            if not n.startswith("0 "):
+                plan_text.append("%s: %s" % (label_of(x), n))
+        elif x == PAPER_SOLVER:
+            plan_text.append("%s: up to %d triangles / %d tets, %s" % (label_of(x), a.paper_max_2d, a.paper_max_3d, n))
+        elif x == FORMER_SOLVER and a.former_max_facets:
+            plan_text.append("%s: up to %d facets, %s" % (label_of(x), a.former_max_facets, n))
+        else:
+            plan_text.append("%s: every mesh, %s" % (label_of(x), n))
     context = {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-               "machine": machine_info(), "build": build_info(), "has_solver": has_solver,
+               "machine": machine_info(), "build": build_info(), "has_solver": ", ".join(has_solver) or "none",
+               "plan": "; ".join(plan_text) or "none",
                "command": "scripts/bench " + " ".join(sys.argv[1:]),
                "loads": "%s - %s" % (fmt(min((r["load_1min"] for r in rows if r.get("load_1min") is not None), default=None), ".1f"),
                                      fmt(max((r["load_1min"] for r in rows if r.get("load_1min") is not None), default=None), ".1f"))}
-    write_csv(os.path.join(outdir, "results.csv"), rows)
+    if not a.report_only:
+        write_csv(os.path.join(outdir, "results.csv"), rows)
     write_markdown(os.path.join(outdir, "results.md"), rows, fits, comps, targets, micro, context)
     plotted = write_plot(outdir, rows, fits)
     try:
