@@ -41,7 +41,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
       {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init.empty() ? (dim == 2 ? "polyvector" : "smooth") : a.init},
       {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
       {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
-      {"explore_iterations", mbo.explore_iterations}, {"inner_iterations", mbo.inner_max_iterations},
+      {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"inner_iterations", mbo.inner_max_iterations},
       {"solver", solver_name(mbo.solver)}};
   if (dim == 2) {
     p["c4"] = a.c4;
@@ -111,6 +111,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   if (a.init.empty()) o.init.kind = InitKind::Smooth;  // the 3D default start
   const MboOptions defaults = default_mbo_options_3d();
   o.mbo = a.opt.mbo;  // iteration controls and progress from the command line
+  if (a.solver.empty()) o.mbo.solver = defaults.solver;  // the 3D default
   o.mbo.tau = a.tau ? *a.tau : defaults.tau;
   o.mbo.b = a.b ? *a.b : defaults.b;
   if (a.lambda) o.lambda = *a.lambda;
@@ -187,7 +188,8 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
   cmd->add_option("--tolerance", a.opt.mbo.tolerance, "Stop when the mean relative energy decrease over the window falls below this")->capture_default_str();
   cmd->add_option("--window", a.opt.mbo.window, "Iterations the stop rule averages over")->capture_default_str();
   cmd->add_option("--explore-iterations", a.opt.mbo.explore_iterations, "Cap of the explore phase (plain MBO steps, may raise the energy); 0: descend only")->capture_default_str();
-  cmd->add_option("--solver", a.solver, "Optimizer: manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
+  cmd->add_option("--settle-tolerance", a.opt.mbo.settle_tolerance, "--solver manifold: window tolerance of the monotone MBO steps between the explore phase and the Riemannian L-BFGS (1: none)")->capture_default_str();
+  cmd->add_option("--solver", a.solver, "Optimizer (default: manifold in 2D, gauss-newton in 3D): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
   cmd->add_option("--threads", a.threads, "Threads for the solver (0: all cores); results do not depend on it")->capture_default_str();
   cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step (--solver lbfgs)")->capture_default_str();
   cmd->add_option("--png-size", a.png_px, "Long side of field.png in pixels")->capture_default_str();
@@ -200,13 +202,14 @@ void apply_common_field_options(FieldArgs& a) {
   if (!a.init.empty()) o.init.kind = parse_choice<InitKind>(a.init, {{"polyvector", InitKind::PolyVector}, {"smooth", InitKind::Smooth}, {"random-orthogonal", InitKind::RandomOrthogonal}, {"random", InitKind::Random}}, "--init");
   o.init.seed = a.seed;
   o.constraints_file = a.constraints;
-  o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"manifold", MboSolver::Manifold}, {"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
+  if (!a.solver.empty()) o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"manifold", MboSolver::Manifold}, {"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
   if (a.threads < 0) throw UsageError("--threads must be >= 0");
   o.mbo.threads = a.threads;
   if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");
   if (!(o.mbo.tolerance >= 0)) throw UsageError("--tolerance must be >= 0");
   if (o.mbo.window < 1) throw UsageError("--window must be >= 1");
   if (o.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
+  if (!(o.mbo.settle_tolerance >= 0)) throw UsageError("--settle-tolerance must be >= 0");
   if (o.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
   if (!a.quiet) {
     o.mbo.on_iteration = [](int it, double e, double rel, double s) {

@@ -17,7 +17,7 @@ struct FieldArgs {
   std::string size;  // "" (default), an absolute length, or "P%" of the bounding box diagonal
   std::string c4 = "equivariant", energy = "ours", weights = "uniform", init;  // init "": the dimension's default
   std::string constraints;
-  std::string solver = "manifold";
+  std::string solver;  // "": the dimension's default (2D manifold, 3D gauss-newton)
   int threads = 0;  // 0: all cores
   std::uint64_t seed = 1;
   int png_px = 1600;

@@ -119,20 +119,34 @@ TEST(Pipeline2D, EquilateralTriangleHasOneQuarterSingularity) {
   EXPECT_DOUBLE_EQ(R.singularities[0].index, 0.25);
 }
 
+// E_s of the orthogonal cross-field start (the scale "reaches the constant field" is
+// judged against: the default PolyVector start may be exact already).
+double cross_start_energy(const FieldResult2D& R, double lambda = 1.5) {
+  const auto pairs = facet_pairs_2d(R.mesh, R.topo, PairWeighting::Uniform);
+  const SmoothnessEnergy2D energy(pairs, R.mesh.num_facets(), lambda, FourierOptions{});
+  InitOptions2D o;
+  o.kind = InitKind::Smooth;
+  return energy.evaluate(pack_field_2d(init_field_2d(R.mesh.num_facets(), pairs, R.constraints, o)), nullptr);
+}
+
 TEST(Pipeline2D, SixtyDegreeParallelogramReachesTheConstantSkewedField) {
   const auto R = run(test::parallelogram(60, 0.07));
   expect_common_facts(R);
   EXPECT_TRUE(R.singularities.empty());
-  EXPECT_LT(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy);
+  EXPECT_LT(R.mbo.final_energy, 1e-8 * cross_start_energy(R));
   EXPECT_NEAR(R.stats.min_angle_deg, 60.0, 0.5);
   EXPECT_NEAR(R.stats.mean_angle_deg, 60.0, 0.1);
   EXPECT_NEAR(R.stats.max_angle_deg, 60.0, 0.5);
 }
 
 TEST(Pipeline2D, ThirtyDegreeRhombusLeavesThePlateauForTheConstantField) {
-  // MATH.md sec. 7: the field sits on a plateau with two singularity pairs before they
-  // annihilate; the stop rule must not mistake the plateau for convergence.
-  const auto R = run(test::rhombus(30, 0.07));
+  // MATH.md sec. 7: from the cross-field start the field sits on a plateau with two
+  // singularity pairs before they annihilate; the stop rule must not mistake the
+  // plateau for convergence. (At finer sizes the cross start stays trapped: the default
+  // PolyVector start, tested across sizes in optimizer_skewed_2d_test, avoids it.)
+  FieldOptions2D o;
+  o.init.kind = InitKind::Smooth;
+  const auto R = run(test::rhombus(30, 0.07), o);
   expect_common_facts(R);
   EXPECT_TRUE(R.singularities.empty());
   EXPECT_LT(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy);
@@ -180,6 +194,7 @@ TEST(Pipeline2D, RandomStartsFigure13) {
   // with nearly flat frames stays trapped higher.
   const RawMesh plate = test::cad_plate(0.3);
   FieldOptions2D base;
+  base.init.kind = InitKind::Smooth;  // Fig. 13 compares orthogonal starts
   base.mbo.solver = MboSolver::Lbfgs;
   base.mbo.tolerance = 1e-6;  // as measured
   const auto smooth = run(plate, base);
@@ -261,7 +276,7 @@ TEST(Pipeline2D, SeveralComponentsAreEachSolved) {
   expect_common_facts(R);
   EXPECT_EQ(R.topo.num_components, 2);
   EXPECT_TRUE(R.singularities.empty());
-  EXPECT_LT(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy);
+  EXPECT_LT(R.mbo.final_energy, 1e-8 * cross_start_energy(R));
   for (int t = 0; t < R.field.size(); ++t) {
     const double angle = rad2deg(frame_acute_angle(R.field.ub[t], R.field.vb[t]));
     EXPECT_NEAR(angle, t < square_facets ? 90.0 : 60.0, 0.5) << "facet " << t;

@@ -24,6 +24,8 @@ struct QuadRun {
 QuadRun run(const RawMesh& raw, double H, MboSolver solver = MboSolver::GaussNewton) {
   FieldOptions2D fo;
   fo.mbo.solver = solver;
+  // The former MBO solvers as they were measured: from the cross-field start.
+  if (solver != MboSolver::Manifold) fo.init.kind = InitKind::Smooth;
   QuadRun r{compute_field_2d(planar_tri_mesh(raw), fo), {}};
   QuadOptions2D qo;
   qo.edge_length = H;
@@ -192,3 +194,4 @@ void check_plate(MboSolver solver) {
 TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) { check_plate(MboSolver::GaussNewton); }
 
 TEST(QuadMesh, PlateWithTheLbfgsFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Lbfgs); }
+TEST(QuadMesh, PlateWithTheDefaultFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Manifold); }

@@ -1,6 +1,8 @@
 // Riemannian L-BFGS on the unit directions of a frame field (see descend.h).
 #include "skewframe/field/descend.h"
 
+#include <Eigen/SparseCholesky>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -44,6 +46,59 @@ struct Smoothness {
   }
 };
 
+// The initial inverse Hessian of the L-BFGS, a Sobolev metric (the preconditioned
+// L-BFGS of e.g. Nocedal and Wright, Numerical Optimization, Sec. 7.2): per slot label
+// (2D: ub, vb; 3D: u, v, w) the graph Laplacian of the facet pairs over the free slots,
+// fixed neighbours entering as Dirichlet terms, plus a small shift; applied to each
+// ambient component. E_s is a Dirichlet energy of the coefficients, so its Hessian is
+// close to a multiple of this Laplacian and the iteration count no longer grows with
+// the mesh's resolution. Factored once (sparse Cholesky, Eigen's SimplicialLDLT).
+class LaplacePreconditioner {
+ public:
+  LaplacePreconditioner(const MboProblem& P, Eigen::Index n) : dim_(P.dim) {
+    if (P.model.coeffs == 0 || P.model.pairs.empty()) return;
+    const int slots = P.model.vars / P.dim;
+    const Eigen::Index nslots = n / P.dim;
+    row_.assign(static_cast<std::size_t>(nslots), -1);
+    for (int s : P.free_slots) { row_[s] = static_cast<int>(slot_.size()); slot_.push_back(s); }
+    const int m = static_cast<int>(slot_.size());
+    std::vector<Eigen::Triplet<double>> trip;
+    Eigen::VectorXd diag = Eigen::VectorXd::Zero(m);
+    for (const auto& p : P.model.pairs) {
+      for (int a = 0; a < slots; ++a) {
+        const int ri = row_[static_cast<std::size_t>(p.i) * slots + a], rj = row_[static_cast<std::size_t>(p.j) * slots + a];
+        if (ri >= 0) diag[ri] += p.w;
+        if (rj >= 0) diag[rj] += p.w;
+        if (ri >= 0 && rj >= 0) { trip.emplace_back(ri, rj, -p.w); trip.emplace_back(rj, ri, -p.w); }
+      }
+    }
+    const double shift = 1e-4 * (m > 0 ? diag.sum() / m : 1.0);
+    for (int r = 0; r < m; ++r) trip.emplace_back(r, r, diag[r] + shift);
+    Eigen::SparseMatrix<double> M(m, m);
+    M.setFromTriplets(trip.begin(), trip.end());
+    ldlt_.compute(M);
+    ok_ = ldlt_.info() == Eigen::Success;
+    rhs_.resize(m, dim_);
+  }
+  bool ok() const { return ok_; }
+  // out = M^-1 v on the free slots (other entries 0).
+  void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+    for (std::size_t r = 0; r < slot_.size(); ++r)
+      for (int c = 0; c < dim_; ++c) rhs_(static_cast<Eigen::Index>(r), c) = v[dim_ * slot_[r] + c];
+    const Eigen::MatrixXd sol = ldlt_.solve(rhs_);
+    out.setZero(v.size());
+    for (std::size_t r = 0; r < slot_.size(); ++r)
+      for (int c = 0; c < dim_; ++c) out[dim_ * slot_[r] + c] = sol(static_cast<Eigen::Index>(r), c);
+  }
+
+ private:
+  int dim_;
+  bool ok_ = false;
+  std::vector<int> row_, slot_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+  mutable Eigen::MatrixXd rhs_;
+};
+
 // v minus, per free slot, its component along the slot's direction in X (X unit there).
 void project_tangent(const Eigen::VectorXd& X, const MboProblem& P, Eigen::VectorXd& v) {
   for (int s : P.free_slots) {
@@ -79,10 +134,34 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   DescendResult R;
   R.X = X0;
   retract(R.X, P);
+  // Active set: mask is 1 on the entries still free (not fixed, not held).
+  const int fv = P.dim * P.dim;  // values per facet: dim directions of dim components
+  const int nf = static_cast<int>(R.X.size() / fv);
+  Eigen::VectorXd mask = Eigen::VectorXd::Zero(R.X.size());
+  for (int s : P.free_slots) mask.segment(P.dim * s, P.dim).setOnes();
+  std::vector<char> held(nf, 0), was_degenerate(nf, 0);
+  auto degenerate = [&](const Eigen::VectorXd& X, int t) { return P.degenerate(X.data() + static_cast<std::size_t>(t) * fv); };
+  if (P.degenerate) {
+    for (int t = 0; t < nf; ++t) {
+      if (!degenerate(R.X, t)) continue;
+      int fixed = 0;  // leading fixed directions
+      while (fixed < P.dim && mask[static_cast<Eigen::Index>(t) * fv + fixed * P.dim] == 0) ++fixed;
+      if (fixed < P.dim && P.repair) {
+        P.repair(R.X.data() + static_cast<std::size_t>(t) * fv, fixed);
+        ++R.repaired_facets;
+      }
+      was_degenerate[t] = degenerate(R.X, t);  // fully fixed (or unrepairable): left alone
+    }
+  }
+  auto gradient = [&](const Eigen::VectorXd& X, Eigen::VectorXd& out) {
+    const double e = S(X, &out);
+    out = out.cwiseProduct(mask);
+    project_tangent(X, P, out);
+    return e;
+  };
   Eigen::VectorXd g;
-  double E = S(R.X, &g);
+  double E = gradient(R.X, g);
   if (!std::isfinite(E) || !g.allFinite()) throw NumericalError("descent: the energy of the field is not finite");
-  project_tangent(R.X, P, g);
   double gn = g.norm();
   R.initial_energy = R.final_energy = E;
   R.initial_gradient_norm = R.gradient_norm = gn;
@@ -99,6 +178,9 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   }
   std::deque<Eigen::VectorXd> ss, ys;
   std::deque<double> rhos;
+  const LaplacePreconditioner M(P, R.X.size());
+  Eigen::VectorXd My;      // M^-1 y of the newest pair
+  double gamma = 0;        // s.y / y.M^-1 y of the newest pair
   Eigen::VectorXd p, Xt, gt, q;
   std::vector<double> alpha;
   R.stop_reason = "iteration cap";
@@ -110,12 +192,24 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
       alpha[i] = rhos[i] * ss[i].dot(q);
       q -= alpha[i] * ys[i];
     }
-    const double gamma = ss.empty() ? 1.0 / std::max(gn, 1e-300) : ss.back().dot(ys.back()) / ys.back().squaredNorm();
-    q *= gamma;
+    if (M.ok()) {
+      Eigen::VectorXd r;
+      M.apply(q, r);
+      r = r.cwiseProduct(mask);
+      if (ss.empty()) {
+        project_tangent(R.X, P, r);  // first step: unit length along the preconditioned gradient
+        q = r / std::max(r.norm(), 1e-300);
+      } else {
+        q = gamma * r;
+      }
+    } else {
+      q *= ss.empty() ? 1.0 / std::max(gn, 1e-300) : ss.back().dot(ys.back()) / ys.back().squaredNorm();
+    }
     for (std::size_t i = 0; i < ss.size(); ++i) {
       const double beta = rhos[i] * ys[i].dot(q);
       q += (alpha[i] - beta) * ss[i];
     }
+    q = q.cwiseProduct(mask);  // the preconditioner spreads into fixed and held entries
     project_tangent(R.X, P, q);
     p = std::move(q);
     double slope = g.dot(p);
@@ -127,19 +221,39 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     // Backtracking line search along the retraction; quadratic interpolation of the
     // step from the slope and the rejected value, kept within [0.1, 0.5] of the step.
     double a = 1, Et = E;
-    bool accepted = false;
+    bool accepted = false, newly_held = false;
     for (int ls = 0; ls < 30; ++ls) {
       Xt = R.X + a * p;
       retract(Xt, P);
+      if (P.degenerate) {
+        for (int t = 0; t < nf; ++t) {
+          if (held[t] || was_degenerate[t] || !degenerate(Xt, t)) continue;
+          held[t] = 1;
+          ++R.held_facets;
+          mask.segment(static_cast<Eigen::Index>(t) * fv, fv).setZero();
+          newly_held = true;
+        }
+        if (newly_held) break;
+      }
       Et = S(Xt, nullptr);
       if (std::isfinite(Et) && Et <= E + 1e-4 * a * slope) { accepted = true; break; }
       const double a_q = std::isfinite(Et) ? -slope * a * a / (2 * (Et - E - slope * a)) : 0.1 * a;
       a = std::clamp(a_q, 0.1 * a, 0.5 * a);
     }
-    if (!accepted) { R.stop_reason = "line search failed"; break; }
-    S(Xt, &gt);
+    if (newly_held) {  // the held facets leave the unknowns: restart from the same field
+      E = gradient(R.X, g);
+      gn = g.norm();
+      ss.clear(); ys.clear(); rhos.clear();
+      continue;
+    }
+    if (!accepted) {
+      // Along the L-BFGS direction: retry once along the gradient with a fresh memory.
+      if (ss.empty()) { R.stop_reason = "line search failed"; break; }
+      ss.clear(); ys.clear(); rhos.clear();
+      continue;
+    }
+    gradient(Xt, gt);
     if (!gt.allFinite()) throw NumericalError("descent: the energy gradient is not finite");
-    project_tangent(Xt, P, gt);
     // Curvature pair in the new tangent space (transport by projection).
     Eigen::VectorXd s = a * p;
     project_tangent(Xt, P, s);
@@ -148,6 +262,10 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     Eigen::VectorXd y = gt - gprev;
     const double sy = s.dot(y);
     if (sy > 1e-12 * s.norm() * y.norm()) {
+      if (M.ok()) {
+        M.apply(y, My);
+        gamma = sy / y.dot(My);
+      }
       ss.push_back(std::move(s));
       ys.push_back(std::move(y));
       rhos.push_back(1.0 / sy);

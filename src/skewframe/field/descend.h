@@ -18,6 +18,13 @@
 //   - x <- R_x(a p), the retraction normalizing every slot, with a backtracking line
 //     search (Armijo, quadratic interpolation) on E_s itself;
 //   - s = P_x'(a p), y = g' - P_x'(g), kept when s.y > 0.
+// Frames stay valid: a trial step that would make a facet's frame degenerate
+// (MboProblem::degenerate) is not taken; that facet is held where it is from then on
+// (its directions leave the unknowns, an active set) and the L-BFGS memory restarts.
+// The stationarity test then holds on the other facets; `held_facets` counts them.
+// A frame already degenerate when the descent starts (left so by the MBO steps, e.g.
+// from a random start) is first repaired (MboProblem::repair: its free directions
+// made orthogonal to the others), `repaired_facets`.
 // Written by hand: the L-BFGS libraries Debian ships (LBFGSpp) are Euclidean, without
 // retraction and transport, and give no per-iteration record.
 //
@@ -47,6 +54,8 @@ struct DescendResult {
   double initial_gradient_norm = 0, gradient_norm = 0;  // projected (Riemannian) gradient
   int iterations = 0;
   int evaluations = 0;  // energy evaluations (with or without gradient)
+  int held_facets = 0;  // facets held at the edge of degeneracy (see above)
+  int repaired_facets = 0;
   std::vector<double> energies;  // after each iteration
   std::vector<double> seconds;   // after each iteration, since the start of the phase
   std::vector<double> gradient_norms;  // after each iteration

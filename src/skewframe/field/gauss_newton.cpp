@@ -14,13 +14,18 @@ namespace skewframe {
 
 namespace {
 
+// Loops over fewer items than this run on the calling thread alone: waking the team for
+// a few microseconds of work costs more than it saves, and far more when the cores are
+// busy with other processes (idle OpenMP threads spin). Results do not depend on it.
+constexpr int kParallelMin = 20000;
+
 // Sum of f(k) for k in [0, n), over 64 fixed chunks added in order: the result does not
 // depend on the number of threads.
 template <class F>
 double chunked_sum(int n, F&& f) {
   constexpr int kChunks = 64;
   double part[kChunks] = {};
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMin)
   for (int c = 0; c < kChunks; ++c) {
     const int lo = static_cast<int>(static_cast<long long>(n) * c / kChunks);
     const int hi = static_cast<int>(static_cast<long long>(n) * (c + 1) / kChunks);
@@ -84,7 +89,7 @@ struct GnKernels {
       if (relaxed) S.Pinv_.resize(static_cast<std::size_t>(nf) * V * V);
       grad->setZero(X.size());
     }
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nf >= kParallelMin)
     for (int t = 0; t < nf; ++t) {
       S.m_.coefficients(X.data() + static_cast<std::size_t>(t) * V, S.c_.data() + static_cast<std::size_t>(t) * K,
                         g ? S.J_.data() + static_cast<std::size_t>(t) * K * V : nullptr);
@@ -147,7 +152,7 @@ struct GnKernels {
   static void apply(const GaussNewtonDiffusion& S, const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& v,
                     Eigen::VectorXd& y) {
     const int nf = S.nf_, dim = S.dim_, slots = V / S.dim_;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nf >= kParallelMin)
     for (int t = 0; t < nf; ++t) {
       const Eigen::Map<const MatKV> J(S.J_.data() + static_cast<std::size_t>(t) * K * V);
       Eigen::Map<VecK>(S.u_.data() + static_cast<std::size_t>(t) * K) =
@@ -155,7 +160,7 @@ struct GnKernels {
     }
     const VecK bw = S.m_.band_weight;
     auto umap = [&](int t) { return Eigen::Map<const VecK>(S.u_.data() + static_cast<std::size_t>(t) * K); };
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nf >= kParallelMin)
     for (int t = 0; t < nf; ++t) {
       const VecK ut = umap(t);
       VecK r = VecK::Zero();
@@ -179,7 +184,7 @@ struct GnKernels {
 
   static void precondition(const GaussNewtonDiffusion& S, const Eigen::VectorXd& in, Eigen::VectorXd& out) {
     out.resize(in.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (S.nf_ >= kParallelMin)
     for (int t = 0; t < S.nf_; ++t) {
       const Eigen::Map<const MatVV> P(S.Pinv_.data() + static_cast<std::size_t>(t) * V * V);
       out.segment<V>(static_cast<Eigen::Index>(t) * V) = P * in.segment<V>(static_cast<Eigen::Index>(t) * V);

@@ -258,8 +258,13 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     for (int k = 0; k < D.iterations; ++k)
       R.iterations.push_back({it0 + k + 1, D.energies[k], 0.0, 0, true, t_explore + D.seconds[k], D.gradient_norms[k]});
     R.evaluations = D.evaluations;
+    R.held_facets = D.held_facets;
+    R.repaired_facets = D.repaired_facets;
     R.stop_reason = D.stop_reason;
-    return finish(std::move(D.X), D.final_energy);
+    R.X = std::move(D.X);
+    R.final_energy = D.final_energy;
+    R.gradient_norm = D.gradient_norm;  // over the facets not held (the stationarity measure)
+    return R;
   }
   return finish(X, E);
 }

@@ -88,6 +88,15 @@ struct MboProblem {
   std::function<double(const Eigen::VectorXd& X, Eigen::VectorXd* grad)> energy;
   // The least-squares structure of `energy` (required by MboSolver::GaussNewton).
   SmoothnessModel model;
+  // Whether the frame of one facet (its dim * dim values, dim directions of dim
+  // components) is degenerate (MATH.md sec. 6: a pair under 10 deg, in 3D also flat).
+  // The Riemannian descent never makes a frame degenerate (descend.h).
+  std::function<bool(const double* frame)> degenerate;
+  // Makes a degenerate frame valid again by changing its free directions only (the
+  // fixed ones come first in a facet, as the constraints store them): 2D vb = -ub (the
+  // orthogonal line), 3D Gram-Schmidt of the free directions against the others.
+  // `fixed`: how many of its directions are fixed.
+  std::function<void(double* frame, int fixed)> repair;
 
 };
 
@@ -100,6 +109,8 @@ struct MboResult {
   std::vector<MboIteration> iterations;
   int rejected_steps = 0;   // descend MBO steps undone (two-phase solvers)
   int evaluations = 0;      // energy evaluations of the Riemannian descent
+  int held_facets = 0;      // facets the descent held at the edge of degeneracy
+  int repaired_facets = 0;  // degenerate frames the descent found and made orthogonal
   // The Riemannian gradient norm of E_s (over the free directions, at unit vectors) at
   // the start and at the returned field: the stationarity measure.
   double initial_gradient_norm = 0, gradient_norm = 0;

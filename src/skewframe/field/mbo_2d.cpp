@@ -14,6 +14,12 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   P.boundary_slots = bslots;
   P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
   P.model = energy.model();
+  // A frame (ub, vb) whose lines are under 10 deg apart: ub.vb = cos(2 angle) > cos 20 deg.
+  P.degenerate = [](const double* x) {
+    const Vec2 ub(x[0], x[1]), vb(x[2], x[3]);
+    return ub.normalized().dot(vb.normalized()) > std::cos(deg2rad(20.0));
+  };
+  P.repair = [](double* x, int) { x[2] = -x[0]; x[3] = -x[1]; };
   MboResult r = optimize_mbo(pack_field_2d(start), P, opt);
   MboResult2D R;
   R.field = unpack_field_2d(r.X);
@@ -22,6 +28,8 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   R.iterations = std::move(r.iterations);
   R.rejected_steps = r.rejected_steps;
   R.evaluations = r.evaluations;
+  R.held_facets = r.held_facets;
+  R.repaired_facets = r.repaired_facets;
   R.initial_gradient_norm = r.initial_gradient_norm;
   R.gradient_norm = r.gradient_norm;
   R.stop_reason = std::move(r.stop_reason);

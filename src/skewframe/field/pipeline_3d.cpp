@@ -23,6 +23,7 @@ struct MboStages3D {
   MboResult continuation, final;  // X cleared in both
   FrameField3D field;
   bool continuation_accepted = false;
+  int discarded_iterations = 0;  // iterations of a final stage run and not kept
 };
 
 int degenerate_frames(const Eigen::VectorXd& X) {
@@ -34,10 +35,7 @@ int degenerate_frames(const Eigen::VectorXd& X) {
 
 // The MBO of one mesh (the whole domain, or one component): at continuation_lambda
 // first when it is > 0, then at opt.lambda; final.initial_energy is the energy of
-// `initial` at opt.lambda. The continuation's field is the start of the final stage
-// only when it has no more degenerate frames than the initial field (MATH.md sec. 8:
-// at a lower lambda, frames of round parts may collapse, and the final stage does not
-// undo it); otherwise the final stage starts from `initial`.
+// `initial` at opt.lambda (see below for when the continuation's result is kept).
 MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Constraints3D& C,
                        const FrameField3D& initial, const FieldOptions3D& opt, double continuation_lambda) {
   const auto pairs = facet_pairs_3d(mesh, topo, opt.weights);
@@ -49,19 +47,51 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     for (int i = C.facets[k].count; i < 3; ++i) P.free_slots.push_back(3 * k + i);
   }
   P.boundary_slots = boundary_free_slots_3d(topo, C);
-  Eigen::VectorXd X0 = pack_field_3d(initial);
+  P.degenerate = [](const double* x) {
+    return degenerate_frame_3d({Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5]), Vec3(x[6], x[7], x[8])}, deg2rad(10.0));
+  };
+  // Gram-Schmidt in slot order: the fixed directions come first and are kept (two fixed
+  // ones are not degenerate: constraints are at least the feature angle apart).
+  P.repair = [](double* x, int fixed) {
+    Eigen::Map<Vec3> u(x), v(x + 3), w(x + 6);
+    if (fixed < 2) {
+      const Vec3 vp = v - v.dot(u) * u;
+      v = vp.norm() > 1e-6 ? Vec3(vp.normalized()) : u.unitOrthogonal();
+    }
+    w = u.cross(v).normalized();
+  };
+  const Eigen::VectorXd X0 = pack_field_3d(initial);
+  auto at_target = [&] {
+    P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
+    P.model = energy.model();
+  };
   if (continuation_lambda > 0) {
     const SmoothnessEnergy3D relaxed(pairs, mesh.num_facets(), continuation_lambda);
     P.energy = [&relaxed](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return relaxed.evaluate(X, g); };
     P.model = relaxed.model();
     S.continuation = optimize_mbo(X0, P, opt.mbo);
-    S.continuation_accepted = degenerate_frames(S.continuation.X) <= degenerate_frames(X0);
-    if (S.continuation_accepted) X0 = std::move(S.continuation.X);
+    at_target();
+    S.final = optimize_mbo(S.continuation.X, P, opt.mbo);
     S.continuation.X = Eigen::VectorXd();
+    // The final stage also runs from the initial field, and the better of the two is
+    // kept: first the one valid for hex meshing (no degenerate frame, no singular edge of
+    // another kind than valence 3 and 5), then the lower energy. (MATH.md sec. 8: the
+    // continuation lets a rhombus prism reach its constant field, while on round parts
+    // the low lambda skews and collapses frames, and the final stage keeps that.) The
+    // iterations of the run not kept still count.
+    auto faults = [&](const Eigen::VectorXd& X) {
+      return degenerate_frames(X) + singular_edges_3d(mesh, topo, unpack_field_3d(X)).other;
+    };
+    MboResult direct = optimize_mbo(X0, P, opt.mbo);
+    const int continued_faults = faults(S.final.X), direct_faults = faults(direct.X);
+    S.continuation_accepted = continued_faults < direct_faults ||
+                              (continued_faults == direct_faults && S.final.final_energy <= direct.final_energy);
+    if (!S.continuation_accepted) std::swap(S.final, direct);
+    S.discarded_iterations = direct.iterations_run();
+  } else {
+    at_target();
+    S.final = optimize_mbo(X0, P, opt.mbo);
   }
-  P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
-  P.model = energy.model();
-  S.final = optimize_mbo(X0, P, opt.mbo);
   // Iteration times count from the start of the optimization, continuation included.
   const double t_continuation = S.continuation.iterations.empty() ? 0.0 : S.continuation.iterations.back().seconds;
   for (auto& it : S.final.iterations) it.seconds += t_continuation;
@@ -122,15 +152,19 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
       R.mbo.final_energy += s.final.final_energy;
       R.mbo.rejected_steps += s.final.rejected_steps;
       R.mbo.evaluations += s.final.evaluations;
+      R.mbo.held_facets += s.final.held_facets;
+      R.mbo.repaired_facets += s.final.repaired_facets;
       g0 += s.final.initial_gradient_norm * s.final.initial_gradient_norm;
       g1 += s.final.gradient_norm * s.final.gradient_norm;
       R.continuation_accepted = R.continuation_accepted && s.continuation_accepted;
+      R.discarded_iterations += s.discarded_iterations;
       R.continuation_mbo.initial_energy += s.continuation.initial_energy;
       R.continuation_mbo.final_energy += s.continuation.final_energy;
       R.continuation_mbo.rejected_steps += s.continuation.rejected_steps;
       R.component_solves.push_back({c.mesh.num_facets(), s.final.initial_energy, s.final.final_energy,
                                     static_cast<int>(s.final.iterations.size()),
-                                    s.continuation.iterations_run() + s.final.iterations_run(), s.final.stop_reason});
+                                    s.continuation.iterations_run() + s.final.iterations_run() + s.discarded_iterations,
+                                    s.final.stop_reason});
       histories.push_back(std::move(s.final.iterations));
       finals.push_back(s.final.final_energy);
       cont_histories.push_back(std::move(s.continuation.iterations));
@@ -146,10 +180,12 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     R.mbo = std::move(s.final);
     R.continuation_mbo = std::move(s.continuation);
     R.continuation_accepted = s.continuation_accepted;
+    R.discarded_iterations = s.discarded_iterations;
     R.field = std::move(s.field);
     R.component_solves = {{R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
                            static_cast<int>(R.mbo.iterations.size()),
-                           R.continuation_mbo.iterations_run() + R.mbo.iterations_run(), R.mbo.stop_reason}};
+                           R.continuation_mbo.iterations_run() + R.mbo.iterations_run() + s.discarded_iterations,
+                           R.mbo.stop_reason}};
   }
   R.timings_s["optimize"] = lap(t);
 

@@ -21,6 +21,12 @@ inline MboOptions default_mbo_options_3d() {
   MboOptions o;
   o.tau = 1;    // paper, 3D
   o.b = 100;    // paper, 3D
+  // The two-phase Gauss-Newton MBO stays the 3D default: measured on a cylinder, a tube,
+  // a ball and rhombus prisms, the Riemannian descent of MboSolver::Manifold does not
+  // reach its stationarity test within the iteration cap in 3D (it creeps across
+  // plateaus while singular lines move) and leaves more unclassified singular edges on
+  // the ball (docs/design-3d.md).
+  o.solver = MboSolver::GaussNewton;
   return o;
 }
 
@@ -49,10 +55,12 @@ struct FieldResult3D {
   MboResult mbo;  // the final stage at lambda; mbo.X is cleared (the field is in `field`)
   MboResult continuation_mbo;  // the stage at continuation * lambda (empty when disabled)
   double continuation_lambda = 0;
-  // The final stage started from the continuation's field (false: it made degenerate
-  // frames and the final stage started from the initial field; or no continuation ran).
+  // The kept final stage is the one started from the continuation's field (false: the
+  // one started from the initial field was valid where it was not, or lower; or no
+  // continuation ran). Both run when the continuation is on.
   bool continuation_accepted = false;
   int threads = 0;  // OpenMP threads the computation ran with (read back)
+  int discarded_iterations = 0;  // iterations of the final stage run and not kept (summed)
   EnergyBands initial_bands, final_bands;
   std::vector<double> energy_density;
   SingularEdges3D singular;

@@ -56,7 +56,8 @@ void add_run(nlohmann::json& j, const Mbo& mbo, const std::vector<ComponentSolve
   j["stop_reason"] = mbo.stop_reason;
   // The Riemannian gradient norm of E_s over the free directions (at unit vectors).
   j["optimality"] = {{"projected_gradient_norm", mbo.gradient_norm},
-                     {"initial_projected_gradient_norm", mbo.initial_gradient_norm}};
+                     {"initial_projected_gradient_norm", mbo.initial_gradient_norm},
+                     {"held_facets", mbo.held_facets}, {"repaired_facets", mbo.repaired_facets}};
   j["parameters"]["threads"] = threads;  // read back from OpenMP during the run
   j["timings_s"] = timings_json(timings);
 }
@@ -121,6 +122,7 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
   add_run(j, R.mbo, R.component_solves, R.threads, R.timings_s);
   j["continuation"] = {{"lambda", R.continuation_lambda},
                        {"accepted", R.continuation_accepted},
+                       {"discarded_final_iterations", R.discarded_iterations},
                        {"iterations_run", R.continuation_mbo.iterations_run()},
                        {"rejected_steps", R.continuation_mbo.rejected_steps},
                        {"iterations", iterations_json(R.continuation_mbo.iterations)},
