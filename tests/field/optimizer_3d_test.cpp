@@ -14,7 +14,6 @@
 #include <string>
 
 #include "skewframe/field/pipeline_3d.h"
-#include "support/round_solids.h"
 #include "support/tet_domains.h"
 
 using namespace skewframe;

@@ -166,4 +166,20 @@ RawMesh affine(const RawMesh& raw, const Eigen::Matrix3d& mat, const Eigen::Vect
   return m;
 }
 
+namespace {
+std::string cylinder_geo(int tag, double r, double height) {
+  return "Cylinder(" + std::to_string(tag) + ") = {0, 0, 0, 0, 0, " + num(height) + ", " + num(r) + "};\n";
+}
+}  // namespace
+
+RawMesh cylinder(double r, double height, double h) {
+  return mesh3d("SetFactory(\"OpenCASCADE\");\n" + cylinder_geo(1, r, height), h, "cylinder");
+}
+
+RawMesh tube(double r_in, double r_out, double height, double h) {
+  return mesh3d("SetFactory(\"OpenCASCADE\");\n" + cylinder_geo(1, r_out, height) + cylinder_geo(2, r_in, height) +
+                    "BooleanDifference(3) = {Volume{1}; Delete;}{Volume{2}; Delete;};\n",
+                h, "tube");
+}
+
 }  // namespace skewframe::test

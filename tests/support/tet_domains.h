@@ -24,6 +24,10 @@ Eigen::Matrix3d parallelepiped_normals(double normal_angle_deg);
 // extruded along z by `thickness`.
 RawMesh extruded_rhombus(double angle_deg, double h, double thickness = 1.0);
 RawMesh ball(double r, double h);                          // centred at the origin
+// A solid cylinder of radius r about the z axis, z in [0, height] (OpenCASCADE).
+RawMesh cylinder(double r, double height, double h);
+// The cylinder of radius r_out minus the coaxial one of radius r_in (a tube).
+RawMesh tube(double r_in, double r_out, double height, double h);
 // A square bar, section 1 x 1 centred on the z axis, z in [0, 4], twisted by 90 deg
 // about z along its length (OpenCASCADE ThruSections of rotated squares; volume ~4).
 RawMesh twisted_bar(double h);
