@@ -79,7 +79,7 @@ DEFAULT_SOLVER = "manifold"
 FORMER_SOLVER = "gauss-newton"
 PAPER_SOLVER = "paper"
 SOLVERS = [DEFAULT_SOLVER, FORMER_SOLVER, PAPER_SOLVER]
-SOLVER_LABELS = {DEFAULT_SOLVER: "manifold (default)", FORMER_SOLVER: "gauss-newton", PAPER_SOLVER: "paper"}
+SOLVER_LABELS = {DEFAULT_SOLVER: "manifold (2D default)", FORMER_SOLVER: "gauss-newton", PAPER_SOLVER: "paper"}
 
 
 def plural(n, word):
