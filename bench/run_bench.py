@@ -219,10 +219,19 @@ def available_solvers(exe):
     """The solvers of SOLVERS that `skewframe field --help` lists under --solver (none
     when the binary has no --solver option)."""
     r = subprocess.run([exe, "field", "--help"], stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    line = next((l for l in r.stdout.splitlines() if "--solver" in l), None)
-    if line is None:
+    lines = r.stdout.splitlines()
+    # The option's own line: "--solver TEXT  description" (not a wrapped line of another
+    # option's description that happens to start with "--solver").
+    start = next((i for i, l in enumerate(lines) if re.match(r"\s*--solver\s+[A-Z]", l)), None)
+    if start is None:
         return []
-    return [s for s in SOLVERS if re.search(r"(?<![\w-])%s(?![\w-])" % re.escape(s), line)]
+    # The option's description, wrapped over the lines up to the next option.
+    text = lines[start]
+    for l in lines[start + 1:]:
+        if l.strip().startswith("-"):
+            break
+        text += " " + l.strip()
+    return [s for s in SOLVERS if re.search(r"(?<![\w-])%s(?![\w-])" % re.escape(s), text)]
 
 
 def trace_path(outdir, model, label, solver):

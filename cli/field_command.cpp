@@ -188,7 +188,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
   cmd->add_option("--tolerance", a.opt.mbo.tolerance, "Stop when the mean relative energy decrease over the window falls below this")->capture_default_str();
   cmd->add_option("--window", a.opt.mbo.window, "Iterations the stop rule averages over")->capture_default_str();
   cmd->add_option("--explore-iterations", a.opt.mbo.explore_iterations, "Cap of the explore phase (plain MBO steps, may raise the energy); 0: descend only")->capture_default_str();
-  cmd->add_option("--settle-tolerance", a.opt.mbo.settle_tolerance, "--solver manifold: window tolerance of the monotone MBO steps between the explore phase and the Riemannian L-BFGS (1: none)")->capture_default_str();
+  cmd->add_option("--settle-tolerance", a.opt.mbo.settle_tolerance, "Window tolerance of the monotone MBO steps between the explore phase and the Riemannian L-BFGS of the manifold solver (1: none)")->capture_default_str();
   cmd->add_option("--solver", a.solver, "Optimizer (default: manifold in 2D, gauss-newton in 3D): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
   cmd->add_option("--threads", a.threads, "Threads for the solver (0: all cores); results do not depend on it")->capture_default_str();
   cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step (--solver lbfgs)")->capture_default_str();
