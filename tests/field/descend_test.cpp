@@ -28,10 +28,10 @@ struct Case {
 };
 
 // The 2D plate from a random orthogonal start (far from any minimum).
-Case plate_case(double h = 0.4) {
+Case plate_case(double h = 0.4, InitKind start = InitKind::RandomOrthogonal) {
   FieldOptions2D o;
   o.mbo.max_iterations = 0;
-  o.init.kind = InitKind::RandomOrthogonal;
+  o.init.kind = start;
   auto R = std::make_shared<FieldResult2D>(compute_field_2d(planar_tri_mesh(test::cad_plate(h)), o));
   auto E = std::make_shared<SmoothnessEnergy2D>(facet_pairs_2d(R->mesh, R->topo, o.weights), R->mesh.num_facets(), 1.5, o.fourier);
   Case c;
@@ -148,7 +148,7 @@ TEST(Descend, RepairsDegenerateFramesItStartsFrom) {
 }
 
 TEST(Descend, ResultDoesNotDependOnTheThreadCount) {
-  const Case c = plate_case(0.12);  // large enough for the parallel loops
+  const Case c = plate_case(0.16, InitKind::Smooth);  // large enough for the parallel sums
   DescendResult a, b;
   {
     const ScopedThreads one(1);

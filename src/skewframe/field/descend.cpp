@@ -74,21 +74,17 @@ class LaplacePreconditioner {
     }
     const double shift = 1e-4 * (m > 0 ? diag.sum() / m : 1.0);
     for (int r = 0; r < m; ++r) trip.emplace_back(r, r, diag[r] + shift);
-    M_.resize(m, m);
-    M_.setFromTriplets(trip.begin(), trip.end());
-    ldlt_.compute(M_);
+    Eigen::SparseMatrix<double> M(m, m);
+    M.setFromTriplets(trip.begin(), trip.end());
+    ldlt_.compute(M);
     ok_ = ldlt_.info() == Eigen::Success;
     rhs_.resize(m, dim_);
   }
   bool ok() const { return ok_; }
-  // v^T M v over the free slots (one sparse product per ambient component).
-  double norm2(const Eigen::VectorXd& v) const {
-    gather(v);
-    return (rhs_.transpose() * (M_ * rhs_)).trace();
-  }
   // out = M^-1 v on the free slots (other entries 0).
   void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
-    gather(v);
+    for (std::size_t r = 0; r < slot_.size(); ++r)
+      for (int c = 0; c < dim_; ++c) rhs_(static_cast<Eigen::Index>(r), c) = v[dim_ * slot_[r] + c];
     const Eigen::MatrixXd sol = ldlt_.solve(rhs_);
     out.setZero(v.size());
     for (std::size_t r = 0; r < slot_.size(); ++r)
@@ -99,13 +95,8 @@ class LaplacePreconditioner {
   int dim_;
   bool ok_ = false;
   std::vector<int> row_, slot_;
-  Eigen::SparseMatrix<double> M_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   mutable Eigen::MatrixXd rhs_;
-  void gather(const Eigen::VectorXd& v) const {
-    for (std::size_t r = 0; r < slot_.size(); ++r)
-      for (int c = 0; c < dim_; ++c) rhs_(static_cast<Eigen::Index>(r), c) = v[dim_ * slot_[r] + c];
-  }
 };
 
 // v minus, per free slot, its component along the slot's direction in X (X unit there).
@@ -188,7 +179,8 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   std::deque<Eigen::VectorXd> ss, ys;
   std::deque<double> rhos;
   const LaplacePreconditioner M(P, R.X.size());
-  double gamma = 0;        // s.M s / s.y of the newest pair: the scale of H_0 = gamma M^-1
+  Eigen::VectorXd My;      // M^-1 y of the newest pair
+  double gamma = 0;        // s.y / y.M^-1 y of the newest pair
   Eigen::VectorXd p, Xt, gt, q;
   std::vector<double> alpha;
   R.stop_reason = "iteration cap";
@@ -270,7 +262,10 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     Eigen::VectorXd y = gt - gprev;
     const double sy = s.dot(y);
     if (sy > 1e-12 * s.norm() * y.norm()) {
-      if (M.ok()) gamma = M.norm2(s) / sy;
+      if (M.ok()) {
+        M.apply(y, My);
+        gamma = sy / y.dot(My);
+      }
       ss.push_back(std::move(s));
       ys.push_back(std::move(y));
       rhos.push_back(1.0 / sy);

@@ -149,10 +149,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   };
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   auto report = [&](int it, double e, double prev) {
-    if (opt.on_iteration) {
-      opt.on_iteration(it, e, prev > 0 ? (prev - e) / prev : 0.0,
-                       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
+    if (opt.on_iteration) opt.on_iteration(it, e, prev > 0 ? (prev - e) / prev : 0.0, elapsed());
   };
   // Mean decrease over the last `window` entries of h is below the tolerance.
   auto stalled = [&](const std::vector<double>& h, double tolerance) {
