@@ -86,7 +86,12 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     const int continued_faults = faults(S.final.X), direct_faults = faults(direct.X);
     S.continuation_accepted = continued_faults < direct_faults ||
                               (continued_faults == direct_faults && S.final.final_energy <= direct.final_energy);
-    if (!S.continuation_accepted) std::swap(S.final, direct);
+    if (!S.continuation_accepted) {
+      // The direct run started after the continued one: its clock starts that much later.
+      const double t_continued = S.final.iterations.empty() ? 0.0 : S.final.iterations.back().seconds;
+      for (auto& it : direct.iterations) it.seconds += t_continued;
+      std::swap(S.final, direct);
+    }
     S.discarded_iterations = direct.iterations_run();
   } else {
     at_target();
