@@ -52,6 +52,14 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
   return p;
 }
 
+// One stderr line per reason when boundary constraints could not all be held.
+void warn_dropped(const DroppedConstraints& d, const std::string& input, const char* facet) {
+  for (const auto& [reason, n] : d.by_reason) {
+    std::fprintf(stderr, "skewframe: warning: %s: %d boundary direction%s not held (%s; first at %s %d)\n",
+                 input.c_str(), n, n == 1 ? "" : "s", reason.c_str(), facet, d.first_facet);
+  }
+}
+
 // Peak resident memory of this process so far, in MB.
 double peak_rss_mb() {
   rusage u{};
@@ -92,6 +100,7 @@ int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   R.timings_s["total"] = seconds_since(t_start);
   write_report(out, report_2d(R, parameters_json(a, 2, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
   out.commit();
+  warn_dropped(R.constraints.dropped, a.input, "triangle");
   if (!a.quiet) {
     std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), %zu singularities, %.2f s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
@@ -141,6 +150,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   R.timings_s["total"] = seconds_since(t_start);
   write_report(out, report_3d(R, parameters_json(a, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
   out.commit();
+  warn_dropped(R.constraints.dropped, a.input, "tet");
   if (!a.quiet) {
     std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), singular edges: %d valence 3, %d valence 5, %d other, %.2f s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),

@@ -61,7 +61,14 @@ TEST(CliField3D, GeoVolumeWritesEveryOutput) {
   EXPECT_EQ(j["singular_edges"]["other"], 0);
   EXPECT_LT(j["energy"]["final"].get<double>(), 1e-6 * j["energy"]["initial"].get<double>());
   EXPECT_NEAR(j["frames"]["min_angle_deg"].get<double>(), 63.435, 0.05);
-  EXPECT_EQ(j["constraints"]["max_residual"], 0.0);
+  EXPECT_EQ(j["constraints"]["target_residual"], 0.0);  // fixed directions held exactly
+  // Every boundary face's own normal is a frame direction of its tet (to round-off).
+  EXPECT_LT(j["constraints"]["max_residual"].get<double>(), 1e-12);
+  EXPECT_LT(j["constraints"]["max_face_deviation_deg"].get<double>(), 1e-5);
+  EXPECT_EQ(j["constraints"]["faces_over_1deg"], 0);
+  EXPECT_EQ(j["constraints"]["faces_skipped"], 0);
+  EXPECT_GT(j["constraints"]["faces_checked"].get<int>(), 0);
+  EXPECT_EQ(j["constraints"]["dropped"]["count"], 0);
   EXPECT_EQ(j["constraints"]["sharp_corners"], 8);
   const std::string vtu = read_all(out + "/field.vtu");
   EXPECT_NE(vtu.find("NumberOfCells=\"" + std::to_string(tets) + "\""), std::string::npos);

@@ -143,3 +143,31 @@ TEST(Constraints2D, UserConstraintsWinAndBadFilesAreInputErrors) {
   }
   EXPECT_THROW(apply_user_constraints_2d("/nonexistent/constraints.txt", m, C), InputError);
 }
+
+// A triangle at two corners keeps the tangents of both when they lie on two lines (a
+// rectangle's triangles: every corner is {x, y}) and counts the ones that cannot be held
+// (a frame has two directions), never dropping them silently.
+TEST(Constraints2D, TrianglesAtTwoCornersKeepBothOrCountTheDropped) {
+  RawMesh square;
+  square.points = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}};
+  square.triangles = {{0, 1, 2}, {0, 2, 3}};
+  const TriMesh2D sm = planar_tri_mesh(square);
+  const TriTopology st = build_tri_topology(sm);
+  const Constraints2D sc = boundary_constraints_2d(sm, st, ConstraintOptions2D{});
+  EXPECT_EQ(sc.corner_vertices.size(), 4u);
+  EXPECT_EQ(sc.dropped.count(), 0);
+  for (const auto& f : sc.facets) {
+    ASSERT_EQ(f.count, 2);
+    EXPECT_NEAR(line_gap_deg(f.dir[0], f.dir[1]), 90.0, 1e-9);
+  }
+  // One equilateral triangle: three corners, three tangent lines, two fit.
+  RawMesh tri;
+  tri.points = {{0, 0, 0}, {1, 0, 0}, {0.5, std::sqrt(3.0) / 2, 0}};
+  tri.triangles = {{0, 1, 2}};
+  const TriMesh2D tm = planar_tri_mesh(tri);
+  const TriTopology tt = build_tri_topology(tm);
+  const Constraints2D tc = boundary_constraints_2d(tm, tt, ConstraintOptions2D{});
+  EXPECT_EQ(tc.facets[0].count, 2);
+  EXPECT_GT(tc.dropped.count(), 0);
+  EXPECT_EQ(tc.dropped.first_facet, 0);
+}

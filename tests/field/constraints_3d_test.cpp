@@ -295,3 +295,67 @@ TEST(Constraints3D, UserConstraintErrorsNameFileAndLine) {
     EXPECT_NE(std::string(e.what()).find(missing + ": cannot open"), std::string::npos) << e.what();
   }
 }
+
+// Each boundary face of tet k has a fixed direction of k on its normal's line within
+// tol_deg (the constraints measured against the faces themselves).
+int faces_off_their_tet(const Solid& s, double tol_deg) {
+  int off = 0;
+  for (std::size_t j = 0; j < s.topo.boundary_faces.size(); ++j) {
+    const int k = s.topo.face_tets[s.topo.boundary_faces[j]][0];
+    const auto& c = s.C.facets[k];
+    double best = 90;
+    for (int i = 0; i < c.count; ++i) best = std::min(best, gap_deg(c.dir[i], s.topo.boundary_normal[j]));
+    off += best > tol_deg;
+  }
+  return off;
+}
+
+// A wedge narrower than the feature angle: its two side faces turn by 180 deg minus the
+// wedge angle as vectors (a sharp edge), while as lines they are only the wedge angle
+// apart. Both normals must be kept, on every tet at the edge, down to 10 deg.
+TEST(Constraints3D, AcuteWedgesKeepBothFaceNormals) {
+  for (double wedge : {10.0, 20.0, 29.0}) {
+    for (double h : {0.2, 0.12}) {
+      const Solid s = make(test::extruded_rhombus(wedge, h, 0.5));
+      const std::string what = "wedge " + std::to_string(wedge) + " h " + std::to_string(h);
+      EXPECT_EQ(faces_off_their_tet(s, 1e-6), 0) << what;
+      EXPECT_EQ(s.C.dropped.count(), 0) << what;
+      // The tets on the acute edges hold two directions the wedge angle apart.
+      int acute = 0;
+      for (int e : s.C.feature_edges) {
+        const Vec3 d = s.mesh.vertices[s.topo.edges[e][1]] - s.mesh.vertices[s.topo.edges[e][0]];
+        if (std::abs(d.normalized().z()) < 0.99) continue;  // only the vertical edges
+        for (int k : s.topo.edge_tets[e]) {
+          const auto& c = s.C.facets[k];
+          ASSERT_GE(c.count, 2) << what;
+          double smallest = 90;
+          for (int a = 0; a < c.count; ++a)
+            for (int b = a + 1; b < c.count; ++b) smallest = std::min(smallest, gap_deg(c.dir[a], c.dir[b]));
+          if (std::abs(smallest - wedge) < 1e-6) ++acute;
+        }
+      }
+      EXPECT_GT(acute, 0) << what;
+    }
+  }
+}
+
+// A tet touching two sharp corners takes the normals of both when they fit, and counts
+// the ones that do not (a frame has three directions) instead of dropping them.
+TEST(Constraints3D, TetsAtTwoCornersKeepBothOrCountTheDropped) {
+  // One unit cube in 6 tets: every tet touches several corners, all with the normals
+  // x, y, z; nothing is lost and every face is held.
+  const Solid cube = make(test::grid_box(1, 1, 1));
+  EXPECT_EQ(cube.C.dropped.count(), 0);
+  EXPECT_EQ(faces_off_their_tet(cube, 1e-9), 0);
+  // One triangular prism in 3 tets: its corners carry the normals {n1, n2, z} and
+  // {n2, n3, z}, four lines in all, so some tet cannot hold a corner's normal.
+  RawMesh prism;
+  const double r3 = std::sqrt(3.0) / 2;
+  prism.points = {{0, 0, 0}, {1, 0, 0}, {0.5, r3, 0}, {0, 0, 1}, {1, 0, 1}, {0.5, r3, 1}};
+  prism.tets = {{0, 1, 2, 3}, {1, 2, 3, 4}, {2, 3, 4, 5}};
+  const Solid s = make(prism);
+  EXPECT_GT(s.C.dropped.count(), 0);
+  EXPECT_GE(s.C.dropped.first_facet, 0);
+  EXPECT_EQ(s.C.dropped.by_reason.count("more than three distinct normals"), 1u);
+  for (const auto& f : s.C.facets) EXPECT_EQ(f.count, 3);
+}

@@ -35,4 +35,39 @@ FrameStats3D frame_stats_3d(const FrameField3D& F, const Constraints3D& C, doubl
   return s;
 }
 
+FaceAlignment3D face_alignment_3d(const FrameField3D& F, const TetMesh& mesh, const TetTopology& topo,
+                                  double feature_angle_deg) {
+  FaceAlignment3D a;
+  const double fa = deg2rad(feature_angle_deg) - 1e-9;
+  std::vector<std::vector<int>> faces_of(mesh.num_facets());
+  for (std::size_t j = 0; j < topo.boundary_faces.size(); ++j)
+    faces_of[topo.face_tets[topo.boundary_faces[j]][0]].push_back(static_cast<int>(j));
+  for (int k = 0; k < mesh.num_facets(); ++k) {
+    const auto& fs = faces_of[k];
+    if (fs.empty()) continue;
+    // Distinct normals: greedy clusters of the face normals closer than the feature angle.
+    std::vector<Vec3> reps;
+    for (int j : fs) {
+      const Vec3& n = topo.boundary_normal[j];
+      bool near = false;
+      for (const Vec3& r : reps) near = near || std::acos(std::clamp(r.dot(n), -1.0, 1.0)) < fa;
+      if (!near) reps.push_back(n);
+    }
+    if (reps.size() > 3) { a.faces_skipped += static_cast<int>(fs.size()); continue; }
+    for (int j : fs) {
+      const Vec3& n = topo.boundary_normal[j];
+      double best = 90, cos_best = 0;
+      for (int i = 0; i < 3; ++i) {
+        best = std::min(best, rad2deg(line_angle_3d(n, F.dirs[k][i])));
+        cos_best = std::max(cos_best, std::abs(n.dot(F.dirs[k][i].normalized())));
+      }
+      ++a.faces_checked;
+      a.max_residual = std::max(a.max_residual, 1.0 - std::min(1.0, cos_best));
+      a.max_deviation_deg = std::max(a.max_deviation_deg, best);
+      a.faces_over_1deg += best > 1.0;
+    }
+  }
+  return a;
+}
+
 }  // namespace skewframe

@@ -20,4 +20,21 @@ struct FrameStats3D {
 FrameStats3D frame_stats_3d(const FrameField3D& field, const Constraints3D& constraints,
                             double degenerate_deg = 10.0);
 
+// How well the frames follow the mesh's own boundary faces, not the merged targets the
+// constraints hold (MATH.md sec. 5: a boundary face's normal is a frame direction of
+// its tet): per boundary face, the line angle between its normal and the nearest of
+// its tet's three directions. Only tets whose boundary normals are at most three
+// distinct ones (clusters of normals closer than the feature angle, as vectors) are
+// checked; a tet with more cannot hold them all.
+struct FaceAlignment3D {
+  int faces_checked = 0;
+  int faces_skipped = 0;       // faces of tets with more than three distinct normals
+  double max_deviation_deg = 0;
+  double max_residual = 0;     // the same as 1 - |cos|: 0 when every face is held exactly
+  int faces_over_1deg = 0;
+};
+
+FaceAlignment3D face_alignment_3d(const FrameField3D& field, const TetMesh& mesh, const TetTopology& topo,
+                                  double feature_angle_deg);
+
 }  // namespace skewframe

@@ -100,6 +100,7 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
     while (topo.tri_edges[t][k] != e) ++k;
     tangents[t].push_back((mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[f[k]]).normalized());
   }
+  std::vector<int> third_tangent;  // triangles with a tangent left over (if not at a corner)
   for (int t = 0; t < mesh.num_facets(); ++t) {
     auto& ts = tangents[t];
     if (ts.empty()) continue;
@@ -120,8 +121,10 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
     fc.source = ConstraintSource::Boundary;
     fc.count = 0;
     for (const Vec2& m : merged) {
-      if (fc.count == 2) break;
-      if (fc.count == 1 && line_gap(fc.dir[0], m) < deg2rad(1.0)) continue;
+      bool same = false;
+      for (int i = 0; i < fc.count; ++i) same = same || line_gap(fc.dir[i], m) < deg2rad(1.0);
+      if (same) continue;
+      if (fc.count == 2) { third_tangent.push_back(t); continue; }
       fc.dir[fc.count++] = m.normalized();
     }
   }
@@ -137,9 +140,19 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
       const Vec2 t_in = (mesh.vertices[v] - mesh.vertices[loop[(i + n - 1) % n]]).normalized();
       const Vec2 t_out = (mesh.vertices[loop[(i + 1) % n]] - mesh.vertices[v]).normalized();
       for (int t : topo.vertex_tris[v]) {
-        if (taken[t]) continue;  // a triangle at two corners keeps the first one
-        taken[t] = 1;
         auto& fc = C.facets[t];
+        if (taken[t]) {
+          // A triangle at two corners keeps the first one's tangents; the second's that
+          // are not on those lines cannot be held (a frame has two directions).
+          for (const Vec2& d : {t_in, t_out}) {
+            bool held = false;
+            for (int k = 0; k < fc.count; ++k) held = held || line_gap(fc.dir[k], d) < deg2rad(1.0);
+            if (!held && fc.count < 2) fc.dir[fc.count++] = d;
+            else if (!held) C.dropped.add(t, "a triangle at two corners");
+          }
+          continue;
+        }
+        taken[t] = 1;
         fc.source = ConstraintSource::Corner;
         fc.dir[0] = t_in;
         fc.count = 1;
@@ -147,6 +160,8 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
       }
     }
   }
+  for (int t : third_tangent)
+    if (!taken[t]) C.dropped.add(t, "a third boundary tangent");
   return C;
 }
 

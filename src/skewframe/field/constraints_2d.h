@@ -7,6 +7,7 @@
 //  - user constraints (a file, see read_user_constraints_2d) win over boundary ones.
 #pragma once
 #include <array>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -25,10 +26,28 @@ struct FacetConstraint2D {
   ConstraintSource source = ConstraintSource::None;
 };
 
+// Constraint directions the boundary asked for but a facet could not hold, counted by
+// reason, with the first facet that lost one: reported (report.json
+// constraints.dropped) and warned about, never dropped silently.
+struct DroppedConstraints {
+  std::map<std::string, int> by_reason;
+  int first_facet = -1;  // -1: none dropped
+  void add(int facet, const std::string& reason) {
+    ++by_reason[reason];
+    if (first_facet < 0) first_facet = facet;
+  }
+  int count() const {
+    int n = 0;
+    for (const auto& [reason, k] : by_reason) n += k;
+    return n;
+  }
+};
+
 struct Constraints2D {
   std::vector<FacetConstraint2D> facets;  // #F
   std::vector<int> corner_vertices;       // sharp corners found (vertex ids)
   bool from_cad = false;                  // corners were looked for at the model's points only
+  DroppedConstraints dropped;             // e.g. a triangle at two corners: two directions fit
   int fixed_directions() const;
   int constrained_facets() const;
 };

@@ -9,12 +9,14 @@
 //    into three or more clusters (greedy: each normal joins the nearest cluster whose
 //    mean is within the feature angle, else starts a new one).
 // Per tet, candidate directions in order of priority: the three most distinct cluster
-// normals of a corner it touches (the triple of largest |det|), the two face normals
-// of each sharp edge it contains, its own boundary normals (merged when closer than
-// the feature angle, area-weighted). A candidate within the feature angle (at least
-// 1 deg) of an accepted direction is absorbed; at most three are kept, and a third that
-// is nearly coplanar with the first two (|det| < sin 5 deg) is dropped: boundary data
-// never make a tet's constraints linearly dependent. Tets taking corner or sharp-edge
+// normals of each corner it touches (the triple of largest |det|; corners in vertex
+// order), the two face normals of each sharp edge it contains, its own boundary normals
+// (merged as vectors when closer than the feature angle, area-weighted). A candidate
+// within the feature angle (at least 1 deg) of an accepted direction, as vectors, or on
+// its line within 1 deg, is absorbed; at most three are kept, and a third that is
+// nearly coplanar with the first two (|det| < sin 5 deg) is dropped: boundary data
+// never make a tet's constraints linearly dependent. Every candidate that is neither
+// absorbed nor kept is counted in Constraints3D::dropped. Tets taking corner or sharp-edge
 // normals have source Corner (a sharp feature), the others Boundary.
 #include "skewframe/field/constraints_3d.h"
 
@@ -99,6 +101,7 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
   const double sharp_angle = fa - 1e-9;
   const double merge_angle = std::max(fa - 1e-9, deg2rad(1.0));
   const double min_det = std::sin(deg2rad(5.0));
+  const double same_line = deg2rad(1.0);
   const int nb = static_cast<int>(topo.boundary_faces.size());
 
   std::vector<double> area(nb);
@@ -208,16 +211,16 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
     corner_normals.push_back(best_triple);
   }
 
-  // Per tet: the corner it touches first (in vertex order), its sharp edges, its faces.
-  std::vector<int> tet_corner(nk, -1);
+  // Per tet: the corners it touches (in vertex order), its sharp edges, its faces.
+  std::vector<std::vector<int>> tet_corners(nk);
   {
     std::vector<int> corner_index(nv, -1);
     for (std::size_t c = 0; c < C.corner_vertices.size(); ++c) corner_index[C.corner_vertices[c]] = static_cast<int>(c);
     for (int k = 0; k < nk; ++k) {
-      int best_v = nv;
-      for (int v : mesh.tets[k])
-        if (corner_index[v] >= 0 && v < best_v) best_v = v;
-      if (best_v < nv) tet_corner[k] = corner_index[best_v];
+      std::array<int, 4> vs = mesh.tets[k];
+      std::sort(vs.begin(), vs.end());
+      for (int v : vs)
+        if (corner_index[v] >= 0) tet_corners[k].push_back(corner_index[v]);
     }
   }
   std::vector<std::vector<int>> tet_edges(nk), tet_bfaces(nk);
@@ -226,22 +229,23 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
   for (int j = 0; j < nb; ++j) tet_bfaces[topo.face_tets[topo.boundary_faces[j]][0]].push_back(j);
 
   for (int k = 0; k < nk; ++k) {
-    if (tet_corner[k] < 0 && tet_edges[k].empty() && tet_bfaces[k].empty()) continue;
+    if (tet_corners[k].empty() && tet_edges[k].empty() && tet_bfaces[k].empty()) continue;
     std::vector<Candidate> cand;
-    if (tet_corner[k] >= 0)
-      for (const Vec3& n : corner_normals[tet_corner[k]]) cand.push_back({n, true});
+    for (int c : tet_corners[k])
+      for (const Vec3& n : corner_normals[c]) cand.push_back({n, true});
     for (int e : tet_edges[k])
       for (const Vec3& n : edge_normals[e]) cand.push_back({n, true});
     {
-      // Own boundary normals, merged as lines (sign aligned), area-weighted.
+      // Own boundary normals, merged as vectors (faces turning less than the feature
+      // angle), area-weighted. As vectors, not lines: the two faces of a wedge narrower
+      // than the feature angle are nearly antiparallel, and both are kept.
       std::vector<Vec3> merged;
       for (int j : tet_bfaces[k]) {
         const Vec3 n = topo.boundary_normal[j] * area[j];
         bool done = false;
         for (Vec3& m : merged) {
-          const double c = m.normalized().dot(n.normalized());
-          if (std::acos(std::min(1.0, std::abs(c))) < merge_angle) {
-            m += c >= 0 ? n : Vec3(-n);
+          if (vec_angle(m, n) < merge_angle) {
+            m += n;
             done = true;
             break;
           }
@@ -253,10 +257,17 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
     auto& fc = C.facets[k];
     bool feature = false;
     for (const Candidate& c : cand) {
+      // Absorbed by a kept direction: the same face orientation within the feature
+      // angle (as vectors), or the same line within 1 deg (opposite faces of a slab).
       bool absorbed = false;
-      for (int i = 0; i < fc.count && !absorbed; ++i) absorbed = line_angle_3d(fc.dir[i], c.dir) < merge_angle;
-      if (absorbed || fc.count == 3) continue;
-      if (fc.count == 2 && abs_det(fc.dir[0], fc.dir[1], c.dir) < min_det) continue;
+      for (int i = 0; i < fc.count && !absorbed; ++i)
+        absorbed = vec_angle(fc.dir[i], c.dir) < merge_angle || line_angle_3d(fc.dir[i], c.dir) < same_line;
+      if (absorbed) continue;
+      if (fc.count == 3) { C.dropped.add(k, "more than three distinct normals"); continue; }
+      if (fc.count == 2 && abs_det(fc.dir[0], fc.dir[1], c.dir) < min_det) {
+        C.dropped.add(k, "coplanar with two fixed directions");
+        continue;
+      }
       fc.dir[fc.count++] = c.dir.normalized();
       feature = feature || c.feature;
     }

@@ -17,7 +17,10 @@
 // parallel) are an InputError naming the tet when they come from the user file;
 // boundary-derived ones never are (a direction within the feature angle of a kept one
 // is merged into it, a third nearly coplanar with the first two, |det| < sin 5 deg,
-// is dropped). source is Corner for tets at a sharp corner or feature edge.
+// is dropped, and counted in `dropped`). Normals are compared as vectors: the faces of a
+// wedge narrower than the feature angle turn by more than it, and both are kept. A tet
+// touching several sharp corners takes the normals of each, in vertex order, as long
+// as they fit. source is Corner for tets at a sharp corner or feature edge.
 #pragma once
 #include <array>
 #include <string>
@@ -42,6 +45,9 @@ struct Constraints3D {
   std::vector<int> corner_vertices;       // sharp corners
   bool from_cad = false;  // features were looked for on the model's curves and points only
   int feature_curves = 0; // distinct model curves holding a sharp edge (-1: curve tags unknown)
+  // Boundary directions that could not be held (a fourth distinct normal, a third
+  // coplanar with the first two).
+  DroppedConstraints dropped;
   int fixed_directions() const;
   int constrained_facets() const;
 };

@@ -199,6 +199,7 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   R.energy_density = energy.facet_density(X);
   R.singular = singular_edges_3d(R.mesh, R.topo, R.field);
   R.stats = frame_stats_3d(R.field, R.constraints);
+  R.alignment = face_alignment_3d(R.field, R.mesh, R.topo, opt.constraints.feature_angle_deg);
   R.timings_s["analysis"] = lap(t);
   return R;
 }

@@ -65,6 +65,7 @@ struct FieldResult3D {
   std::vector<double> energy_density;
   SingularEdges3D singular;
   FrameStats3D stats;
+  FaceAlignment3D alignment;  // the frames against the boundary faces themselves
   std::map<std::string, double> timings_s;
   // One entry per connected component, each optimized on its own (mbo and
   // continuation_mbo then sum their energies and merge their histories).

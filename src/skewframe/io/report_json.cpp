@@ -27,6 +27,13 @@ nlohmann::json iterations_json(const std::vector<MboIteration>& iterations) {
   return its;
 }
 
+nlohmann::json dropped_json(const DroppedConstraints& d) {
+  nlohmann::json by = nlohmann::json::object();
+  for (const auto& [reason, n] : d.by_reason) by[reason] = n;
+  return {{"count", d.count()}, {"by_reason", by},
+          {"first_facet", d.first_facet < 0 ? nlohmann::json(nullptr) : nlohmann::json(d.first_facet)}};
+}
+
 nlohmann::json timings_json(const std::map<std::string, double>& t) {
   nlohmann::json tm = nlohmann::json::object();
   for (const auto& [k, v] : t) tm[k] = v;
@@ -86,7 +93,8 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
                       {"constrained_facets", R.constraints.constrained_facets()},
                       {"sharp_corners", R.constraints.corner_vertices.size()},
                       {"features_from", R.constraints.from_cad ? "cad" : "angle"},
-                      {"max_residual", R.stats.max_residual}};
+                      {"max_residual", R.stats.max_residual},
+                      {"dropped", dropped_json(R.constraints.dropped)}};
   json sing = json::array();
   double sum = 0;
   int pos = 0, neg = 0, boundary = 0;
@@ -137,7 +145,15 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
                       {"feature_curves", R.constraints.feature_curves},
                       {"features_from", R.constraints.from_cad ? "cad" : "angle"},
                       {"sharp_corners", R.constraints.corner_vertices.size()},
-                      {"max_residual", R.stats.max_residual}};
+                      // Against the boundary faces themselves (frame_stats_3d.h).
+                      {"max_residual", R.alignment.max_residual},
+                      {"max_face_deviation_deg", R.alignment.max_deviation_deg},
+                      {"faces_over_1deg", R.alignment.faces_over_1deg},
+                      {"faces_checked", R.alignment.faces_checked},
+                      {"faces_skipped", R.alignment.faces_skipped},
+                      // The fixed directions against their (merged) targets: held exactly.
+                      {"target_residual", R.stats.max_residual},
+                      {"dropped", dropped_json(R.constraints.dropped)}};
   json list = json::array();
   for (const auto& s : R.singular.edges) {
     const auto& e = R.topo.edges[s.edge];
