@@ -206,6 +206,10 @@ TEST_F(WritersTest, GmshFieldOpensWithThreeViews) {
   EXPECT_EQ(text.rfind("$MeshFormat\n4.1 0", 0), 0u);
   EXPECT_EQ(count(text, "$Nodes"), 1);  // the mesh is written once
   EXPECT_EQ(count(text, "$ElementData"), 3);
+  // Element data are constant per element: no interpolation scheme (gmsh's view writer
+  // added a P1 one, tagged "INTERPOLATION_SCHEME").
+  EXPECT_EQ(text.find("InterpolationScheme"), std::string::npos);
+  EXPECT_EQ(text.find("INTERPOLATION_SCHEME"), std::string::npos);
 
   GmshSession session;
   gmsh::open(file);

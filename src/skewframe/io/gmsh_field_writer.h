@@ -1,6 +1,7 @@
 // Internal: the gmsh .msh (4.1, ASCII) field writer shared by the 2D and 3D writers.
 // One discrete entity of dimension `dim` carrying all nodes and elements of one gmsh
-// element type, then one ElementData view per entry of `views`, in order. Works in a
+// element type, then one ElementData view per entry of `views`, in order (no
+// $InterpolationScheme: the data are constant per element). The mesh is written in a
 // GmshSession on a temporary model; models, views and the options touched are restored
 // afterwards. Throws OutputError when the file cannot be written or gmsh fails.
 #pragma once

@@ -1,11 +1,13 @@
-// gmsh .msh (4.1, ASCII) field files written through the gmsh SDK: the elements as one
-// discrete entity, followed by element data views, so that gmsh opens the mesh with its
-// views. Here: the shared writer (gmsh_field_writer.h) and the 2D field (triangles as
-// one discrete surface, views u, v as 3D vectors and angle_deg). The work happens in a
-// GmshSession, in a temporary model; models, views and the options touched are
-// restored afterwards.
+// gmsh .msh (4.1, ASCII) field files: the elements as one discrete entity written
+// through the gmsh SDK, followed by element data views written here, so that gmsh opens
+// the mesh with its views. Here: the shared writer (gmsh_field_writer.h) and the 2D
+// field (triangles as one discrete surface, views u, v as 3D vectors and angle_deg).
+// The gmsh work happens in a GmshSession, in a temporary model; the models and the
+// options touched are restored afterwards.
 #include <gmsh.h>
 
+#include <cerrno>
+#include <cstring>
 #include <map>
 
 #include "skewframe/core/errors.h"
@@ -24,7 +26,7 @@ constexpr const char* kModel = "skewframe_field";
 class KeptGmshState {
  public:
   KeptGmshState() {
-    for (const char* name : {"Mesh.MshFileVersion", "Mesh.Binary", "PostProcessing.SaveMesh"})
+    for (const char* name : {"Mesh.MshFileVersion", "Mesh.Binary"})
       saved_[name] = get(name);
     gmsh::model::getCurrent(previous_model_);
   }
@@ -51,24 +53,22 @@ class KeptGmshState {
   std::string previous_model_;
 };
 
-// The temporary model and its views, removed on scope exit.
+// The temporary model, removed on scope exit.
 struct TemporaryModel {
-  std::vector<int> views;
   TemporaryModel() { gmsh::model::add(kModel); }
   ~TemporaryModel() {
     try {
-      for (int v : views) gmsh::view::remove(v);
       gmsh::model::remove();  // the current model: nothing in between changes it
     } catch (...) {
     }
   }
 };
 
-void write_msh(const std::string& path, const detail::MshField& field) {
+// The mesh through gmsh (one discrete entity).
+void write_mesh(const std::string& path, const detail::MshField& field) {
   const std::size_t nv = field.coords.size() / 3;
   const int ne = field.num_elements;
   TemporaryModel model;
-
   const int entity = gmsh::model::addDiscreteEntity(field.dim);
   std::vector<std::size_t> node_tags(nv);
   for (std::size_t i = 0; i < nv; ++i) node_tags[i] = i + 1;
@@ -77,20 +77,36 @@ void write_msh(const std::string& path, const detail::MshField& field) {
   for (int t = 0; t < ne; ++t) elem_tags[t] = t + 1;
   gmsh::model::mesh::addElementsByType(entity, field.element_type, elem_tags,
                                        field.element_nodes);
-
-  for (const detail::MshElementView& v : field.views) {
-    std::vector<std::vector<double>> data(ne);
-    for (int t = 0; t < ne; ++t) data[t] = v.value_of(t);
-    const int tag = gmsh::view::add(v.name);
-    model.views.push_back(tag);
-    gmsh::view::addModelData(tag, 0, kModel, "ElementData", elem_tags, data, 0.0, v.components);
-  }
-
   gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
   gmsh::option::setNumber("Mesh.Binary", 0);
-  gmsh::option::setNumber("PostProcessing.SaveMesh", 0);  // the mesh is written once, first
   gmsh::write(path);
-  for (int tag : model.views) gmsh::view::write(tag, path, /*append=*/true);
+}
+
+// The views, appended as $ElementData sections (MSH 4.1: one string tag, the name; one
+// real tag, the time 0; three integer tags, the step 0, the components and the count),
+// written here rather than by gmsh, whose view writer adds an $InterpolationScheme
+// block (a P1 interpolation that does not belong to element-constant data).
+void append_views(const std::string& path, const detail::MshField& field) {
+  errno = 0;
+  std::ofstream out(path, std::ios::out | std::ios::app);
+  if (!out) throw OutputError(path, errno ? std::strerror(errno) : "cannot open file");
+  out.imbue(std::locale(std::locale::classic(), new detail::ShortestDoublePut));
+  for (const detail::MshElementView& v : field.views) {
+    std::string name = v.name;
+    for (char& c : name)
+      if (c == '"') c = '\'';
+    out << "$ElementData\n1\n\"" << name << "\"\n1\n0\n3\n0\n" << v.components << '\n'
+        << field.num_elements << '\n';
+    for (int t = 0; t < field.num_elements; ++t) {
+      const std::vector<double> values = v.value_of(t);
+      SKEWFRAME_CHECK(static_cast<int>(values.size()) == v.components);
+      out << t + 1;
+      for (double x : values) out << ' ' << x;
+      out << '\n';
+    }
+    out << "$EndElementData\n";
+  }
+  close_output_file(out, path);
 }
 
 }  // namespace
@@ -106,7 +122,7 @@ void detail::write_field_msh(const std::string& path, const MshField& field) {
   GmshSession session;  // quiet gmsh, errors logged rather than thrown
   try {
     KeptGmshState kept;
-    write_msh(path, field);
+    write_mesh(path, field);
   } catch (const std::exception& e) {
     throw OutputError(path, std::string("gmsh: ") + e.what());
   } catch (...) {  // gmsh may throw non-standard values
@@ -114,6 +130,7 @@ void detail::write_field_msh(const std::string& path, const MshField& field) {
   }
   const std::vector<std::string> errors = session.errors();
   if (!errors.empty()) throw OutputError(path, "gmsh: " + errors.front());
+  append_views(path, field);
 }
 
 void write_field_msh_2d(const std::string& path, const FieldView2D& view) {
