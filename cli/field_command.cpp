@@ -21,6 +21,7 @@
 #include "skewframe/field/pipeline_3d.h"
 #include "skewframe/io/field_outputs_3d.h"
 #include "skewframe/representation/sh_3d.h"
+#include "skewframe/io/field_files.h"
 #include "skewframe/io/field_outputs_2d.h"
 #include "skewframe/io/output_error.h"
 #include "skewframe/io/read_mesh.h"
@@ -78,16 +79,7 @@ int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
 
   const auto t_write = std::chrono::steady_clock::now();
   StagedOutput out(a.output);
-  FieldView2D view{R.mesh, R.topo, R.field, R.constraints, R.singularities, R.energy_density};
-  write_field_vtu_2d(out.path("field.vtu"), view);
-  write_singularities_vtu_2d(out.path("singularities.vtu"), view);
-  write_features_vtu_2d(out.path("features.vtu"), view);
-  write_mesh_msh_2d(out.path("mesh.msh"), R.mesh);
-  write_field_msh_2d(out.path("field.msh"), view);
-  write_field_txt_2d(out.path("field.txt"), view);
-  RenderOptions2D ropt;
-  ropt.long_side_px = a.png_px;
-  render_field_png_2d(out.path("field.png"), view, ropt);
+  write_field_files_2d(out.path(""), R, {a.png_px, a.vtu_ascii ? VtkEncoding::Ascii : VtkEncoding::Binary});
   R.timings_s["write"] = seconds_since(t_write);
   R.timings_s["total"] = seconds_since(t_start);
   write_report(out, report_2d(R, parameters_json(a, 2, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
@@ -96,7 +88,7 @@ int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
     std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), %zu singularities, %.2f s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
                  R.singularities.size(), R.timings_s["total"]);
-    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, field.vtu, singularities.vtu, features.vtu, field.msh, mesh.msh, field.txt)\n",
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, result.pvd: field.vtu, frames.vtp, singularities.vtu, features.vtu; field.msh, mesh.msh, field.txt)\n",
                  a.output.c_str());
   }
   return kExitOk;
@@ -127,16 +119,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
 
   const auto t_write = std::chrono::steady_clock::now();
   StagedOutput out(a.output);
-  FieldView3D view{R.mesh, R.topo, R.field, R.constraints, R.singular, R.energy_density};
-  write_field_vtu_3d(out.path("field.vtu"), view);
-  write_singular_edges_vtu_3d(out.path("singular_edges.vtu"), view);
-  write_features_vtu_3d(out.path("features.vtu"), view);
-  write_mesh_msh_3d(out.path("mesh.msh"), R.mesh);
-  write_field_msh_3d(out.path("field.msh"), view);
-  write_field_txt_3d(out.path("field.txt"), view);
-  RenderOptions3D ropt;
-  ropt.long_side_px = a.png_px;
-  render_field_png_3d(out.path("field.png"), view, ropt);
+  write_field_files_3d(out.path(""), R, {a.png_px, a.vtu_ascii ? VtkEncoding::Ascii : VtkEncoding::Binary});
   R.timings_s["write"] = seconds_since(t_write);
   R.timings_s["total"] = seconds_since(t_start);
   write_report(out, report_3d(R, parameters_json(a, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
@@ -145,7 +128,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
     std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), singular edges: %d valence 3, %d valence 5, %d other, %.2f s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
                  R.singular.valence3, R.singular.valence5, R.singular.other, R.timings_s["total"]);
-    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, field.vtu, singular_edges.vtu, features.vtu, field.msh, mesh.msh, field.txt)\n",
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, result.pvd: field.vtu, frames.vtp, singular_edges.vtu, features.vtu; field.msh, mesh.msh, field.txt)\n",
                  a.output.c_str());
   }
   return kExitOk;
@@ -193,6 +176,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
   cmd->add_option("--threads", a.threads, "Threads for the solver (0: all cores); results do not depend on it")->capture_default_str();
   cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step (--solver lbfgs)")->capture_default_str();
   cmd->add_option("--png-size", a.png_px, "Long side of field.png in pixels")->capture_default_str();
+  cmd->add_flag("--vtu-ascii", a.vtu_ascii, "Write the VTK files (.vtu, .vtp) as text instead of zlib-compressed binary");
   cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
 }
 

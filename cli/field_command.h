@@ -22,6 +22,7 @@ struct FieldArgs {
   std::uint64_t seed = 1;
   int png_px = 1600;
   bool quiet = false;
+  bool vtu_ascii = false;  // --vtu-ascii: text VTK files instead of compressed binary
   // Unset: the dimension's default (2D: lambda 1.5, tau 0.5, b 10; 3D: 1, 1, 100).
   std::optional<double> lambda, tau, b;
   double continuation = 0.3;

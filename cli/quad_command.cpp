@@ -98,7 +98,7 @@ int run_quad(QuadArgs q) {
   const QuadMesh2D& M = Q.extraction.mesh;
   write_quad_obj(out.path("quad.obj"), M);
   write_quad_msh(out.path("quad.msh"), M);
-  write_quad_vtu(out.path("quad.vtu"), M);
+  write_quad_vtu(out.path("quad.vtu"), M, a.vtu_ascii ? VtkEncoding::Ascii : VtkEncoding::Binary);
   char title[200];
   std::snprintf(title, sizeof title, "%d quads, H %.3g, scaled Jacobian min %.2f mean %.2f, %d irregular interior vertices",
                 qq.quads, Q.edge_length, qq.sj_min, qq.sj_mean, qq.irregular_interior);

@@ -5,7 +5,8 @@ include(GoogleTest)
 file(GLOB TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS support/*.cpp)
 add_library(skewframe_test_support STATIC ${TEST_SUPPORT_SOURCES})
 target_include_directories(skewframe_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(skewframe_test_support PUBLIC skewframe_lib GTest::gtest)
+find_package(ZLIB REQUIRED)  # support/vtk_read.cpp decodes the binary VTK files
+target_link_libraries(skewframe_test_support PUBLIC skewframe_lib GTest::gtest ZLIB::ZLIB)
 
 # Sanitized builds run several times slower.
 if(SKEWFRAME_SANITIZE)

@@ -44,10 +44,16 @@ TEST(CliField, GeoInputWritesEveryOutput) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("mbo"), std::string::npos);  // progress lines on stderr
   EXPECT_EQ(read_all(geo), before);                  // the input is untouched
-  for (const char* f : {"report.json", "field.vtu", "singularities.vtu", "field.msh", "field.txt", "field.png"}) {
+  for (const char* f : {"report.json", "field.vtu", "singularities.vtu", "field.msh", "field.txt", "field.png",
+                        "frames.vtp", "features.vtu", "result.pvd", "field.msh.opt", "frames.pos", "mesh.msh"}) {
     EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
     EXPECT_GT(fs::file_size(fs::path(out) / f), 100u) << f;
   }
+  // ParaView: binary VTK files by default, and a collection naming them.
+  EXPECT_NE(read_all(out + "/field.vtu").find("compressor=\"vtkZLibDataCompressor\""), std::string::npos);
+  const std::string pvd = read_all(out + "/result.pvd");
+  for (const char* f : {"field.vtu", "frames.vtp", "singularities.vtu", "features.vtu"})
+    EXPECT_NE(pvd.find(std::string("file=\"") + f + "\""), std::string::npos) << f;
   const auto j = nlohmann::json::parse(read_all(out + "/report.json"));
   EXPECT_EQ(j["dim"], 2);
   const int facets = j["facets"];
@@ -96,6 +102,19 @@ TEST(CliField, GeoInputWritesEveryOutput) {
   // No staging folder is left behind.
   for (const auto& e : fs::directory_iterator(dir.path())) {
     EXPECT_EQ(e.path().filename().string().find(".skewframe-partial"), std::string::npos);
+  }
+}
+
+TEST(CliField, VtuAsciiWritesTextVtkFiles) {
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "part.geo", kSquareGeo);
+  const std::string out = dir.file("out");
+  const CliRun r = run_cli("field " + geo + " --vtu-ascii --max-iterations 3 --threads 1 -q -o " + out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"field.vtu", "frames.vtp", "singularities.vtu", "features.vtu"}) {
+    const std::string text = read_all(out + "/" + f);
+    EXPECT_NE(text.find("format=\"ascii\""), std::string::npos) << f;
+    EXPECT_EQ(text.find("appended"), std::string::npos) << f;
   }
 }
 

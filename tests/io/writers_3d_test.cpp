@@ -16,9 +16,13 @@
 #include "skewframe/io/field_outputs_3d.h"
 #include "skewframe/io/gmsh_session.h"
 #include "skewframe/io/output_error.h"
+#include "skewframe/io/gmsh_field_writer.h"
+#include "support/vtk_read.h"
 
 namespace fs = std::filesystem;
 using namespace skewframe;
+using skewframe::test::read_vtk;
+using skewframe::test::VtkFile;
 
 namespace {
 
@@ -192,16 +196,7 @@ int count(const std::string& text, const std::string& what) {
   return n;
 }
 
-// The numbers of the VTU DataArray named `name`.
-std::vector<double> vtu_array(const std::string& xml, const std::string& name) {
-  const auto at = xml.find("Name=\"" + name + "\"");
-  if (at == std::string::npos) return {};
-  const auto begin = xml.find('>', at) + 1, end = xml.find("</DataArray>", begin);
-  std::istringstream in(xml.substr(begin, end - begin));
-  std::vector<double> out;
-  for (double x; in >> x;) out.push_back(x);
-  return out;
-}
+constexpr VtkEncoding kEncodings[] = {VtkEncoding::Binary, VtkEncoding::Ascii};
 
 void expect_vec3(const std::vector<double>& data, int i, const Vec3& expected) {
   for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(data[3 * i + k], expected[k]) << "item " << i;
@@ -214,140 +209,156 @@ void expect_well_formed(const std::string& xml, int points, int cells) {
                      std::to_string(cells) + "\""),
             std::string::npos);
   EXPECT_EQ(count(xml, "<DataArray"), count(xml, "</DataArray>"));
-  EXPECT_NE(xml.find("</VTKFile>"), std::string::npos);
+  EXPECT_NE(xml.find("</Piece>"), std::string::npos);
 }
 
 TEST_F(Writers3DTest, VtuFieldIsWellFormedAndRoundTrips) {
-  const Scene s(2, 35.0, true);
-  const std::string file = path("field.vtu");
-  write_field_vtu_3d(file, s.view());
-  const std::string xml = read_text(file);
-  const int nv = s.mesh.num_vertices(), nk = s.mesh.num_facets();
-  expect_well_formed(xml, nv, nk);
+  for (const VtkEncoding encoding : kEncodings) {
+    SCOPED_TRACE(encoding == VtkEncoding::Binary ? "binary" : "ascii");
+    const Scene s(2, 35.0, true);
+    const std::string file = path("field.vtu");
+    write_field_vtu_3d(file, s.view(), encoding);
+    const VtkFile vtk = read_vtk(file);
+    const std::string& xml = vtk.xml;
+    const int nv = s.mesh.num_vertices(), nk = s.mesh.num_facets();
+    expect_well_formed(xml, nv, nk);
 
-  const auto points = vtu_array(xml, "Points");
-  ASSERT_EQ(points.size(), 3u * nv);
-  for (int v = 0; v < nv; ++v) expect_vec3(points, v, s.mesh.vertices[v]);
-  const auto conn = vtu_array(xml, "connectivity"), offsets = vtu_array(xml, "offsets");
-  const auto types = vtu_array(xml, "types");
-  ASSERT_EQ(conn.size(), 4u * nk);
-  ASSERT_EQ(offsets.size(), std::size_t(nk));
-  ASSERT_EQ(types.size(), std::size_t(nk));
-  for (int k = 0; k < nk; ++k) {
-    for (int i = 0; i < 4; ++i) EXPECT_EQ(conn[4 * k + i], s.mesh.tets[k][i]);
-    EXPECT_EQ(offsets[k], 4 * (k + 1));
-    EXPECT_EQ(types[k], 10);  // VTK_TETRA
-  }
+    const auto points = vtk("Points");
+    ASSERT_EQ(points.size(), 3u * nv);
+    for (int v = 0; v < nv; ++v) expect_vec3(points, v, s.mesh.vertices[v]);
+    const auto conn = vtk("connectivity"), offsets = vtk("offsets");
+    const auto types = vtk("types");
+    ASSERT_EQ(conn.size(), 4u * nk);
+    ASSERT_EQ(offsets.size(), std::size_t(nk));
+    ASSERT_EQ(types.size(), std::size_t(nk));
+    for (int k = 0; k < nk; ++k) {
+      for (int i = 0; i < 4; ++i) EXPECT_EQ(conn[4 * k + i], s.mesh.tets[k][i]);
+      EXPECT_EQ(offsets[k], 4 * (k + 1));
+      EXPECT_EQ(types[k], 10);  // VTK_TETRA
+    }
 
-  const char* names[3] = {"u", "v", "w"};
-  for (int i = 0; i < 3; ++i) {
-    const auto d = vtu_array(xml, names[i]);
-    ASSERT_EQ(d.size(), 3u * nk) << names[i];
-    for (int k = 0; k < nk; ++k) expect_vec3(d, k, s.field.dirs[k][i]);
+    const char* names[3] = {"u", "v", "w"};
+    for (int i = 0; i < 3; ++i) {
+      const auto d = vtk(names[i]);
+      ASSERT_EQ(d.size(), 3u * nk) << names[i];
+      for (int k = 0; k < nk; ++k) expect_vec3(d, k, s.field.dirs[k][i]);
+    }
+    EXPECT_NE(xml.find("Name=\"u\" NumberOfComponents=\"3\""), std::string::npos);
+    const auto angle = vtk("min_angle_deg"), energy = vtk("energy_density");
+    const auto fixed = vtk("fixed");
+    ASSERT_EQ(angle.size(), std::size_t(nk));
+    ASSERT_EQ(energy.size(), std::size_t(nk));
+    ASSERT_EQ(fixed.size(), std::size_t(nk));
+    for (int k = 0; k < nk; ++k) {
+      EXPECT_DOUBLE_EQ(angle[k], s.min_angle(k));
+      EXPECT_DOUBLE_EQ(energy[k], s.energy[k]);
+      EXPECT_EQ(fixed[k], s.constraints.facets[k].count);
+    }
+    // Both kinds of frames are there: 35 deg on the left, 90 deg on the right.
+    EXPECT_NEAR(*std::min_element(angle.begin(), angle.end()), 35.0, 1e-9);
+    EXPECT_NEAR(*std::max_element(angle.begin(), angle.end()), 90.0, 1e-9);
   }
-  EXPECT_NE(xml.find("Name=\"u\" NumberOfComponents=\"3\""), std::string::npos);
-  const auto angle = vtu_array(xml, "min_angle_deg"), energy = vtu_array(xml, "energy_density");
-  const auto fixed = vtu_array(xml, "fixed");
-  ASSERT_EQ(angle.size(), std::size_t(nk));
-  ASSERT_EQ(energy.size(), std::size_t(nk));
-  ASSERT_EQ(fixed.size(), std::size_t(nk));
-  for (int k = 0; k < nk; ++k) {
-    EXPECT_DOUBLE_EQ(angle[k], s.min_angle(k));
-    EXPECT_DOUBLE_EQ(energy[k], s.energy[k]);
-    EXPECT_EQ(fixed[k], s.constraints.facets[k].count);
-  }
-  // Both kinds of frames are there: 35 deg on the left, 90 deg on the right.
-  EXPECT_NEAR(*std::min_element(angle.begin(), angle.end()), 35.0, 1e-9);
-  EXPECT_NEAR(*std::max_element(angle.begin(), angle.end()), 90.0, 1e-9);
 }
 
 TEST_F(Writers3DTest, VtuFieldWritesZerosForMissingConstraintsAndEnergy) {
-  const Scene s(1, 60.0, false);
-  const Constraints3D none;
-  const std::vector<double> no_energy;
-  const FieldView3D view{s.mesh, s.topo, s.field, none, s.singular, no_energy};
-  const std::string file = path("field.vtu");
-  write_field_vtu_3d(file, view);
-  const std::string xml = read_text(file);
-  for (const char* name : {"energy_density", "fixed"}) {
-    const auto d = vtu_array(xml, name);
-    ASSERT_EQ(d.size(), std::size_t(s.mesh.num_facets())) << name;
-    for (double x : d) EXPECT_EQ(x, 0.0) << name;
+  for (const VtkEncoding encoding : kEncodings) {
+    SCOPED_TRACE(encoding == VtkEncoding::Binary ? "binary" : "ascii");
+    const Scene s(1, 60.0, false);
+    const Constraints3D none;
+    const std::vector<double> no_energy;
+    const FieldView3D view{s.mesh, s.topo, s.field, none, s.singular, no_energy};
+    const std::string file = path("field.vtu");
+    write_field_vtu_3d(file, view, encoding);
+    const VtkFile vtk = read_vtk(file);
+    const std::string& xml = vtk.xml;
+    for (const char* name : {"energy_density", "fixed"}) {
+      const auto d = vtk(name);
+      ASSERT_EQ(d.size(), std::size_t(s.mesh.num_facets())) << name;
+      for (double x : d) EXPECT_EQ(x, 0.0) << name;
+    }
   }
 }
 
 TEST_F(Writers3DTest, VtuSingularEdgesAreLinesWithValence) {
-  Scene s(2, 35.0, true);
-  // One edge of each kind besides the two valence 3 ones.
-  s.singular.edges.push_back({find_edge(s.topo, 13, 14), EdgeKind::Valence5});
-  s.singular.edges.push_back({find_edge(s.topo, 13, 16), EdgeKind::Other});
-  for (const SingularEdge& e : s.singular.edges) ASSERT_GE(e.edge, 0);
-  const std::string file = path("singular.vtu");
-  write_singular_edges_vtu_3d(file, s.view());
-  const std::string xml = read_text(file);
-  const int n = static_cast<int>(s.singular.edges.size());
+  for (const VtkEncoding encoding : kEncodings) {
+    SCOPED_TRACE(encoding == VtkEncoding::Binary ? "binary" : "ascii");
+    Scene s(2, 35.0, true);
+    // One edge of each kind besides the two valence 3 ones.
+    s.singular.edges.push_back({find_edge(s.topo, 13, 14), EdgeKind::Valence5});
+    s.singular.edges.push_back({find_edge(s.topo, 13, 16), EdgeKind::Other});
+    for (const SingularEdge& e : s.singular.edges) ASSERT_GE(e.edge, 0);
+    const std::string file = path("singular.vtu");
+    write_singular_edges_vtu_3d(file, s.view(), encoding);
+    const VtkFile vtk = read_vtk(file);
+    const std::string& xml = vtk.xml;
+    const int n = static_cast<int>(s.singular.edges.size());
 
-  const auto points = vtu_array(xml, "Points"), vertex = vtu_array(xml, "vertex");
-  const int np = static_cast<int>(vertex.size());
-  expect_well_formed(xml, np, n);
-  ASSERT_EQ(points.size(), 3u * np);
-  for (int p = 0; p < np; ++p) expect_vec3(points, p, s.mesh.vertices[int(vertex[p])]);
-  const auto conn = vtu_array(xml, "connectivity"), types = vtu_array(xml, "types");
-  const auto offsets = vtu_array(xml, "offsets");
-  const auto valence = vtu_array(xml, "valence"), edge = vtu_array(xml, "edge");
-  ASSERT_EQ(conn.size(), 2u * n);
-  ASSERT_EQ(types.size(), std::size_t(n));
-  ASSERT_EQ(offsets.size(), std::size_t(n));
-  ASSERT_EQ(valence.size(), std::size_t(n));
-  ASSERT_EQ(edge.size(), std::size_t(n));
-  EXPECT_NE(xml.find("<DataArray type=\"Int32\" Name=\"valence\""), std::string::npos);
-  const std::vector<double> expected_valence{3, 3, 5, -1};
-  for (int c = 0; c < n; ++c) {
-    EXPECT_EQ(types[c], 3);  // VTK_LINE
-    EXPECT_EQ(offsets[c], 2 * (c + 1));
-    EXPECT_EQ(valence[c], expected_valence[c]);
-    EXPECT_EQ(edge[c], s.singular.edges[c].edge);
-    const Seg& e = s.topo.edges[s.singular.edges[c].edge];
-    Seg got{int(vertex[int(conn[2 * c])]), int(vertex[int(conn[2 * c + 1])])};
-    EXPECT_EQ(got, e);
+    const auto points = vtk("Points"), vertex = vtk("vertex");
+    const int np = static_cast<int>(vertex.size());
+    expect_well_formed(xml, np, n);
+    ASSERT_EQ(points.size(), 3u * np);
+    for (int p = 0; p < np; ++p) expect_vec3(points, p, s.mesh.vertices[int(vertex[p])]);
+    const auto conn = vtk("connectivity"), types = vtk("types");
+    const auto offsets = vtk("offsets");
+    const auto valence = vtk("valence"), edge = vtk("edge");
+    ASSERT_EQ(conn.size(), 2u * n);
+    ASSERT_EQ(types.size(), std::size_t(n));
+    ASSERT_EQ(offsets.size(), std::size_t(n));
+    ASSERT_EQ(valence.size(), std::size_t(n));
+    ASSERT_EQ(edge.size(), std::size_t(n));
+    EXPECT_NE(xml.find("<DataArray type=\"Int32\" Name=\"valence\""), std::string::npos);
+    const std::vector<double> expected_valence{3, 3, 5, -1};
+    for (int c = 0; c < n; ++c) {
+      EXPECT_EQ(types[c], 3);  // VTK_LINE
+      EXPECT_EQ(offsets[c], 2 * (c + 1));
+      EXPECT_EQ(valence[c], expected_valence[c]);
+      EXPECT_EQ(edge[c], s.singular.edges[c].edge);
+      const Seg& e = s.topo.edges[s.singular.edges[c].edge];
+      Seg got{int(vertex[int(conn[2 * c])]), int(vertex[int(conn[2 * c + 1])])};
+      EXPECT_EQ(got, e);
+    }
   }
 }
 
 TEST_F(Writers3DTest, VtuFeaturesAreLinesAndCornerVertices) {
-  const Scene s(2, 35.0, false);
-  const int nl = static_cast<int>(s.constraints.feature_edges.size());
-  const int nc = static_cast<int>(s.constraints.corner_vertices.size());
-  ASSERT_EQ(nl, 24);  // 12 box edges of 2 mesh edges each
-  ASSERT_EQ(nc, 8);
-  const std::string file = path("features.vtu");
-  write_features_vtu_3d(file, s.view());
-  const std::string xml = read_text(file);
+  for (const VtkEncoding encoding : kEncodings) {
+    SCOPED_TRACE(encoding == VtkEncoding::Binary ? "binary" : "ascii");
+    const Scene s(2, 35.0, false);
+    const int nl = static_cast<int>(s.constraints.feature_edges.size());
+    const int nc = static_cast<int>(s.constraints.corner_vertices.size());
+    ASSERT_EQ(nl, 24);  // 12 box edges of 2 mesh edges each
+    ASSERT_EQ(nc, 8);
+    const std::string file = path("features.vtu");
+    write_features_vtu_3d(file, s.view(), encoding);
+    const VtkFile vtk = read_vtk(file);
+    const std::string& xml = vtk.xml;
 
-  const auto points = vtu_array(xml, "Points"), vertex = vtu_array(xml, "vertex");
-  const int np = static_cast<int>(vertex.size());
-  EXPECT_EQ(np, 20);  // 8 corners and 12 edge midpoints
-  expect_well_formed(xml, np, nl + nc);
-  for (int p = 0; p < np; ++p) expect_vec3(points, p, s.mesh.vertices[int(vertex[p])]);
-  const auto conn = vtu_array(xml, "connectivity"), types = vtu_array(xml, "types");
-  const auto offsets = vtu_array(xml, "offsets"), kind = vtu_array(xml, "kind");
-  const auto id = vtu_array(xml, "id");
-  ASSERT_EQ(conn.size(), std::size_t(2 * nl + nc));
-  ASSERT_EQ(types.size(), std::size_t(nl + nc));
-  ASSERT_EQ(kind.size(), std::size_t(nl + nc));
-  ASSERT_EQ(id.size(), std::size_t(nl + nc));
-  EXPECT_EQ(offsets.back(), 2 * nl + nc);
-  for (int c = 0; c < nl; ++c) {
-    EXPECT_EQ(types[c], 3);
-    EXPECT_EQ(kind[c], 1);
-    EXPECT_EQ(id[c], s.constraints.feature_edges[c]);
-    const Seg got{int(vertex[int(conn[2 * c])]), int(vertex[int(conn[2 * c + 1])])};
-    EXPECT_EQ(got, s.topo.edges[s.constraints.feature_edges[c]]);
-  }
-  for (int c = 0; c < nc; ++c) {
-    EXPECT_EQ(types[nl + c], 1);  // VTK_VERTEX
-    EXPECT_EQ(kind[nl + c], 2);
-    EXPECT_EQ(id[nl + c], s.constraints.corner_vertices[c]);
-    EXPECT_EQ(vertex[int(conn[2 * nl + c])], s.constraints.corner_vertices[c]);
+    const auto points = vtk("Points"), vertex = vtk("vertex");
+    const int np = static_cast<int>(vertex.size());
+    EXPECT_EQ(np, 20);  // 8 corners and 12 edge midpoints
+    expect_well_formed(xml, np, nl + nc);
+    for (int p = 0; p < np; ++p) expect_vec3(points, p, s.mesh.vertices[int(vertex[p])]);
+    const auto conn = vtk("connectivity"), types = vtk("types");
+    const auto offsets = vtk("offsets"), kind = vtk("kind");
+    const auto id = vtk("id");
+    ASSERT_EQ(conn.size(), std::size_t(2 * nl + nc));
+    ASSERT_EQ(types.size(), std::size_t(nl + nc));
+    ASSERT_EQ(kind.size(), std::size_t(nl + nc));
+    ASSERT_EQ(id.size(), std::size_t(nl + nc));
+    EXPECT_EQ(offsets.back(), 2 * nl + nc);
+    for (int c = 0; c < nl; ++c) {
+      EXPECT_EQ(types[c], 3);
+      EXPECT_EQ(kind[c], 1);
+      EXPECT_EQ(id[c], s.constraints.feature_edges[c]);
+      const Seg got{int(vertex[int(conn[2 * c])]), int(vertex[int(conn[2 * c + 1])])};
+      EXPECT_EQ(got, s.topo.edges[s.constraints.feature_edges[c]]);
+    }
+    for (int c = 0; c < nc; ++c) {
+      EXPECT_EQ(types[nl + c], 1);  // VTK_VERTEX
+      EXPECT_EQ(kind[nl + c], 2);
+      EXPECT_EQ(id[nl + c], s.constraints.corner_vertices[c]);
+      EXPECT_EQ(vertex[int(conn[2 * nl + c])], s.constraints.corner_vertices[c]);
+    }
   }
 }
 
@@ -355,9 +366,82 @@ TEST_F(Writers3DTest, VtuWithoutSingularEdgesOrFeaturesIsEmptyButValid) {
   Scene s(1, 60.0, false);
   s.constraints.feature_edges.clear();
   s.constraints.corner_vertices.clear();
-  write_singular_edges_vtu_3d(path("s.vtu"), s.view());
-  write_features_vtu_3d(path("f.vtu"), s.view());
-  for (const char* name : {"s.vtu", "f.vtu"}) expect_well_formed(read_text(path(name)), 0, 0);
+  for (const VtkEncoding encoding : kEncodings) {
+    write_singular_edges_vtu_3d(path("s.vtu"), s.view(), encoding);
+    write_features_vtu_3d(path("f.vtu"), s.view(), encoding);
+    for (const char* name : {"s.vtu", "f.vtu"}) expect_well_formed(read_vtk(path(name)).xml, 0, 0);
+  }
+}
+
+TEST_F(Writers3DTest, VtuFieldHasVertexMeansAsPointData) {
+  const Scene s(2, 35.0, true);
+  write_field_vtu_3d(path("field.vtu"), s.view());
+  const VtkFile vtk = read_vtk(path("field.vtu"));
+  const auto angle = vtk("min_angle_deg", "PointData"), energy = vtk("energy_density", "PointData");
+  ASSERT_EQ(angle.size(), std::size_t(s.mesh.num_vertices()));
+  ASSERT_EQ(energy.size(), std::size_t(s.mesh.num_vertices()));
+  for (int v = 0; v < s.mesh.num_vertices(); ++v) {
+    double sum = 0, w = 0;
+    for (int k = 0; k < s.mesh.num_facets(); ++k)
+      for (int i : s.mesh.tets[k])
+        if (i == v) {
+          sum += s.mesh.volume(k) * s.min_angle(k);
+          w += s.mesh.volume(k);
+        }
+    EXPECT_NEAR(angle[v], sum / w, 1e-9) << v;
+  }
+  EXPECT_EQ(vtk.find("min_angle_deg")->section, "CellData");
+}
+
+TEST_F(Writers3DTest, FramesVtpAreThreeSegmentsPerTetThroughItsCentroid) {
+  for (const VtkEncoding encoding : kEncodings) {
+    const Scene s(2, 35.0, true);
+    write_frames_vtp_3d(path("frames.vtp"), s.view(), encoding);
+    const VtkFile vtk = read_vtk(path("frames.vtp"));
+    const int nk = s.mesh.num_facets(), nl = 3 * nk;
+    const auto points = vtk("Points"), direction = vtk("direction", "CellData"), facet = vtk("facet");
+    const auto conn = vtk("connectivity", "Lines");
+    ASSERT_EQ(points.size(), 6u * nl);
+    ASSERT_EQ(direction.size(), std::size_t(nl));
+    ASSERT_EQ(conn.size(), 2u * nl);
+    for (int l = 0; l < nl; ++l) {
+      const int k = l / 3;
+      EXPECT_EQ(direction[l], l % 3);
+      EXPECT_EQ(facet[l], k);
+      const Vec3 a(points[6 * l], points[6 * l + 1], points[6 * l + 2]);
+      const Vec3 b(points[6 * l + 3], points[6 * l + 4], points[6 * l + 5]);
+      EXPECT_LT((0.5 * (a + b) - s.mesh.centroid(k)).norm(), 1e-12);
+      EXPECT_NEAR((b - a).norm(), 2 * frame_segment_half_length_3d(s.mesh, k), 1e-12);
+      EXPECT_LT((b - a).normalized().cross(s.field.dirs[k][l % 3]).norm(), 1e-12);
+    }
+  }
+}
+
+TEST_F(Writers3DTest, GmshOpensTheFramesAsSegmentsWithTheVectorViewsHidden) {
+  const Scene s(2, 35.0, true);
+  write_field_msh_3d(path("field.msh"), s.view());
+  write_frames_pos_3d(path("frames.pos"), s.view());
+  detail::write_frames_opt(path("field.msh.opt"), 4, 3, 3, "frames.pos");
+  EXPECT_EQ(read_text(path("field.msh")).find("InterpolationScheme"), std::string::npos);
+  GmshSession session;
+  gmsh::open(path("field.msh"));
+  EXPECT_TRUE(session.errors().empty());
+  std::vector<int> tags;
+  gmsh::view::getTags(tags);
+  ASSERT_EQ(tags.size(), 5u);
+  std::vector<double> visible;
+  for (int tag : tags) {
+    double vis = -1;
+    gmsh::option::getNumber("View[" + std::to_string(gmsh::view::getIndex(tag)) + "].Visible", vis);
+    visible.push_back(vis);
+  }
+  EXPECT_EQ(visible, (std::vector<double>{0, 0, 0, 1, 1}));
+  std::vector<std::string> types;
+  std::vector<int> counts;
+  std::vector<std::vector<double>> data;
+  gmsh::view::getListData(tags[4], types, counts, data);
+  EXPECT_EQ(types, (std::vector<std::string>{"SL"}));
+  EXPECT_EQ(counts, (std::vector<int>{3 * s.mesh.num_facets()}));
 }
 
 TEST_F(Writers3DTest, GmshFieldOpensWithFourViews) {
@@ -639,9 +723,11 @@ TEST_F(Writers3DTest, UnwritablePathThrowsOutputError) {
       EXPECT_EQ(std::string(e.what()).rfind(bad + ext + ": cannot write: ", 0), 0u) << e.what();
     }
   };
-  expect_output_error(write_field_vtu_3d, ".vtu");
-  expect_output_error(write_singular_edges_vtu_3d, ".vtu");
-  expect_output_error(write_features_vtu_3d, ".vtu");
+  expect_output_error([](const std::string& p, const FieldView3D& v) { write_field_vtu_3d(p, v); }, ".vtu");
+  expect_output_error([](const std::string& p, const FieldView3D& v) { write_singular_edges_vtu_3d(p, v); }, ".vtu");
+  expect_output_error([](const std::string& p, const FieldView3D& v) { write_features_vtu_3d(p, v); }, ".vtu");
+  expect_output_error([](const std::string& p, const FieldView3D& v) { write_frames_vtp_3d(p, v); }, ".vtp");
+  expect_output_error(write_frames_pos_3d, ".pos");
   expect_output_error(write_field_msh_3d, ".msh");
   expect_output_error(write_field_txt_3d, ".txt");
   expect_output_error([](const std::string& p, const FieldView3D& v) { render_field_png_3d(p, v); },

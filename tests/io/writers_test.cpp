@@ -10,12 +10,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "skewframe/io/field_files.h"
 #include "skewframe/io/field_outputs_2d.h"
+#include "skewframe/io/gmsh_field_writer.h"
 #include "skewframe/io/gmsh_session.h"
 #include "skewframe/io/output_error.h"
+#include "support/vtk_read.h"
 
 namespace fs = std::filesystem;
 using namespace skewframe;
+using skewframe::test::read_vtk;
+using skewframe::test::VtkFile;
 
 namespace {
 
@@ -110,86 +115,235 @@ int count(const std::string& text, const std::string& what) {
   return n;
 }
 
-// The numbers of the VTU DataArray named `name`.
-std::vector<double> vtu_array(const std::string& xml, const std::string& name) {
-  const auto at = xml.find("Name=\"" + name + "\"");
-  if (at == std::string::npos) return {};
-  const auto begin = xml.find('>', at) + 1, end = xml.find("</DataArray>", begin);
-  std::istringstream in(xml.substr(begin, end - begin));
-  std::vector<double> out;
-  for (double x; in >> x;) out.push_back(x);
-  return out;
-}
+constexpr VtkEncoding kEncodings[] = {VtkEncoding::Binary, VtkEncoding::Ascii};
 
 void expect_vec3(const std::vector<double>& data, int i, const Vec3& expected) {
   for (int k = 0; k < 3; ++k) EXPECT_DOUBLE_EQ(data[3 * i + k], expected[k]) << "item " << i;
 }
 
 TEST_F(WritersTest, VtuFieldIsWellFormedAndRoundTrips) {
-  const Scene s(6, 4, 2.0, 1.0, /*tilted=*/true);
-  const std::string file = path("field.vtu");
-  write_field_vtu_2d(file, s.view());
-  const std::string xml = read_text(file);
-  const int nv = s.mesh.num_vertices(), nf = s.mesh.num_facets();
+  for (const VtkEncoding encoding : kEncodings) {
+    SCOPED_TRACE(encoding == VtkEncoding::Binary ? "binary" : "ascii");
+    const Scene s(6, 4, 2.0, 1.0, /*tilted=*/true);
+    const std::string file = path("field.vtu");
+    write_field_vtu_2d(file, s.view(), encoding);
+    const VtkFile vtk = read_vtk(file);
+    const std::string& xml = vtk.xml;
+    const int nv = s.mesh.num_vertices(), nf = s.mesh.num_facets();
 
-  EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
-  EXPECT_NE(xml.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
-  EXPECT_NE(xml.find("NumberOfCells=\"" + std::to_string(nf) + "\""), std::string::npos);
-  EXPECT_NE(xml.find("NumberOfPoints=\"" + std::to_string(nv) + "\""), std::string::npos);
-  EXPECT_EQ(count(xml, "<DataArray"), count(xml, "</DataArray>"));
-  EXPECT_EQ(count(xml, "<VTKFile"), 1);
-  EXPECT_NE(xml.find("</VTKFile>"), std::string::npos);
+    EXPECT_EQ(xml.rfind("<?xml", 0), 0u);
+    EXPECT_NE(xml.find("<VTKFile type=\"UnstructuredGrid\""), std::string::npos);
+    EXPECT_NE(xml.find("NumberOfCells=\"" + std::to_string(nf) + "\""), std::string::npos);
+    EXPECT_NE(xml.find("NumberOfPoints=\"" + std::to_string(nv) + "\""), std::string::npos);
+    EXPECT_EQ(count(xml, "<DataArray"), count(xml, "</DataArray>"));
+    EXPECT_EQ(count(xml, "<VTKFile"), 1);
+    EXPECT_NE(xml.find("</Piece>"), std::string::npos);
 
-  const auto points = vtu_array(xml, "Points");
-  ASSERT_EQ(points.size(), 3u * nv);
-  for (int v = 0; v < nv; ++v) expect_vec3(points, v, s.mesh.plane.to3d(s.mesh.vertices[v]));
-  const auto conn = vtu_array(xml, "connectivity");
-  ASSERT_EQ(conn.size(), 3u * nf);
-  for (int t = 0; t < nf; ++t)
-    for (int k = 0; k < 3; ++k) EXPECT_EQ(conn[3 * t + k], s.mesh.triangles[t][k]);
-  const auto types = vtu_array(xml, "types");
-  ASSERT_EQ(types.size(), std::size_t(nf));
-  for (double x : types) EXPECT_EQ(x, 5);  // VTK_TRIANGLE
-  EXPECT_EQ(vtu_array(xml, "offsets").back(), 3 * nf);
+    const auto points = vtk("Points");
+    ASSERT_EQ(points.size(), 3u * nv);
+    for (int v = 0; v < nv; ++v) expect_vec3(points, v, s.mesh.plane.to3d(s.mesh.vertices[v]));
+    const auto conn = vtk("connectivity");
+    ASSERT_EQ(conn.size(), 3u * nf);
+    for (int t = 0; t < nf; ++t)
+      for (int k = 0; k < 3; ++k) EXPECT_EQ(conn[3 * t + k], s.mesh.triangles[t][k]);
+    const auto types = vtk("types");
+    ASSERT_EQ(types.size(), std::size_t(nf));
+    for (double x : types) EXPECT_EQ(x, 5);  // VTK_TRIANGLE
+    EXPECT_EQ(vtk("offsets").back(), 3 * nf);
 
-  const auto u = vtu_array(xml, "u"), v = vtu_array(xml, "v");
-  const auto angle = vtu_array(xml, "angle_deg"), energy = vtu_array(xml, "energy_density");
-  const auto fixed = vtu_array(xml, "fixed");
-  ASSERT_EQ(u.size(), 3u * nf);
-  ASSERT_EQ(v.size(), 3u * nf);
-  ASSERT_EQ(angle.size(), std::size_t(nf));
-  ASSERT_EQ(energy.size(), std::size_t(nf));
-  ASSERT_EQ(fixed.size(), std::size_t(nf));
-  for (int t = 0; t < nf; ++t) {
-    expect_vec3(u, t, s.u3(t));
-    expect_vec3(v, t, s.v3(t));
-    EXPECT_NEAR(std::hypot(u[3 * t], u[3 * t + 1], u[3 * t + 2]), 1.0, 1e-14);
-    EXPECT_DOUBLE_EQ(angle[t], s.angle(t));
-    EXPECT_GE(angle[t], 0.0);
-    EXPECT_LE(angle[t], 90.0);
-    EXPECT_DOUBLE_EQ(energy[t], s.energy[t]);
-    EXPECT_EQ(fixed[t], s.constraints.facets[t].count);
+    const auto u = vtk("u"), v = vtk("v");
+    const auto angle = vtk("angle_deg"), energy = vtk("energy_density");
+    const auto fixed = vtk("fixed");
+    ASSERT_EQ(u.size(), 3u * nf);
+    ASSERT_EQ(v.size(), 3u * nf);
+    ASSERT_EQ(angle.size(), std::size_t(nf));
+    ASSERT_EQ(energy.size(), std::size_t(nf));
+    ASSERT_EQ(fixed.size(), std::size_t(nf));
+    for (int t = 0; t < nf; ++t) {
+      expect_vec3(u, t, s.u3(t));
+      expect_vec3(v, t, s.v3(t));
+      EXPECT_NEAR(std::hypot(u[3 * t], u[3 * t + 1], u[3 * t + 2]), 1.0, 1e-14);
+      EXPECT_DOUBLE_EQ(angle[t], s.angle(t));
+      EXPECT_GE(angle[t], 0.0);
+      EXPECT_LE(angle[t], 90.0);
+      EXPECT_DOUBLE_EQ(energy[t], s.energy[t]);
+      EXPECT_EQ(fixed[t], s.constraints.facets[t].count);
+    }
   }
 }
 
 TEST_F(WritersTest, VtuSingularitiesAreVertexCells) {
+  for (const VtkEncoding encoding : kEncodings) {
+    SCOPED_TRACE(encoding == VtkEncoding::Binary ? "binary" : "ascii");
+    const Scene s(6, 4, 2.0, 1.0, /*tilted=*/true);
+    const std::string file = path("sing.vtu");
+    write_singularities_vtu_2d(file, s.view(), encoding);
+    const VtkFile vtk = read_vtk(file);
+    const std::string& xml = vtk.xml;
+    EXPECT_NE(xml.find("NumberOfPoints=\"2\" NumberOfCells=\"2\""), std::string::npos);
+    EXPECT_EQ(count(xml, "<DataArray"), count(xml, "</DataArray>"));
+    const auto points = vtk("Points"), index = vtk("index");
+    const auto vertex = vtk("vertex"), types = vtk("types");
+    ASSERT_EQ(points.size(), 6u);
+    ASSERT_EQ(index.size(), 2u);
+    ASSERT_EQ(vertex.size(), 2u);
+    ASSERT_EQ(types.size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      expect_vec3(points, i, s.mesh.plane.to3d(s.singularities[i].position));
+      EXPECT_EQ(index[i], s.singularities[i].index);
+      EXPECT_EQ(vertex[i], s.singularities[i].vertex);
+      EXPECT_EQ(types[i], 1);  // VTK_VERTEX
+    }
+  }
+}
+
+TEST_F(WritersTest, VtuFieldHasVertexMeansAsPointData) {
+  const Scene s(6, 4, 2.0, 1.0, /*tilted=*/false);
+  const std::string file = path("field.vtu");
+  write_field_vtu_2d(file, s.view());
+  const VtkFile vtk = read_vtk(file);
+  const int nv = s.mesh.num_vertices();
+  const auto angle = vtk("angle_deg", "PointData"), energy = vtk("energy_density", "PointData");
+  const auto index = vtk("singularity_index", "PointData");
+  ASSERT_EQ(angle.size(), std::size_t(nv));
+  ASSERT_EQ(energy.size(), std::size_t(nv));
+  ASSERT_EQ(index.size(), std::size_t(nv));
+  for (int v = 0; v < nv; ++v) {
+    double sum = 0, esum = 0, w = 0;
+    for (int t = 0; t < s.mesh.num_facets(); ++t)
+      for (int k : s.mesh.triangles[t])
+        if (k == v) {
+          sum += s.mesh.area(t) * s.angle(t);
+          esum += s.mesh.area(t) * s.energy[t];
+          w += s.mesh.area(t);
+        }
+    EXPECT_NEAR(angle[v], sum / w, 1e-12) << v;
+    EXPECT_NEAR(energy[v], esum / w, 1e-12) << v;
+    double expected = 0;
+    for (const Singularity2D& sg : s.singularities)
+      if (sg.vertex == v) expected = sg.index;
+    EXPECT_EQ(index[v], expected) << v;
+  }
+  // The cell data are still the first arrays of those names.
+  EXPECT_EQ(vtk.find("angle_deg")->section, "CellData");
+}
+
+TEST_F(WritersTest, BinaryVtuIsCompressedAndSmallerThanText) {
+  const Scene s(40, 30, 2.0, 1.0, /*tilted=*/true);
+  write_field_vtu_2d(path("b.vtu"), s.view(), VtkEncoding::Binary);
+  write_field_vtu_2d(path("a.vtu"), s.view(), VtkEncoding::Ascii);
+  const std::string binary = read_text(path("b.vtu")), text = read_text(path("a.vtu"));
+  EXPECT_NE(binary.find("format=\"appended\""), std::string::npos);
+  EXPECT_EQ(binary.find("format=\"ascii\""), std::string::npos);
+  EXPECT_EQ(text.find("format=\"appended\""), std::string::npos);
+  EXPECT_LT(binary.size() * 2, text.size());
+  EXPECT_EQ(binary.substr(binary.size() - 11), "</VTKFile>\n");
+  // Both decode to the same numbers.
+  const VtkFile b = read_vtk(path("b.vtu")), a = read_vtk(path("a.vtu"));
+  ASSERT_EQ(a.arrays.size(), b.arrays.size());
+  for (std::size_t i = 0; i < a.arrays.size(); ++i) {
+    EXPECT_EQ(a.arrays[i].name, b.arrays[i].name);
+    EXPECT_EQ(a.arrays[i].values, b.arrays[i].values) << a.arrays[i].name;
+  }
+}
+
+TEST_F(WritersTest, FramesVtpAreSegmentsThroughTheCentroids) {
+  for (const VtkEncoding encoding : kEncodings) {
+    const Scene s(6, 4, 2.0, 1.0, /*tilted=*/true);
+    const std::string file = path("frames.vtp");
+    write_frames_vtp_2d(file, s.view(), encoding);
+    const VtkFile vtk = read_vtk(file);
+    const int nf = s.mesh.num_facets(), nl = 2 * nf;
+    EXPECT_NE(vtk.xml.find("<VTKFile type=\"PolyData\""), std::string::npos);
+    EXPECT_NE(vtk.xml.find("NumberOfPoints=\"" + std::to_string(2 * nl) + "\" NumberOfVerts=\"0\" NumberOfLines=\"" +
+                           std::to_string(nl) + "\""),
+              std::string::npos);
+    const auto points = vtk("Points"), conn = vtk("connectivity", "Lines"), offsets = vtk("offsets", "Lines");
+    const auto direction = vtk("direction", "CellData"), facet = vtk("facet"), angle = vtk("angle_deg");
+    const auto vec = vtk("vector"), pdir = vtk("direction", "PointData"), fixed = vtk("fixed");
+    ASSERT_EQ(points.size(), 6u * nl);
+    ASSERT_EQ(conn.size(), 2u * nl);
+    ASSERT_EQ(offsets.size(), std::size_t(nl));
+    ASSERT_EQ(direction.size(), std::size_t(nl));
+    ASSERT_EQ(vec.size(), 3u * nl);
+    ASSERT_EQ(pdir.size(), 2u * nl);
+    for (int l = 0; l < nl; ++l) {
+      const int t = l / 2;
+      EXPECT_EQ(conn[2 * l], 2 * l);
+      EXPECT_EQ(conn[2 * l + 1], 2 * l + 1);
+      EXPECT_EQ(offsets[l], 2 * (l + 1));
+      EXPECT_EQ(direction[l], l % 2);
+      EXPECT_EQ(pdir[2 * l], l % 2);
+      EXPECT_EQ(facet[l], t);
+      EXPECT_DOUBLE_EQ(angle[l], s.angle(t));
+      EXPECT_EQ(fixed[l], s.constraints.facets[t].count);
+      const Vec3 a(points[6 * l], points[6 * l + 1], points[6 * l + 2]);
+      const Vec3 b(points[6 * l + 3], points[6 * l + 4], points[6 * l + 5]);
+      const Vec3 c = s.mesh.plane.to3d(s.mesh.centroid(t));
+      EXPECT_LT((0.5 * (a + b) - c).norm(), 1e-12);  // through the centroid, both ways
+      EXPECT_NEAR((b - a).norm(), 2 * frame_segment_half_length_2d(s.mesh, t), 1e-12);
+      const Vec3 d = l % 2 == 0 ? s.u3(t) : s.v3(t);
+      EXPECT_LT((b - a).normalized().cross(d).norm(), 1e-12);
+      EXPECT_LT((Vec3(vec[3 * l], vec[3 * l + 1], vec[3 * l + 2]) - d).norm(), 1e-15);
+    }
+  }
+}
+
+TEST_F(WritersTest, PvdListsTheDataSetsAsParts) {
+  write_pvd(path("result.pvd"), {{"field", "field.vtu"}, {"frames", "frames.vtp"}, {"a&b", "x\".vtu"}});
+  const std::string text = read_text(path("result.pvd"));
+  EXPECT_EQ(text.rfind("<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\"", 0), 0u);
+  EXPECT_NE(text.find("<DataSet timestep=\"0\" part=\"0\" name=\"field\" file=\"field.vtu\"/>"), std::string::npos);
+  EXPECT_NE(text.find("<DataSet timestep=\"0\" part=\"1\" name=\"frames\" file=\"frames.vtp\"/>"), std::string::npos);
+  EXPECT_NE(text.find("name=\"a&amp;b\" file=\"x&quot;.vtu\""), std::string::npos);
+  EXPECT_NE(text.find("</Collection>\n</VTKFile>\n"), std::string::npos);
+}
+
+TEST_F(WritersTest, GmshOpensTheFramesAsSegmentsWithTheVectorViewsHidden) {
   const Scene s(6, 4, 2.0, 1.0, /*tilted=*/true);
-  const std::string file = path("sing.vtu");
-  write_singularities_vtu_2d(file, s.view());
-  const std::string xml = read_text(file);
-  EXPECT_NE(xml.find("NumberOfPoints=\"2\" NumberOfCells=\"2\""), std::string::npos);
-  EXPECT_EQ(count(xml, "<DataArray"), count(xml, "</DataArray>"));
-  const auto points = vtu_array(xml, "Points"), index = vtu_array(xml, "index");
-  const auto vertex = vtu_array(xml, "vertex"), types = vtu_array(xml, "types");
-  ASSERT_EQ(points.size(), 6u);
-  ASSERT_EQ(index.size(), 2u);
-  ASSERT_EQ(vertex.size(), 2u);
-  ASSERT_EQ(types.size(), 2u);
-  for (int i = 0; i < 2; ++i) {
-    expect_vec3(points, i, s.mesh.plane.to3d(s.singularities[i].position));
-    EXPECT_EQ(index[i], s.singularities[i].index);
-    EXPECT_EQ(vertex[i], s.singularities[i].vertex);
-    EXPECT_EQ(types[i], 1);  // VTK_VERTEX
+  write_field_msh_2d(path("field.msh"), s.view());
+  write_frames_pos_2d(path("frames.pos"), s.view());
+  detail::write_frames_opt(path("field.msh.opt"), 3, 2, 2, "frames.pos");
+  const std::string msh = read_text(path("field.msh"));
+  EXPECT_EQ(msh.find("InterpolationScheme"), std::string::npos);
+  EXPECT_EQ(msh.find("INTERPOLATION_SCHEME"), std::string::npos);
+  const std::string pos = read_text(path("frames.pos"));
+  EXPECT_EQ(count(pos, "SL("), 2 * s.mesh.num_facets());
+
+  GmshSession session;
+  gmsh::open(path("field.msh"));  // gmsh merges field.msh.opt, which merges frames.pos
+  EXPECT_TRUE(session.errors().empty()) << session.errors().front();
+  std::vector<int> tags;
+  gmsh::view::getTags(tags);
+  ASSERT_EQ(tags.size(), 4u);
+  std::vector<std::string> names;
+  std::vector<double> visible;
+  for (int tag : tags) {
+    const std::string v = "View[" + std::to_string(gmsh::view::getIndex(tag)) + "]";
+    std::string name;
+    double vis = -1;
+    gmsh::option::getString(v + ".Name", name);
+    gmsh::option::getNumber(v + ".Visible", vis);
+    names.push_back(name);
+    visible.push_back(vis);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"u", "v", "angle_deg", "frames"}));
+  EXPECT_EQ(visible, (std::vector<double>{0, 0, 1, 1}));
+  // The frames view: two scalar lines per triangle (SL: 6 coordinates x1 x2 y1 y2 z1 z2,
+  // then the two values), each through its triangle's centroid.
+  std::vector<std::string> types;
+  std::vector<int> counts;
+  std::vector<std::vector<double>> data;
+  gmsh::view::getListData(tags[3], types, counts, data);
+  ASSERT_EQ(types, (std::vector<std::string>{"SL"}));
+  ASSERT_EQ(counts, (std::vector<int>{2 * s.mesh.num_facets()}));
+  ASSERT_EQ(data[0].size(), 8u * counts[0]);
+  for (int l = 0; l < counts[0]; ++l) {
+    const double* x = &data[0][8 * l];
+    const Vec3 mid(0.5 * (x[0] + x[1]), 0.5 * (x[2] + x[3]), 0.5 * (x[4] + x[5]));
+    EXPECT_LT((mid - s.mesh.plane.to3d(s.mesh.centroid(l / 2))).norm(), 1e-7) << l;
+    EXPECT_EQ(x[6], l % 2);
+    EXPECT_EQ(x[7], l % 2);
   }
 }
 
@@ -206,10 +360,6 @@ TEST_F(WritersTest, GmshFieldOpensWithThreeViews) {
   EXPECT_EQ(text.rfind("$MeshFormat\n4.1 0", 0), 0u);
   EXPECT_EQ(count(text, "$Nodes"), 1);  // the mesh is written once
   EXPECT_EQ(count(text, "$ElementData"), 3);
-  // Element data are constant per element: no interpolation scheme (gmsh's view writer
-  // added a P1 one, tagged "INTERPOLATION_SCHEME").
-  EXPECT_EQ(text.find("InterpolationScheme"), std::string::npos);
-  EXPECT_EQ(text.find("INTERPOLATION_SCHEME"), std::string::npos);
 
   GmshSession session;
   gmsh::open(file);
@@ -412,8 +562,10 @@ TEST_F(WritersTest, UnwritablePathThrowsOutputError) {
       EXPECT_EQ(std::string(e.what()).rfind(bad + ext + ": cannot write: ", 0), 0u) << e.what();
     }
   };
-  expect_output_error(write_field_vtu_2d, ".vtu");
-  expect_output_error(write_singularities_vtu_2d, ".vtu");
+  expect_output_error([](const std::string& p, const FieldView2D& v) { write_field_vtu_2d(p, v); }, ".vtu");
+  expect_output_error([](const std::string& p, const FieldView2D& v) { write_singularities_vtu_2d(p, v); }, ".vtu");
+  expect_output_error([](const std::string& p, const FieldView2D& v) { write_frames_vtp_2d(p, v); }, ".vtp");
+  expect_output_error(write_frames_pos_2d, ".pos");
   expect_output_error(write_field_msh_2d, ".msh");
   expect_output_error(write_field_txt_2d, ".txt");
   expect_output_error([](const std::string& p, const FieldView2D& v) { render_field_png_2d(p, v); },

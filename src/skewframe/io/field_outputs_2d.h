@@ -8,6 +8,7 @@
 #include "skewframe/analysis/singularities_2d.h"
 #include "skewframe/field/constraints_2d.h"
 #include "skewframe/field/frame_field_2d.h"
+#include "skewframe/io/vtk_encoding.h"
 #include "skewframe/mesh/tri_mesh.h"
 #include "skewframe/mesh/tri_topology.h"
 
@@ -23,16 +24,32 @@ struct FieldView2D {
   // (empty constraints.facets / energy_density are written as zeros)
 };
 
-// VTK XML unstructured grid (ASCII): triangles in 3D (mesh.plane.to3d) with cell data
-// u, v (3D unit vectors), angle_deg (acute angle between them), energy_density,
-// fixed (number of fixed directions).
-void write_field_vtu_2d(const std::string& path, const FieldView2D& view);
-// Singularities as VTK vertices with point data `index`.
-void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view);
+// VTK XML unstructured grid (binary by default, see VtkEncoding): triangles in 3D
+// (mesh.plane.to3d) with cell data u, v (3D unit vectors), angle_deg (acute angle
+// between them), energy_density, fixed (number of fixed directions), and point data
+// angle_deg, energy_density (area-weighted means of the triangles around each vertex)
+// and singularity_index (the index at singular vertices, 0 elsewhere).
+void write_field_vtu_2d(const std::string& path, const FieldView2D& view,
+                        VtkEncoding encoding = VtkEncoding::Binary);
+// Singularities as VTK vertices with point data `index`, `vertex`, `boundary`.
+void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view,
+                                VtkEncoding encoding = VtkEncoding::Binary);
 // Boundary edges as VTK lines (cell data kind = 1) and sharp corners as vertices (kind 2).
-void write_features_vtu_2d(const std::string& path, const FieldView2D& view);
+void write_features_vtu_2d(const std::string& path, const FieldView2D& view,
+                           VtkEncoding encoding = VtkEncoding::Binary);
+// The frames as VTK polydata lines (frames.vtp), shown as they are with no filter: line
+// 2t + i is direction i (0 u, 1 v) of triangle t, a segment through its centroid of
+// half-length frame_segment_half_length_2d in both directions (the frame is sign-free),
+// with cell data direction, facet, angle_deg, fixed, vector (the unit direction) and
+// point data direction.
+void write_frames_vtp_2d(const std::string& path, const FieldView2D& view,
+                         VtkEncoding encoding = VtkEncoding::Binary);
+// 0.3 x the mean edge length of triangle t.
+double frame_segment_half_length_2d(const TriMesh2D& mesh, int t);
 // gmsh .msh (4.1) with the mesh and element data views u, v, angle_deg.
 void write_field_msh_2d(const std::string& path, const FieldView2D& view);
+// The same segments as frames.vtp as a gmsh list-based view "frames" (frames.pos).
+void write_frames_pos_2d(const std::string& path, const FieldView2D& view);
 // Plain text, one line per facet (format in README "File formats").
 void write_field_txt_2d(const std::string& path, const FieldView2D& view);
 

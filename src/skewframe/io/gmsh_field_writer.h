@@ -29,4 +29,18 @@ struct MshField {
 
 void write_field_msh(const std::string& path, const MshField& field);
 
+// The frames for gmsh: a list-based view "frames" (`View "frames" { SL(...){d, d}; }`)
+// with one line segment per direction of each facet, through its centroid (both signs),
+// valued by the direction index d (0 u, 1 v, 2 w); and the option file that gmsh merges
+// after opening `msh_name` (it reads MSH_NAME.opt by itself): it hides the
+// `vector_views` vector views of the .msh (the first ones; one-sided arrows), merges
+// the frames file and sets its display. `segments`: per line, the two ends and d.
+struct FrameSegment {
+  double a[3], b[3];
+  int direction;
+};
+void write_frames_pos(const std::string& path, const std::vector<FrameSegment>& segments);
+void write_frames_opt(const std::string& path, int msh_views, int vector_views, int directions,
+                      const std::string& pos_name);
+
 }  // namespace skewframe::detail

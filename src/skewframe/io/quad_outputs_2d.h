@@ -1,12 +1,13 @@
 // Writers of a 2D quad mesh (skewframe quad): Wavefront OBJ, gmsh .msh (4.1, quads with a
-// scaled-Jacobian view), ParaView VTU (quads with cell data scaled_jacobian and point
-// data valence / boundary), and a PNG of the quad mesh over the domain (one panel, or
+// scaled-Jacobian view), ParaView VTU (binary or text, VtkEncoding; quads with cell data
+// scaled_jacobian and point data valence / boundary), and a PNG of the quad mesh over the domain (one panel, or
 // several side by side for comparisons). Coordinates are written back to 3D through the
 // mesh's plane frame. All throw OutputError when a file cannot be written.
 #pragma once
 #include <string>
 #include <vector>
 
+#include "skewframe/io/vtk_encoding.h"
 #include "skewframe/meshing/quad_mesh.h"
 #include "skewframe/mesh/tri_mesh.h"
 #include "skewframe/mesh/tri_topology.h"
@@ -15,7 +16,8 @@ namespace skewframe {
 
 void write_quad_obj(const std::string& path, const QuadMesh2D& quads);
 void write_quad_msh(const std::string& path, const QuadMesh2D& quads);
-void write_quad_vtu(const std::string& path, const QuadMesh2D& quads);
+void write_quad_vtu(const std::string& path, const QuadMesh2D& quads,
+                    VtkEncoding encoding = VtkEncoding::Binary);
 
 struct QuadPanel {
   const QuadMesh2D* quads = nullptr;

@@ -5,7 +5,7 @@
 #include "skewframe/io/gmsh_field_writer.h"
 #include "skewframe/io/output_error.h"
 #include "skewframe/io/quad_outputs_2d.h"
-#include "skewframe/io/vtu_writer.h"
+#include "skewframe/io/vtk_xml.h"
 #include "skewframe/meshing/quad_quality.h"
 
 namespace skewframe {
@@ -62,24 +62,20 @@ void write_quad_msh(const std::string& path, const QuadMesh2D& Q) {
   detail::write_field_msh(path, msh);
 }
 
-void write_quad_vtu(const std::string& path, const QuadMesh2D& Q) {
-  std::ofstream out = open_output_file(path);
-  out.precision(17);
+void write_quad_vtu(const std::string& path, const QuadMesh2D& Q, VtkEncoding encoding) {
+  using namespace vtk;
   const int nv = Q.num_vertices(), nq = Q.num_quads();
-  vtu::write_header(out, nv, nq);
   const auto val = quad_valences(Q);
   const auto bnd = quad_boundary_vertices(Q);
-  out << "      <PointData>\n";
-  vtu::write_scalars(out, "Int32", "valence", nv, [&](int i) { return val[i]; });
-  vtu::write_scalars(out, "UInt8", "boundary", nv, [&](int i) { return int(bnd[i]); });
-  out << "      </PointData>\n      <CellData>\n";
-  vtu::write_scalars(out, "Float64", "scaled_jacobian", nq, [&](int i) { return quad_sj(Q, i); });
-  out << "      </CellData>\n      <Points>\n";
-  vtu::write_vectors(out, "Points", nv, [&](int i) { return Q.plane.to3d(Q.vertices[i]); });
-  out << "      </Points>\n";
-  vtu::write_cells(out, nq, 4, 9 /* VTK_QUAD */, [&](int c, int k) { return Q.quads[c][k]; });
-  vtu::write_footer(out);
-  close_output_file(out, path);
+  Document doc("UnstructuredGrid", {{"NumberOfPoints", nv}, {"NumberOfCells", nq}});
+  doc.section("PointData");
+  doc.add(scalars(Type::Int32, "valence", nv, [&](int i) { return val[i]; }));
+  doc.add(scalars(Type::UInt8, "boundary", nv, [&](int i) { return int(bnd[i]); }));
+  doc.section("CellData");
+  doc.add(scalars(Type::Float64, "scaled_jacobian", nq, [&](int i) { return quad_sj(Q, i); }));
+  add_points(doc, nv, [&](int i) { return Q.plane.to3d(Q.vertices[i]); });
+  add_cells(doc, nq, 4, kQuad, [&](int c, int k) { return Q.quads[c][k]; });
+  doc.write(path, encoding);
 }
 
 }  // namespace skewframe

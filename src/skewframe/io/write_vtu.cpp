@@ -1,13 +1,17 @@
-// VTK XML UnstructuredGrid writers (ASCII, readable by ParaView): the field as triangle
-// cells with cell data, and the singularities as vertex cells with point data.
+// VTK XML writers of a 2D field result (binary or text, see vtk_xml.h), readable by
+// ParaView: the field as triangle cells with cell data and vertex averages as point
+// data, the singularities as vertex cells with point data, the boundary features, and
+// the frames as line segments (frames.vtp).
+#include <cmath>
+
 #include "skewframe/core/errors.h"
 #include "skewframe/io/field_outputs_2d.h"
 #include "skewframe/io/output_error.h"
-#include "skewframe/io/vtu_writer.h"
+#include "skewframe/io/vtk_xml.h"
 
 namespace skewframe {
 
-using namespace vtu;
+using namespace vtk;
 
 namespace {
 
@@ -20,102 +24,127 @@ void check_sizes(const FieldView2D& view) {
                   static_cast<int>(view.energy_density.size()) == nf);
 }
 
+double angle_of(const FieldView2D& view, int t) {
+  return rad2deg(frame_acute_angle(view.field.ub[t], view.field.vb[t]));
+}
+double energy_of(const FieldView2D& view, int t) {
+  return view.energy_density.empty() ? 0.0 : view.energy_density[t];
+}
+int fixed_of(const FieldView2D& view, int t) {
+  return view.constraints.facets.empty() ? 0 : view.constraints.facets[t].count;
+}
+
+// Area-weighted mean over the triangles around each vertex of a per-triangle value.
+template <class ValueOf>
+std::vector<double> vertex_means(const TriMesh2D& mesh, ValueOf value_of) {
+  std::vector<double> sum(mesh.num_vertices(), 0.0), weight(mesh.num_vertices(), 0.0);
+  for (int t = 0; t < mesh.num_facets(); ++t) {
+    const double a = mesh.area(t), x = value_of(t);
+    for (int v : mesh.triangles[t]) {
+      sum[v] += a * x;
+      weight[v] += a;
+    }
+  }
+  for (int v = 0; v < mesh.num_vertices(); ++v) sum[v] = weight[v] > 0 ? sum[v] / weight[v] : 0.0;
+  return sum;
+}
+
 }  // namespace
 
-void write_field_vtu_2d(const std::string& path, const FieldView2D& view) {
+double frame_segment_half_length_2d(const TriMesh2D& mesh, int t) {
+  const Tri& f = mesh.triangles[t];
+  double sum = 0;
+  for (int k = 0; k < 3; ++k) sum += (mesh.vertices[f[k]] - mesh.vertices[f[(k + 1) % 3]]).norm();
+  return 0.3 * sum / 3;
+}
+
+void write_field_vtu_2d(const std::string& path, const FieldView2D& view, VtkEncoding encoding) {
   check_sizes(view);
   const TriMesh2D& mesh = view.mesh;
   const int nv = mesh.num_vertices(), nf = mesh.num_facets();
-  std::ofstream out = open_output_file(path);
-  out.precision(17);
+  Document doc("UnstructuredGrid", {{"NumberOfPoints", nv}, {"NumberOfCells", nf}});
+  add_points(doc, nv, [&](int v) { return mesh.plane.to3d(mesh.vertices[v]); });
+  add_cells(doc, nf, 3, kTriangle, [&](int t, int k) { return mesh.triangles[t][k]; });
 
-  write_header(out, nv, nf);
-  out << "      <Points>\n";
-  open_array(out, "Float64", "Points", 3);
-  for (const Vec2& p : mesh.vertices) write_vec3(out, mesh.plane.to3d(p));
-  close_array(out);
-  out << "      </Points>\n";
-  write_cells(out, nf, 3, kTriangle, [&](int t, int k) { return mesh.triangles[t][k]; });
+  doc.section("CellData", "Vectors=\"u\" Scalars=\"angle_deg\"");
+  doc.add(vectors("u", nf, [&](int t) { return mesh.plane.dir3d(line_direction(view.field.ub[t])); }));
+  doc.add(vectors("v", nf, [&](int t) { return mesh.plane.dir3d(line_direction(view.field.vb[t])); }));
+  doc.add(scalars(Type::Float64, "angle_deg", nf, [&](int t) { return angle_of(view, t); }));
+  doc.add(scalars(Type::Float64, "energy_density", nf, [&](int t) { return energy_of(view, t); }));
+  doc.add(scalars(Type::Int32, "fixed", nf, [&](int t) { return fixed_of(view, t); }));
 
-  out << "      <CellData Vectors=\"u\" Scalars=\"angle_deg\">\n";
-  open_array(out, "Float64", "u", 3);
-  for (int t = 0; t < nf; ++t) write_vec3(out, mesh.plane.dir3d(line_direction(view.field.ub[t])));
-  close_array(out);
-  open_array(out, "Float64", "v", 3);
-  for (int t = 0; t < nf; ++t) write_vec3(out, mesh.plane.dir3d(line_direction(view.field.vb[t])));
-  close_array(out);
-  open_array(out, "Float64", "angle_deg", 1);
-  for (int t = 0; t < nf; ++t)
-    out << "          " << rad2deg(frame_acute_angle(view.field.ub[t], view.field.vb[t])) << '\n';
-  close_array(out);
-  open_array(out, "Float64", "energy_density", 1);
-  for (int t = 0; t < nf; ++t)
-    out << "          " << (view.energy_density.empty() ? 0.0 : view.energy_density[t]) << '\n';
-  close_array(out);
-  open_array(out, "Int32", "fixed", 1);
-  for (int t = 0; t < nf; ++t)
-    out << "          " << (view.constraints.facets.empty() ? 0 : view.constraints.facets[t].count)
-        << '\n';
-  close_array(out);
-  out << "      </CellData>\n";
-  write_footer(out);
-  close_output_file(out, path);
+  // Point data for the filters that need it (contours, warps, smooth colouring).
+  const std::vector<double> angle = vertex_means(mesh, [&](int t) { return angle_of(view, t); });
+  const std::vector<double> energy = vertex_means(mesh, [&](int t) { return energy_of(view, t); });
+  std::vector<double> index(nv, 0.0);
+  for (const Singularity2D& s : view.singularities)
+    if (s.vertex >= 0 && s.vertex < nv) index[s.vertex] = s.index;
+  doc.section("PointData", "Scalars=\"angle_deg\"");
+  doc.add(scalars(Type::Float64, "angle_deg", nv, [&](int v) { return angle[v]; }));
+  doc.add(scalars(Type::Float64, "energy_density", nv, [&](int v) { return energy[v]; }));
+  doc.add(scalars(Type::Float64, "singularity_index", nv, [&](int v) { return index[v]; }));
+  doc.write(path, encoding);
 }
 
-void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view) {
+void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view, VtkEncoding encoding) {
   const TriMesh2D& mesh = view.mesh;
   const auto& sings = view.singularities;
   const int n = static_cast<int>(sings.size());
-  std::ofstream out = open_output_file(path);
-  out.precision(17);
-
-  write_header(out, n, n);
-  out << "      <Points>\n";
-  open_array(out, "Float64", "Points", 3);
-  for (const Singularity2D& s : sings) write_vec3(out, mesh.plane.to3d(s.position));
-  close_array(out);
-  out << "      </Points>\n";
-  write_cells(out, n, 1, kVertex, [](int c, int) { return c; });
-
-  out << "      <PointData Scalars=\"index\">\n";
-  open_array(out, "Float64", "index", 1);
-  for (const Singularity2D& s : sings) out << "          " << s.index << '\n';
-  close_array(out);
-  open_array(out, "Int64", "vertex", 1);
-  for (const Singularity2D& s : sings) out << "          " << s.vertex << '\n';
-  close_array(out);
-  open_array(out, "Int32", "boundary", 1);
-  for (const Singularity2D& s : sings) out << "          " << (s.boundary ? 1 : 0) << '\n';
-  close_array(out);
-  out << "      </PointData>\n";
-  write_footer(out);
-  close_output_file(out, path);
+  Document doc("UnstructuredGrid", {{"NumberOfPoints", n}, {"NumberOfCells", n}});
+  add_points(doc, n, [&](int i) { return mesh.plane.to3d(sings[i].position); });
+  add_cells(doc, n, 1, kVertex, [](int c, int) { return c; });
+  doc.section("PointData", "Scalars=\"index\"");
+  doc.add(scalars(Type::Float64, "index", n, [&](int i) { return sings[i].index; }));
+  doc.add(scalars(Type::Int64, "vertex", n, [&](int i) { return sings[i].vertex; }));
+  doc.add(scalars(Type::Int32, "boundary", n, [&](int i) { return sings[i].boundary ? 1 : 0; }));
+  doc.write(path, encoding);
 }
 
-void write_features_vtu_2d(const std::string& path, const FieldView2D& view) {
+void write_features_vtu_2d(const std::string& path, const FieldView2D& view, VtkEncoding encoding) {
   // Points: the mesh vertices (simple, and ids stay the mesh's); cells: the boundary
   // edges as lines (kind 1), then the sharp corners as vertices (kind 2).
   const TriMesh2D& mesh = view.mesh;
   const auto& bnd = view.topo.boundary_edges;
   const auto& corners = view.constraints.corner_vertices;
   const int nl = static_cast<int>(bnd.size()), nc = static_cast<int>(corners.size());
-  std::ofstream out = open_output_file(path);
-  out.precision(17);
-  write_header(out, mesh.num_vertices(), nl + nc);
-  out << "      <Points>\n";
-  open_array(out, "Float64", "Points", 3);
-  for (const Vec2& p : mesh.vertices) write_vec3(out, mesh.plane.to3d(p));
-  close_array(out);
-  out << "      </Points>\n";
-  write_cells(
-      out, nl + nc, [&](int c) { return c < nl ? 2 : 1; },
-      [&](int c) { return c < nl ? kLine : kVertex; },
+  Document doc("UnstructuredGrid", {{"NumberOfPoints", mesh.num_vertices()}, {"NumberOfCells", nl + nc}});
+  add_points(doc, mesh.num_vertices(), [&](int v) { return mesh.plane.to3d(mesh.vertices[v]); });
+  add_cells(
+      doc, nl + nc, [&](int c) { return c < nl ? 2 : 1; }, [&](int c) { return c < nl ? kLine : kVertex; },
       [&](int c, int k) { return c < nl ? view.topo.edges[bnd[c]][k] : corners[c - nl]; });
-  out << "      <CellData Scalars=\"kind\">\n";
-  write_scalars(out, "Int32", "kind", nl + nc, [&](int c) { return c < nl ? 1 : 2; });
-  out << "      </CellData>\n";
-  write_footer(out);
-  close_output_file(out, path);
+  doc.section("CellData", "Scalars=\"kind\"");
+  doc.add(scalars(Type::Int32, "kind", nl + nc, [&](int c) { return c < nl ? 1 : 2; }));
+  doc.write(path, encoding);
+}
+
+void write_frames_vtp_2d(const std::string& path, const FieldView2D& view, VtkEncoding encoding) {
+  check_sizes(view);
+  const TriMesh2D& mesh = view.mesh;
+  const int nf = mesh.num_facets(), nl = 2 * nf;
+  // Line 2t + i is direction i (0: u, 1: v) of triangle t, points 2l and 2l + 1 its ends.
+  auto dir_of = [&](int l) {
+    const Vec2& xb = l % 2 == 0 ? view.field.ub[l / 2] : view.field.vb[l / 2];
+    return line_direction(xb);
+  };
+  Document doc("PolyData", {{"NumberOfPoints", 2 * nl}, {"NumberOfVerts", 0}, {"NumberOfLines", nl},
+                            {"NumberOfStrips", 0}, {"NumberOfPolys", 0}});
+  add_points(doc, 2 * nl, [&](int p) {
+    const int l = p / 2, t = l / 2;
+    const double h = frame_segment_half_length_2d(mesh, t);
+    const Vec2 end = mesh.centroid(t) + (p % 2 == 0 ? -h : h) * dir_of(l);
+    return mesh.plane.to3d(end);
+  });
+  doc.section("Lines");
+  add_connectivity(doc, nl, [](int) { return 2; }, [](int l, int k) { return 2 * l + k; });
+  doc.section("CellData", "Scalars=\"direction\"");
+  doc.add(scalars(Type::Int32, "direction", nl, [](int l) { return l % 2; }));
+  doc.add(scalars(Type::Int64, "facet", nl, [](int l) { return l / 2; }));
+  doc.add(scalars(Type::Float64, "angle_deg", nl, [&](int l) { return angle_of(view, l / 2); }));
+  doc.add(scalars(Type::Int32, "fixed", nl, [&](int l) { return fixed_of(view, l / 2); }));
+  doc.add(vectors("vector", nl, [&](int l) { return mesh.plane.dir3d(dir_of(l)); }));
+  doc.section("PointData", "Scalars=\"direction\"");
+  doc.add(scalars(Type::Int32, "direction", 2 * nl, [](int p) { return (p / 2) % 2; }));
+  doc.write(path, encoding);
 }
 
 }  // namespace skewframe
