@@ -8,6 +8,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# The Python module (python/) links the static library into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(SKEWFRAME_BUILD_TESTS "Build the GoogleTest suite" ON)
 # scripts/sanitize: every target with AddressSanitizer + UndefinedBehaviorSanitizer
@@ -63,6 +65,13 @@ if(SKEWFRAME_BUILD_TESTS AND NOT SKEWFRAME_FUZZ)
   add_subdirectory(tests)
 endif()
 
+# The Python module `skewframe` (pybind11, numpy): built into build/python/skewframe/
+# when pybind11 is found; not with the sanitizers or the fuzzers (an instrumented
+# module does not load into an uninstrumented interpreter).
+option(SKEWFRAME_PYTHON "Build the Python module (python/)" ON)
+if(SKEWFRAME_PYTHON AND NOT SKEWFRAME_FUZZ AND NOT SKEWFRAME_SANITIZE)
+  add_subdirectory(python)
+endif()
 if(SKEWFRAME_FUZZ)
   add_subdirectory(fuzz)
 else()
