@@ -36,4 +36,10 @@ if(SKEWFRAME_BUILD_TESTS)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python_tests PROPERTIES TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${SKEWFRAME_PYTHON_DIR};SKEWFRAME_CLI=$<TARGET_FILE:skewframe>;SKEWFRAME_SOURCE_DIR=${PROJECT_SOURCE_DIR};MPLBACKEND=Agg")
+  # The example of examples/ runs as the README shows it.
+  add_test(NAME python_example
+           COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/step_field.py ${CMAKE_CURRENT_BINARY_DIR}/example_out
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(python_example PROPERTIES TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${SKEWFRAME_PYTHON_DIR};MPLBACKEND=Agg")
 endif()
