@@ -8,6 +8,8 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+# The Python module (python/) links the static library into a shared object.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 option(SKEWFRAME_BUILD_TESTS "Build the GoogleTest suite" ON)
 # scripts/sanitize: every target with AddressSanitizer + UndefinedBehaviorSanitizer
@@ -38,11 +40,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(OpenMP REQUIRED)
 find_path(LBFGSPP_INCLUDE_DIR LBFGS.h PATH_SUFFIXES include REQUIRED)
+find_package(ZLIB REQUIRED)  # the compressed binary VTK files
 
 file(GLOB_RECURSE SKEWFRAME_SOURCES CONFIGURE_DEPENDS src/skewframe/*.cpp)
 add_library(skewframe_lib STATIC ${SKEWFRAME_SOURCES})
 target_include_directories(skewframe_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${LBFGSPP_INCLUDE_DIR})
-target_link_libraries(skewframe_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Gmsh::Gmsh PkgConfig::CAIRO OpenMP::OpenMP_CXX)
+target_link_libraries(skewframe_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Gmsh::Gmsh PkgConfig::CAIRO OpenMP::OpenMP_CXX ZLIB::ZLIB)
 target_compile_options(skewframe_lib PRIVATE -Wall -Wextra)
 set_target_properties(skewframe_lib PROPERTIES OUTPUT_NAME skewframe)
 
@@ -60,6 +63,14 @@ endif()
 if(SKEWFRAME_BUILD_TESTS AND NOT SKEWFRAME_FUZZ)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# The Python module `skewframe` (pybind11, numpy): built into build/python/skewframe/
+# when pybind11 is found; not with the sanitizers or the fuzzers (an instrumented
+# module does not load into an uninstrumented interpreter).
+option(SKEWFRAME_PYTHON "Build the Python module (python/)" ON)
+if(SKEWFRAME_PYTHON AND NOT SKEWFRAME_FUZZ AND NOT SKEWFRAME_SANITIZE)
+  add_subdirectory(python)
 endif()
 if(SKEWFRAME_FUZZ)
   add_subdirectory(fuzz)
