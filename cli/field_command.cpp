@@ -53,6 +53,12 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
   return p;
 }
 
+// The parameters with the mesh size in effect when the input was meshed from a model.
+nlohmann::json with_mesh_size(nlohmann::json p, const RawMesh& raw) {
+  add_mesh_size(p, raw);
+  return p;
+}
+
 // One stderr line per reason when boundary constraints could not all be held.
 void warn_dropped(const DroppedConstraints& d, const std::string& input, const char* facet) {
   for (const auto& [reason, n] : d.by_reason) {
@@ -90,7 +96,7 @@ int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   write_field_files_2d(out.path(""), R, {a.png_px, a.vtu_ascii ? VtkEncoding::Ascii : VtkEncoding::Binary});
   R.timings_s["write"] = seconds_since(t_write);
   R.timings_s["total"] = seconds_since(t_start);
-  write_report(out, report_2d(R, parameters_json(a, 2, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
+  write_report(out, report_2d(R, with_mesh_size(parameters_json(a, 2, o.lambda, o.mbo, o.constraints.feature_angle_deg), raw)));
   out.commit();
   warn_dropped(R.constraints.dropped, a.input, "triangle");
   if (!a.quiet) {
@@ -131,7 +137,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   write_field_files_3d(out.path(""), R, {a.png_px, a.vtu_ascii ? VtkEncoding::Ascii : VtkEncoding::Binary});
   R.timings_s["write"] = seconds_since(t_write);
   R.timings_s["total"] = seconds_since(t_start);
-  write_report(out, report_3d(R, parameters_json(a, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
+  write_report(out, report_3d(R, with_mesh_size(parameters_json(a, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg), raw)));
   out.commit();
   warn_dropped(R.constraints.dropped, a.input, "tet");
   if (!a.quiet) {
@@ -165,7 +171,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
     cmd->add_option("-o,--output", a.output, "Output folder (created; existing result files are replaced)")->capture_default_str();
   }
   cmd->add_option("--dim", a.dim, "Dimension 2 or 3 (default: 3 when the mesh or model has volumes, else 2)");
-  cmd->add_option("--size", a.size, "Target edge length when meshing a model: a length, or P% of the bounding box diagonal (default: the .geo file's own sizes; 2.5% for STEP/BREP/IGES)");
+  cmd->add_option("--size", a.size, "Target edge length when meshing a model: a length, or P% of the bounding box diagonal (default: the .geo file's own sizes; for STEP/BREP/IGES 2.5% of the diagonal, refined to two edges on the shortest curve, within 5000 to 60000 elements)");
   cmd->add_option("--lambda", a.lambda, "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5 in 2D, 1 in 3D; the paper's 3D convention is 20.25 x this)");
   cmd->add_option("--continuation", a.continuation, "3D: first run the MBO at this fraction of lambda, then at lambda (0: off)")->capture_default_str();
   cmd->add_option("--tau", a.tau, "MBO proximal weight, diffusion step 1/tau (default 0.5 in 2D, 1 in 3D)");

@@ -320,7 +320,9 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
       R.timings_s["read"] = t_read;
     }, raised, input);
     R.timings_s["total"] = seconds_since(t_start);
-    F->report = report_3d(R, parameters_json(a, input, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg, "smooth"));
+    nlohmann::json params = parameters_json(a, input, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg, "smooth");
+    add_mesh_size(params, raw);
+    F->report = report_3d(R, params);
     F->result = std::move(R);
   } else {
     install_progress(o2.mbo, a.progress, raised);
@@ -332,7 +334,9 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
       R.timings_s["read"] = t_read;
     }, raised, input);
     R.timings_s["total"] = seconds_since(t_start);
-    F->report = report_2d(R, parameters_json(a, input, 2, o2.lambda, o2.mbo, o2.constraints.feature_angle_deg, "polyvector"));
+    nlohmann::json params = parameters_json(a, input, 2, o2.lambda, o2.mbo, o2.constraints.feature_angle_deg, "polyvector");
+    add_mesh_size(params, raw);
+    F->report = report_2d(R, params);
     F->result = std::move(R);
   }
   F->report["solver"] = F->report["parameters"]["solver"];

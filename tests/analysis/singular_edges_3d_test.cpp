@@ -119,6 +119,10 @@ TEST(SingularEdges3D, QuarterTurnsAboutTheAxis) {
   // Three quarter turns: the same permutation as -1, but index 3/4: not valence 3 or 5.
   EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(3))), EdgeKind::Other);
   EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(-3))), EdgeKind::Other);
+  // Whole turns: the composed matching is the identity, but the index is +-1.
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(4))), EdgeKind::Other);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, quarter_turns(-4))), EdgeKind::Other);
+  EXPECT_EQ(axis_kind(f, field_on(f.mesh, sheared(quarter_turns(4)))), EdgeKind::Other);
 }
 
 TEST(SingularEdges3D, SkewedFramesClassifyTheSame) {

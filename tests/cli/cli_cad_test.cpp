@@ -1,5 +1,6 @@
 // CAD input end to end: a STEP file written by the gmsh SDK's OpenCASCADE kernel is
-// meshed with the default size (1/40 of the diagonal) and solved in 3D; --size in
+// meshed with the default size (1/40 of the diagonal within an element budget, see
+// read_mesh.h) and solved in 3D; --size in
 // percent; the mesh used is written beside the field.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -101,4 +102,71 @@ TEST(CliCad, RelativeSizeIsAFractionOfTheDiagonal) {
   EXPECT_EQ(run("field " + step + " --size 0% -o " + dir.file("bad"), dir), 2);
   EXPECT_EQ(run("field " + step + " --size abc -o " + dir.file("bad"), dir), 2);
   EXPECT_FALSE(fs::exists(dir.file("bad")));
+}
+
+// The default size rule: 1/40 of the diagonal, refined to two edges on the shortest
+// curve, held within the element budget (estimated from the volume or area).
+TEST(CliCad, DefaultSizeFollowsTheModelWithinTheBudget) {
+  using skewframe::default_cad_size;
+  const double tet_budget_lo = std::cbrt(1.0 / (0.2 * skewframe::kCadMaxElements));
+  // A 4 x 2 x 1 block: 1/40 of the diagonal, within the budget.
+  auto c = default_cad_size(3, 8.0, std::sqrt(21.0), 1.0);
+  EXPECT_DOUBLE_EQ(c.size, std::sqrt(21.0) / 40);
+  EXPECT_EQ(c.rule, "1/40 of the bounding box diagonal");
+  // A short curve refines it...
+  c = default_cad_size(3, 8.0, std::sqrt(21.0), 0.2);
+  EXPECT_DOUBLE_EQ(c.size, 0.1);
+  EXPECT_EQ(c.rule, "half the shortest model curve");
+  // ...but never past the budget: a unit cube's size stays at ~60k tets.
+  c = default_cad_size(3, 1.0, std::sqrt(3.0), 1e-4);
+  EXPECT_NEAR(c.size, tet_budget_lo, 1e-12);
+  EXPECT_EQ(c.rule, "the budget of 60000 elements");
+  // A small volume in a large box (a thin rod) gets at least the floor of elements.
+  c = default_cad_size(3, 0.01, 10.0, 10.0);
+  EXPECT_NEAR(0.01 / (0.2 * std::pow(c.size, 3)), skewframe::kCadMinElements, 1e-6);
+  EXPECT_EQ(c.rule, "the floor of 5000 elements");
+  // Scale invariance: the same model 10 times larger gets a 10 times larger size.
+  const auto big = default_cad_size(3, 8000.0, 10 * std::sqrt(21.0), 10.0);
+  EXPECT_NEAR(big.size, 10 * std::sqrt(21.0) / 40, 1e-12);
+  // 2D uses the area: a square at 1/40 of its diagonal would get ~1,800 triangles, so
+  // the floor decides.
+  c = default_cad_size(2, 1.0, std::sqrt(2.0), 1.0);
+  EXPECT_NEAR(1.0 / (0.45 * c.size * c.size), skewframe::kCadMinElements, 1e-6);
+  EXPECT_EQ(c.rule, "the floor of 5000 elements");
+}
+
+// A tetrahedron, as STEP: meshed at the default it gets thousands of tets, not a
+// handful, and report.json says which size and rule were in effect.
+TEST(CliCad, TetrahedronModelGetsAUsableDefaultMesh) {
+  TempDir dir;
+  const std::string path = dir.file("tet.step");
+  {
+    skewframe::GmshSession session;
+    gmsh::model::add("tet_writer");
+    const int p0 = gmsh::model::occ::addPoint(0, 0, 0), p1 = gmsh::model::occ::addPoint(1, 0, 0);
+    const int p2 = gmsh::model::occ::addPoint(0.5, 0.8660254, 0), p3 = gmsh::model::occ::addPoint(0.5, 0.2886751, 0.8164966);
+    auto line = [](int a, int b) { return gmsh::model::occ::addLine(a, b); };
+    const int l01 = line(p0, p1), l12 = line(p1, p2), l20 = line(p2, p0), l03 = line(p0, p3), l13 = line(p1, p3), l23 = line(p2, p3);
+    auto face = [](std::vector<int> loop) {
+      return gmsh::model::occ::addPlaneSurface({gmsh::model::occ::addCurveLoop(loop)});
+    };
+    const int f0 = face({l01, l12, l20}), f1 = face({l01, l13, l03}), f2 = face({l12, l23, l13}), f3 = face({l20, l03, l23});
+    gmsh::model::occ::addVolume({gmsh::model::occ::addSurfaceLoop({f0, f1, f2, f3})});
+    gmsh::model::occ::synchronize();
+    gmsh::write(path);
+    gmsh::model::remove();
+  }
+  skewframe::ReadOptions ro;
+  ro.dim = 3;
+  const skewframe::RawMesh m = skewframe::read_mesh(path, ro);
+  EXPECT_GE(static_cast<int>(m.tets.size()), skewframe::kCadMinElements / 2);
+  EXPECT_LE(static_cast<int>(m.tets.size()), 2 * skewframe::kCadMaxElements);
+  EXPECT_EQ(m.mesh_size_rule, "1/40 of the bounding box diagonal");
+  // The report names the size in effect (a short run: the field is not the point here).
+  const std::string out = dir.file("out");
+  ASSERT_EQ(run("field " + path + " --threads 1 --max-iterations 2 -o " + out, dir), 0) << read_all(dir.file("err.txt"));
+  const auto j = nlohmann::json::parse(read_all(out + "/report.json"));
+  EXPECT_EQ(j["facets"].get<int>(), static_cast<int>(m.tets.size()));
+  EXPECT_DOUBLE_EQ(j["parameters"]["mesh_size"].get<double>(), m.mesh_size);
+  EXPECT_EQ(j["parameters"]["mesh_size_rule"], "1/40 of the bounding box diagonal");
 }

@@ -9,7 +9,9 @@
 // frame A: the composed signed permutation P (column i = s_i e_pi(i)).
 //
 // Classification:
-//  - P = I: regular;
+//  - P = I: regular, unless the two directions most transverse to the edge turned by
+//    a whole turn about it (index +-1, the walk returning every direction to itself):
+//    other;
 //  - P a proper quarter turn (det P = +1, one fixed direction kept with sign +1, the two
 //    others exchanged with opposite signs, so P^2 != I = P^4): the angles by which the
 //    two exchanged directions turn about the edge (their projections onto the plane
@@ -101,7 +103,16 @@ EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo, const Fr
   // The last step matched T against the start frame itself: T_i = sign_i start_pi(i).
   const auto& pi = m.pi;
   const auto& sg = m.sign;
-  if (pi[0] == 0 && pi[1] == 1 && pi[2] == 2 && sg[0] > 0 && sg[1] > 0 && sg[2] > 0) return EdgeKind::Regular;
+  if (pi[0] == 0 && pi[1] == 1 && pi[2] == 2 && sg[0] > 0 && sg[1] > 0 && sg[2] > 0) {
+    // The identity can still hide whole turns (index +-1: every direction back on
+    // itself after turning by 2 pi about the edge): look at the accumulated rotation of
+    // the two directions most transverse to the edge.
+    int axial = 0;
+    for (int d = 1; d < 3; ++d)
+      if (std::abs(start[d].dot(t)) > std::abs(start[axial].dot(t))) axial = d;
+    const int i = (axial + 1) % 3, j = (axial + 2) % 3;
+    return std::lround((rot[i] + rot[j]) / 2 / (kPi / 2)) == 0 ? EdgeKind::Regular : EdgeKind::Other;
+  }
   int fixed = -1, nfixed = 0;
   for (int i = 0; i < 3; ++i)
     if (pi[i] == i) { fixed = i; ++nfixed; }

@@ -3,7 +3,8 @@
 // that best aligns the next frame's directions with the current one's (maximizing
 // sum_i |<a_i, b_pi(i)>|, signs from the dot products). The composition around the
 // ring is classified:
-//  - identity: regular;
+//  - identity: regular, unless the directions turned by whole turns about the edge
+//    (index +-1): other;
 //  - a quarter turn (P^4 = I, P^2 != I) keeping one direction (the one running along
 //    the edge): singular; the sense of the turn, from the accumulated rotation of the
 //    two transverse directions about the edge's orientation, gives valence 3 (+1/4) or

@@ -991,6 +991,53 @@ RawMesh read_msh(const std::string& path) {
   return mesh;
 }
 
+// Element sizes of gmsh's meshes at target edge length h, measured on a unit cube and a
+// unit square (Mesh.MeshSizeMax = h, MeshSizeMin = h / 4): a tet holds ~0.2 h^3, a
+// triangle ~0.45 h^2.
+constexpr double kTetVolume = 0.2, kTriangleArea = 0.45;
+
+CadSize default_cad_size(int dim, double measure, double diagonal, double shortest_curve) {
+  CadSize c{diagonal / 40, "1/40 of the bounding box diagonal"};
+  if (shortest_curve > 0 && shortest_curve / 2 < c.size) c = {shortest_curve / 2, "half the shortest model curve"};
+  if (measure > 0) {
+    const double unit = dim == 3 ? kTetVolume : kTriangleArea;
+    auto size_for = [&](double elements) { return std::pow(measure / (unit * elements), 1.0 / dim); };
+    const double finest = size_for(kCadMaxElements), coarsest = size_for(kCadMinElements);
+    if (c.size < finest) c = {finest, "the budget of " + std::to_string(kCadMaxElements) + " elements"};
+    else if (c.size > coarsest) c = {coarsest, "the floor of " + std::to_string(kCadMinElements) + " elements"};
+  }
+  return c;
+}
+
+namespace {
+
+// The model's volume (dim 3) or area (dim 2) and its shortest curve, from OpenCASCADE
+// (0 when it does not know them, e.g. for a model without OCC entities).
+std::pair<double, double> cad_measures(int dim) {
+  double measure = 0, shortest = 0;
+  gmsh::vectorpair ents;
+  gmsh::model::getEntities(ents, dim);
+  try {
+    for (const auto& [d, tag] : ents) {
+      double m = 0;
+      gmsh::model::occ::getMass(d, tag, m);
+      measure += std::abs(m);
+    }
+    gmsh::vectorpair curves;
+    gmsh::model::getEntities(curves, 1);
+    for (const auto& [d, tag] : curves) {
+      double len = 0;
+      gmsh::model::occ::getMass(d, tag, len);
+      if (len > 0 && (shortest == 0 || len < shortest)) shortest = len;
+    }
+  } catch (...) {
+    return {0.0, 0.0};
+  }
+  return {measure, shortest};
+}
+
+}  // namespace
+
 RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
   if (opt.dim != 2 && opt.dim != 3)
     throw UsageError("mesh dimension must be 2 or 3, got " + std::to_string(opt.dim));
@@ -1015,12 +1062,21 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
   run_gmsh(session, path, "mesh", [&] {
     const ScopedOptions sizes;
     double size = opt.size;
-    double relative = opt.size_relative;
-    if (!(size > 0) && !(relative > 0) && is_cad_file(path)) relative = 1.0 / 40;  // CAD default
-    if (!(size > 0) && relative > 0) {
+    const double relative = opt.size_relative;
+    std::string rule = size > 0 ? "the size given" : "";
+    if (!(size > 0) && (relative > 0 || is_cad_file(path))) {
       double x0, y0, z0, x1, y1, z1;
       gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
-      size = relative * std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+      const double diagonal = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+      if (relative > 0) {
+        size = relative * diagonal;
+        rule = "the fraction of the diagonal given";
+      } else {
+        const auto [measure, shortest] = cad_measures(opt.dim);
+        const CadSize c = default_cad_size(opt.dim, measure, diagonal, shortest);
+        size = c.size;
+        rule = c.rule;
+      }
     }
     if (size > 0) {
       // Set after open() so that they win over the file's own Mesh.* settings. Point
@@ -1032,6 +1088,8 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
     }
     gmsh::model::mesh::generate(opt.dim);
     mesh = extract_mesh(path);
+    mesh.mesh_size = size > 0 ? size : 0;
+    mesh.mesh_size_rule = size > 0 ? rule : "the .geo file's own sizes";
   });
   return mesh;
 }

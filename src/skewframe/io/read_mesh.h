@@ -19,9 +19,23 @@ struct ReadOptions {
   // Dimension to mesh .geo input in (2 or 3).
   int dim = 2;
   // Target edge length relative to the model's bounding box diagonal (used when size
-  // is not set); <= 0: none. CAD files (.step .stp .brep .iges .igs) default to 1/40.
+  // is not set); <= 0: none. CAD files (.step .stp .brep .iges .igs) without either get
+  // the default of default_cad_size (below).
   double size_relative = 0;
 };
+
+// The default mesh size of a CAD model, from the model: 1/40 of its bounding box
+// diagonal, refined so that its shortest curve gets at least two edges, then held
+// within the element budget [kCadMinElements, kCadMaxElements] estimated from the
+// model's volume (dim 3) or area (dim 2). `rule` says which of these decided.
+constexpr int kCadMinElements = 5000, kCadMaxElements = 60000;
+struct CadSize {
+  double size = 0;
+  std::string rule;
+};
+// From the model's measures (volume or area, bounding box diagonal, shortest curve
+// length; <= 0 when unknown): the rule alone, so that it can be tested without gmsh.
+CadSize default_cad_size(int dim, double measure, double diagonal, double shortest_curve);
 
 // Dispatches on the extension (case-insensitive). Unknown extension: InputError.
 RawMesh read_mesh(const std::string& path, const ReadOptions& opt = {});

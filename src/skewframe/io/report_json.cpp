@@ -71,6 +71,11 @@ void add_run(nlohmann::json& j, const Mbo& mbo, const std::vector<ComponentSolve
 
 }  // namespace
 
+void add_mesh_size(nlohmann::json& p, const RawMesh& raw) {
+  p["mesh_size"] = raw.mesh_size > 0 ? nlohmann::json(raw.mesh_size) : nlohmann::json(nullptr);
+  p["mesh_size_rule"] = raw.mesh_size_rule.empty() ? "the input mesh" : raw.mesh_size_rule;
+}
+
 nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameters) {
   using nlohmann::json;
   json j;

@@ -3,6 +3,8 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
+#include "skewframe/mesh/raw_mesh.h"
+
 #include "skewframe/field/pipeline_2d.h"
 #include "skewframe/field/pipeline_3d.h"
 
@@ -11,5 +13,9 @@ namespace skewframe {
 // `parameters` is stored as given (every option used, filled by the caller).
 nlohmann::json report_2d(const FieldResult2D& result, const nlohmann::json& parameters);
 nlohmann::json report_3d(const FieldResult3D& result, const nlohmann::json& parameters);
+
+// Adds parameters.mesh_size (the target edge length the model was meshed at, null for
+// an input mesh or a .geo file's own sizes) and parameters.mesh_size_rule (why).
+void add_mesh_size(nlohmann::json& parameters, const RawMesh& raw);
 
 }  // namespace skewframe

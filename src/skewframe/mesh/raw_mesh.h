@@ -22,6 +22,10 @@ struct RawMesh {
   std::vector<int> triangle_tags;  // optional, parallel to triangles
   std::vector<int> line_tags;      // optional, parallel to lines
   std::size_t ignored_elements = 0;
+  // When this mesh was made from a model: the target edge length used (0: the file's
+  // own sizes) and the rule that chose it (the size given, or the CAD default's rule).
+  double mesh_size = 0;
+  std::string mesh_size_rule;
 };
 
 }  // namespace skewframe
