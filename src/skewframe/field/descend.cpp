@@ -280,6 +280,7 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     R.seconds.push_back(elapsed());
     R.gradient_norms.push_back(gn);
     if (opt.on_iteration) opt.on_iteration(R.iterations, E, gn, R.seconds.back());
+    if (opt.should_stop && opt.should_stop()) { R.stop_reason = "interrupted"; break; }
     if (const char* why = stop_now()) { R.stop_reason = why; break; }
     const int n = static_cast<int>(R.energies.size());
     if (n > opt.window) {

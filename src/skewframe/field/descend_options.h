@@ -15,6 +15,8 @@ struct DescendOptions {
   int window = 20;
   // Per iteration: index (1-based, within the phase), E_s, |g|, seconds since the phase began.
   std::function<void(int, double, double, double)> on_iteration;
+  // Polled after every iteration: true stops with stop_reason "interrupted".
+  std::function<bool()> should_stop;
 };
 
 }  // namespace skewframe

@@ -151,6 +151,8 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   auto report = [&](int it, double e, double prev) {
     if (opt.on_iteration) opt.on_iteration(it, e, prev > 0 ? (prev - e) / prev : 0.0, elapsed());
   };
+  auto stop_requested = [&] { return opt.should_stop && opt.should_stop(); };
+  auto stage = [&](const char* name) { if (opt.on_stage) opt.on_stage(name); };
   // Mean decrease over the last `window` entries of h is below the tolerance.
   auto stalled = [&](const std::vector<double>& h, double tolerance) {
     const int n = static_cast<int>(h.size()) - 1;
@@ -177,7 +179,9 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     // diffusion solved by L-BFGS to convergence, until the energy at unit vectors stops
     // decreasing by more than the relative tolerance from one step to the next (or the
     // cap); the last iterate is returned.
+    stage("mbo");
     while (it < opt.max_iterations) {
+      if (stop_requested()) { R.stop_reason = "interrupted"; break; }
       ++it;
       auto [Xn, En] = mbo_step(X, opt.tau, it);
       report(it, En, E);
@@ -197,7 +201,9 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   Eigen::VectorXd Xbest = X;
   double Ebest = E;
   std::vector<double> hist{E};
+  if (opt.explore_iterations > 0 && it < opt.max_iterations) stage("explore");
   for (int k = 0; k < opt.explore_iterations && it < opt.max_iterations; ++k) {
+    if (stop_requested()) { R.stop_reason = "interrupted"; break; }
     ++it;
     auto [Xn, En] = mbo_step(X, opt.tau, it);
     report(it, En, E);
@@ -211,14 +217,16 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   }
   X = Xbest;
   E = Ebest;
-  if (R.stop_reason == "zero energy" || it >= opt.max_iterations) return finish(X, E);
+  if (R.stop_reason == "zero energy" || R.stop_reason == "interrupted" || it >= opt.max_iterations) return finish(X, E);
   // Phase 2, descend (two-phase MBO solvers): steps that raise the energy are undone
   // and retried with tau doubled; after a run of accepted steps tau is halved back
   // toward the nominal value. Its stop rule is the window rule ("stalled").
   hist.assign(1, E);
   double tau = opt.tau;
   int accepted_run = 0;
+  if (it < opt.max_iterations) stage(manifold ? "settle" : "descend");
   while (it < opt.max_iterations) {
+    if (stop_requested()) { R.stop_reason = "interrupted"; break; }
     ++it;
     Eigen::VectorXd Xn;
     double En = E;
@@ -238,10 +246,12 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     if (E <= E_zero) { R.stop_reason = "zero energy"; break; }
     if (stalled(hist, manifold ? opt.settle_tolerance : opt.tolerance)) { R.stop_reason = "stalled"; break; }
   }
-  if (manifold && R.stop_reason != "zero energy" && it < opt.max_iterations) {
+  if (manifold && R.stop_reason != "zero energy" && R.stop_reason != "interrupted" && it < opt.max_iterations) {
     // Phase 2: the Riemannian L-BFGS on the true E_s (descend.h), to a stationary point.
     DescendOptions d = opt.descend;
     d.max_iterations = std::min(d.max_iterations, opt.max_iterations - it);
+    d.should_stop = opt.should_stop;
+    stage("descend");
     const double t_explore = elapsed();
     const int it0 = it;
     double prev = E;

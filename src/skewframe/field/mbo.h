@@ -65,6 +65,12 @@ struct MboOptions {
   int inner_max_iterations = 50;    // L-BFGS iterations per diffusion step (Lbfgs)
   double inner_tolerance = 1e-8;    // L-BFGS relative gradient tolerance (Lbfgs, Paper)
   std::function<void(int iter, double energy, double rel_change, double seconds)> on_iteration;
+  // Called when a phase begins: "explore", "settle" (the monotone MBO steps of Manifold),
+  // "descend" (two-phase solvers' monotone steps, Manifold's Riemannian L-BFGS), "mbo" (Paper).
+  std::function<void(const char* stage)> on_stage;
+  // Polled after every iteration: true ends the optimization with the best field so far
+  // and stop_reason "interrupted".
+  std::function<bool()> should_stop;
 };
 
 struct MboIteration {
