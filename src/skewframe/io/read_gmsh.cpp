@@ -27,6 +27,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "skewframe/core/temp_files.h"
 #include "skewframe/core/errors.h"
 #include "skewframe/io/gmsh_session.h"
 #include "skewframe/io/read_mesh.h"
@@ -266,6 +267,7 @@ class TempFile {
     const int fd = mkstemps(templ.data(), static_cast<int>(ext.size()));
     if (fd < 0) throw InputError("cannot create a temporary " + ext + " file in " + dir.string() + ": " + std::strerror(errno));
     path_ = templ;
+    register_temp_file(path_);  // removed by an interrupt too
     const char* p = content.data();
     std::size_t left = content.size();
     while (left > 0) {
@@ -278,12 +280,14 @@ class TempFile {
     if (left > 0) {
       std::error_code ec;
       std::filesystem::remove(path_, ec);
+      unregister_temp_file(path_);
       throw InputError(path_ + ": cannot write the temporary " + ext + " file (disk full?)");
     }
   }
   ~TempFile() {
     std::error_code ec;
     std::filesystem::remove(path_, ec);
+    unregister_temp_file(path_);
   }
   TempFile(const TempFile&) = delete;
   TempFile& operator=(const TempFile&) = delete;
