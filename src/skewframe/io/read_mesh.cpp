@@ -76,7 +76,8 @@ RawMesh read_mesh(const std::string& path, const ReadOptions& opt) {
     mesh = parse_vtk(read_file_contents(path), path);
   } else {
     throw InputError(path + ": unknown mesh format '" + ext +
-                     "' (expected .msh, .geo, .mesh, .obj, .off, .vtk)");
+                     "' (expected a mesh: .msh, .mesh, .obj, .off, .vtk; or a model gmsh meshes: .geo, "
+                     "CAD .step, .stp, .brep, .iges, .igs)");
   }
   mesh.source = path;
   return mesh;
