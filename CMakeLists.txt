@@ -49,7 +49,10 @@ set_target_properties(skewframe_lib PROPERTIES OUTPUT_NAME skewframe)
 file(GLOB SKEWFRAME_CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(skewframe ${SKEWFRAME_CLI_SOURCES})
 target_include_directories(skewframe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(skewframe PRIVATE skewframe_lib CLI11::CLI11)
+find_package(Threads REQUIRED)
+target_link_libraries(skewframe PRIVATE skewframe_lib CLI11::CLI11 Threads::Threads)
+# skewframe --version and report.json "version".
+target_compile_definitions(skewframe PRIVATE SKEWFRAME_VERSION="${PROJECT_VERSION}")
 set_target_properties(skewframe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Quad meshing benchmark against gmsh (bench/quad/compare.sh).

@@ -3,7 +3,13 @@
 // each report.json back and writes OUT/summary.csv and OUT/summary.md.
 #include "cli/batch_command.h"
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cmath>
+#include <mutex>
 #include <cctype>
 #include <chrono>
 #include <cstdio>
@@ -16,7 +22,10 @@
 #include <vector>
 
 #include "skewframe/core/errors.h"
+#include "cli/cli_support.h"
+#include "cli/run_control.h"
 #include "skewframe/io/output_error.h"
+#include "skewframe/io/read_mesh.h"
 
 namespace fs = std::filesystem;
 
@@ -183,65 +192,252 @@ void write_md(const fs::path& path, const std::string& dir, const std::vector<Ro
 
 void add_batch_options(CLI::App* cmd, BatchArgs& a) {
   cmd->add_option("dir", a.dir, "Folder whose mesh and model files (" + extension_list() + ", any case; subfolders are not searched) are each run")->required();
-  cmd->add_option("-o,--output", a.output, "Output folder: one subfolder per model (its file name with '.' -> '_'), summary.csv, summary.md")->required();
-  add_field_options(cmd, a.field, false);
+  cmd->add_option("-o,--output", a.output, "Output folder: one subfolder per model (its file name with '.' -> '_', replaced whole), summary.csv, summary.md")->required();
+  cmd->add_option("--command", a.command, "What to run on each model: field | quad (2D models only)")->capture_default_str();
+  cmd->add_option("--jobs", a.jobs, "Models run at the same time, each in its own process (with --threads 0 each uses every core: give --threads too)")->capture_default_str();
+  cmd->add_option("--timeout", a.timeout, "Seconds per model; a model still running then is stopped and reported as timed out (0: no limit)")->capture_default_str();
+  cmd->add_option("--edge-length", a.edge_length, "--command quad: target quad edge length (default: 3 x the mean triangle edge)");
+  add_field_options(cmd, a.field, OptionSet::Batch);
 }
 
+namespace {
+
+struct Job {
+  pid_t pid = -1;
+  std::size_t index = 0;
+  int fd = -1;  // read end of the pipe carrying the child's error message
+  std::chrono::steady_clock::time_point start;
+  bool timed_out = false, killed = false;
+};
+
+std::mutex g_jobs_mutex;
+std::vector<pid_t> g_children;
+
+// The abort path of an interrupted batch: stop every model still running (each removes
+// its staging folder) before the batch exits.
+void stop_children() {
+  std::vector<pid_t> kids;
+  {
+    std::lock_guard<std::mutex> l(g_jobs_mutex);
+    kids = g_children;
+  }
+  for (pid_t p : kids) ::kill(p, SIGTERM);
+  for (pid_t p : kids) {
+    int st = 0;
+    ::waitpid(p, &st, 0);
+  }
+}
+
+// In the child: run one model, send the error message (if any) up the pipe, exit with
+// the command's code.
+[[noreturn]] void run_child(const BatchArgs& a, const fs::path& model, const fs::path& folder, int fd) {
+  start_signal_watch();  // threads do not survive fork: a fresh watcher
+  set_abort_hook({});
+  int code = 1;
+  std::string msg;
+  try {
+    FieldArgs fa = a.field;
+    fa.input = model.string();
+    fa.output = folder.string();
+    fa.quiet = true;  // no per-iteration lines; batch prints one line per model
+    fa.force = true;  // the model's own folder inside OUT
+    if (a.command == "quad") {
+      QuadArgs q;
+      q.field = fa;
+      q.edge_length = a.edge_length;
+      code = run_quad(q);
+    } else {
+      code = run_field(fa);
+    }
+  } catch (...) {
+    const std::exception_ptr e = std::current_exception();
+    try {
+      code = report_exception(e);  // prints the one-line message
+    } catch (...) {
+      code = 1;
+    }
+    msg = error_message(e, code);
+  }
+  std::fflush(stderr);
+  for (std::size_t off = 0; off < msg.size();) {
+    const ssize_t n = ::write(fd, msg.data() + off, msg.size() - off);
+    if (n <= 0) break;
+    off += static_cast<std::size_t>(n);
+  }
+  ::close(fd);
+  ::_exit(code);
+}
+
+std::string read_all_fd(int fd) {
+  std::string s;
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = ::read(fd, buf, sizeof buf);
+    if (n <= 0) break;
+    s.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fd);
+  return s;
+}
+
+// The option checks of the field (and quad) command, once, before any model runs.
+void check_options(const BatchArgs& a) {
+  if (a.command == "hex")
+    throw UsageError("--command hex: hex meshing is not implemented yet (there is no hex mesh extraction); --command field computes the 3D frame field");
+  if (a.command != "field" && a.command != "quad") throw UsageError("unknown --command '" + a.command + "' (field or quad)");
+  if (a.jobs < 1) throw UsageError("--jobs must be >= 1");
+  if (!(a.timeout >= 0) || !std::isfinite(a.timeout)) throw UsageError("--timeout must be a number of seconds >= 0");
+  if (!std::isfinite(a.edge_length) || a.edge_length < 0) throw UsageError("--edge-length must be a positive length");
+  if (a.command == "field" && a.edge_length > 0) throw UsageError("--edge-length applies to --command quad only");
+  FieldArgs f = a.field;
+  if (!(f.continuation >= 0 && f.continuation < 1)) throw UsageError("--continuation must be in [0, 1)");
+  apply_common_field_options(f);
+  field_options_2d(f);
+  if (f.dim != 0 && f.dim != 2 && f.dim != 3) throw UsageError("--dim must be 2 or 3");
+  if (a.command == "quad" && f.dim == 3) throw UsageError("--command quad meshes planar 2D domains (--dim 3 given)");
+  if (f.png_px < 200 || f.png_px > 20000) throw UsageError("--png-size must be in [200, 20000]");
+  check_weights(f);
+  ReadOptions ro;
+  parse_size(f.size, ro);
+}
+
+}  // namespace
+
 int run_batch(const BatchArgs& a) {
+  check_options(a);
   const std::vector<fs::path> models = list_models(a.dir);
   const fs::path out = a.output;
   std::error_code ec;
   const bool created = fs::create_directories(out, ec);
   if (!fs::is_directory(out)) throw OutputError(out.string(), "cannot create the output folder" + (ec ? " (" + ec.message() + ")" : std::string()));
 
-  std::vector<Row> rows;
+  std::vector<Row> rows(models.size());
+  std::vector<char> done(models.size(), 0);
   std::map<std::string, std::string> folder_owner;  // output subfolder -> model file name
   const bool quiet = a.field.quiet;
-  for (std::size_t i = 0; i < models.size(); ++i) {
-    const std::string name = models[i].filename().string();
-    const std::string folder = folder_name(name);
-    Row r;
-    r.model = name;
-    const auto t0 = std::chrono::steady_clock::now();
-    try {
+  set_abort_hook(stop_children);
+  std::vector<Job> running;
+  std::size_t next = 0, finished = 0;
+  bool usage_failure = false;
+  std::string usage_message;
+
+  auto report_row = [&](std::size_t i) {
+    const Row& r = rows[i];
+    if (quiet) return;
+    if (r.ok) {
+      std::fprintf(stderr, "[%zu/%zu] %s ... ok, %d %s, %.1f s\n", i + 1, models.size(), r.model.c_str(), r.facets_n,
+                   r.dim_n == 3 ? "tets" : "triangles", r.seconds);
+    } else {
+      std::fprintf(stderr, "[%zu/%zu] %s ... %s, %.1f s\n", i + 1, models.size(), r.model.c_str(),
+                   r.status.substr(0, r.status.find(')') + 1).c_str(), r.seconds);
+    }
+  };
+
+  while (finished < models.size()) {
+    // Start models while slots are free.
+    while (!usage_failure && next < models.size() && static_cast<int>(running.size()) < a.jobs) {
+      const std::size_t i = next++;
+      const std::string name = models[i].filename().string();
+      const std::string folder = folder_name(name);
+      Row& r = rows[i];
+      r.model = name;
       if (auto it = folder_owner.find(folder); it != folder_owner.end()) {
-        throw InputError(models[i].string() + ": its output folder " + (out / folder).string() + " is already that of " + it->second);
+        const std::string m = models[i].string() + ": its output folder " + (out / folder).string() + " is already that of " + it->second;
+        if (!quiet) std::fprintf(stderr, "skewframe: %s\n", m.c_str());
+        r.status = "error (exit 3): " + m;
+        r.time_s = fmt("%.2f", 0.0);
+        done[i] = 1;
+        ++finished;
+        report_row(i);
+        continue;
       }
       folder_owner[folder] = name;
-      FieldArgs fa = a.field;
-      fa.input = models[i].string();
-      fa.output = (out / folder).string();
-      fa.quiet = true;  // no per-iteration lines; batch prints one line per model
-      run_field(fa);
-      fill_from_report(r, out / folder / "report.json");
-      r.status = "ok";
-      r.ok = true;
-    } catch (const UsageError&) {
-      // A bad option fails every model the same way: stop (exit 2), leaving no empty OUT.
-      if (created) fs::remove(out, ec);
-      throw;
-    } catch (...) {
-      const std::exception_ptr e = std::current_exception();
-      int code = 1;
-      try {
-        code = report_exception(e);  // prints the one-line message
-      } catch (...) {
-        std::fprintf(stderr, "skewframe: internal error: unknown exception\n");
+      int fds[2];
+      if (::pipe(fds) != 0) throw std::runtime_error("cannot create a pipe");
+      std::fflush(stderr);
+      std::fflush(stdout);
+      Job j;
+      j.index = i;
+      j.start = std::chrono::steady_clock::now();
+      {
+        std::lock_guard<std::mutex> l(g_jobs_mutex);
+        j.pid = ::fork();
+        if (j.pid == 0) {
+          ::close(fds[0]);
+          run_child(a, models[i], out / folder, fds[1]);
+        }
+        if (j.pid > 0) g_children.push_back(j.pid);
       }
-      r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      r.time_s = fmt("%.2f", r.seconds);
-      r.status = "error (exit " + std::to_string(code) + "): " + error_message(e, code);
+      ::close(fds[1]);
+      if (j.pid < 0) {
+        ::close(fds[0]);
+        throw std::runtime_error("cannot start a process for " + name);
+      }
+      j.fd = fds[0];
+      running.push_back(j);
     }
-    if (!quiet) {
-      if (r.ok) {
-        std::fprintf(stderr, "[%zu/%zu] %s ... ok, %d %s, %.1f s\n", i + 1, models.size(), name.c_str(), r.facets_n,
-                     r.dim_n == 3 ? "tets" : "triangles", r.seconds);
+    if (usage_failure && running.empty()) break;
+    // Collect the finished ones; stop those over the time limit.
+    bool any = false;
+    for (std::size_t k = 0; k < running.size();) {
+      Job& j = running[k];
+      int st = 0;
+      const pid_t w = ::waitpid(j.pid, &st, WNOHANG);
+      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - j.start).count();
+      if (w == 0) {
+        if (a.timeout > 0 && secs > a.timeout && !j.timed_out) {
+          j.timed_out = true;
+          ::kill(j.pid, SIGTERM);  // its staging folder is removed
+        } else if (j.timed_out && !j.killed && secs > a.timeout + 10) {
+          j.killed = true;
+          ::kill(j.pid, SIGKILL);
+        }
+        ++k;
+        continue;
+      }
+      any = true;
+      {
+        std::lock_guard<std::mutex> l(g_jobs_mutex);
+        g_children.erase(std::remove(g_children.begin(), g_children.end(), j.pid), g_children.end());
+      }
+      const std::string msg = read_all_fd(j.fd);
+      Row& r = rows[j.index];
+      r.seconds = secs;
+      r.time_s = fmt("%.2f", secs);
+      const int code = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+      if (j.timed_out) {
+        char buf[120];
+        std::snprintf(buf, sizeof buf, "timeout: stopped after %.0f s (--timeout %g)", secs, a.timeout);
+        r.status = buf;
+        if (!quiet) std::fprintf(stderr, "skewframe: %s: %s\n", models[j.index].string().c_str(), buf);
+      } else if (code == 0) {
+        try {
+          fill_from_report(r, out / folder_name(r.model) / "report.json");
+          r.status = "ok";
+          r.ok = true;
+        } catch (const std::exception& e) {
+          r.status = std::string("error (exit 1): ") + one_line(e.what());
+        }
       } else {
-        std::fprintf(stderr, "[%zu/%zu] %s ... %s, %.1f s\n", i + 1, models.size(), name.c_str(),
-                     r.status.substr(0, r.status.find(')') + 1).c_str(), r.seconds);
+        if (code == kExitUsage) {
+          usage_failure = true;
+          usage_message = msg;
+        }
+        r.status = "error (exit " + (code >= 0 ? std::to_string(code) : std::string("signal")) + "): " +
+                   (msg.empty() ? std::string("the process ended without a message") : msg);
       }
+      done[j.index] = 1;
+      ++finished;
+      report_row(j.index);
+      running.erase(running.begin() + static_cast<std::ptrdiff_t>(k));
     }
-    rows.push_back(std::move(r));
+    if (!any && !running.empty()) ::usleep(20000);
+  }
+  set_abort_hook({});
+  if (usage_failure) {
+    // A bad option fails every model the same way: stop (exit 2), leaving no empty OUT.
+    if (created) fs::remove_all(out, ec);
+    return kExitUsage;
   }
 
   write_csv(out / "summary.csv", rows);

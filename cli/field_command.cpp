@@ -1,11 +1,14 @@
 // The `skewframe field` command (see field_command.h).
 // The skewframe command: parse options, read the mesh, call the library, write the
-// results, exit with a documented code (README "Bad input and exit codes"): 0 ok, 2 bad usage or
+// results, exit with a documented code (README "Exit codes"): 0 ok, 2 bad usage or
 // parameter, 3 bad input (or unwritable output), 4 numerical failure, 1 internal error.
 #include <CLI/CLI.hpp>
 #include <omp.h>
 #include <sys/resource.h>
 #include <chrono>
+#include <cmath>
+#include <cstdarg>
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -59,25 +62,57 @@ double peak_rss_mb() {
   return static_cast<double>(u.ru_maxrss) / 1024.0;  // ru_maxrss is in KB on Linux
 }
 
-void write_report(const StagedOutput& out, nlohmann::json report) {
+void write_report(const StagedOutput& out, nlohmann::json report, const FieldArgs& a, const Warnings& w) {
   report["solver"] = report["parameters"]["solver"];
   report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
+  add_trace(report, a, w);
   std::ofstream js = open_output_file(out.path("report.json"));
   js << report.dump(2) << "\n";
   close_output_file(js, out.path("report.json"));
 }
 
-int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_point t_start) {
-  const FieldOptions2D o = field_options_2d(a);
+std::string fmt_warning(const char* f, ...) __attribute__((format(printf, 1, 2)));
+std::string fmt_warning(const char* f, ...) {
+  char buf[600];
+  va_list ap;
+  va_start(ap, f);
+  std::vsnprintf(buf, sizeof buf, f, ap);
+  va_end(ap);
+  return buf;
+}
+
+// The stop reasons that deserve a warning (for the solver that stopped).
+void stop_warnings(const std::string& reason, MboSolver solver, int max_iterations, Warnings& w) {
+  if (reason.find("iteration cap") != std::string::npos)
+    w.add(fmt_warning("the optimizer stopped at the iteration cap (--max-iterations %d) before its stop test held: the field may not be a minimum; raise --max-iterations", max_iterations));
+  // "stalled" is the stop rule of the two-phase and paper solvers; for the manifold
+  // solver it means a plateau before the stationarity test held.
+  if (solver == MboSolver::Manifold && reason.find("stalled") != std::string::npos)
+    w.add("the optimizer stopped on a plateau (stalled: the energy stopped decreasing before the projected gradient test held): the field may not be a minimum");
+  for (const char* r : {"no descent", "line search failed"})
+    if (reason.find(r) != std::string::npos) w.add(std::string("the optimizer stopped early (") + r + "): the field may not be a minimum");
+  if (reason.find("interrupted") != std::string::npos)
+    w.add("interrupted: the field is the best one found before the interrupt, not a converged result");
+}
+
+int finish_code() { return stop_requested() ? interrupt_exit_code() : kExitOk; }
+
+int run_field_2d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::steady_clock::time_point t_start) {
+  FieldOptions2D o = field_options_2d(a);
   TriMesh2D mesh = planar_tri_mesh(raw);
+  raw = RawMesh();
   const double t_read = seconds_since(t_start);
-  if (!a.quiet) std::fprintf(stderr, "skewframe: %s: %d triangles, %d vertices\n", a.input.c_str(), mesh.num_facets(), mesh.num_vertices());
+  Warnings w(a.quiet);
+  auto progress = install_progress(o.mbo, a, 2, mesh.num_facets(), false);
+  announce_size(a, 2, mesh.num_facets(), mesh.num_vertices(), progress->estimate_s(), w);
 
   FieldResult2D R = compute_field_2d(std::move(mesh), o);
+  progress->finish();
   R.timings_s["read"] = t_read;
+  field_warnings_2d(R, a, w);
 
+  if (!a.quiet) std::fprintf(stderr, "skewframe: writing the results ...\n");
   const auto t_write = std::chrono::steady_clock::now();
-  StagedOutput out(a.output);
   FieldView2D view{R.mesh, R.topo, R.field, R.constraints, R.singularities, R.energy_density};
   write_field_vtu_2d(out.path("field.vtu"), view);
   write_singularities_vtu_2d(out.path("singularities.vtu"), view);
@@ -90,19 +125,19 @@ int run_field_2d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   render_field_png_2d(out.path("field.png"), view, ropt);
   R.timings_s["write"] = seconds_since(t_write);
   R.timings_s["total"] = seconds_since(t_start);
-  write_report(out, report_2d(R, parameters_json(a, 2, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
+  write_report(out, report_2d(R, parameters_json(a, 2, o.lambda, o.mbo, o.constraints.feature_angle_deg)), a, w);
   out.commit();
   if (!a.quiet) {
-    std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), %zu singularities, %.2f s\n",
+    std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), %zu singularities, %.2f s%s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
-                 R.singularities.size(), R.timings_s["total"]);
-    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, field.vtu, singularities.vtu, features.vtu, field.msh, mesh.msh, field.txt)\n",
-                 a.output.c_str());
+                 R.singularities.size(), R.timings_s["total"], w.list().empty() ? "" : (", " + std::to_string(w.list().size()) + " warning(s)").c_str());
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, field.vtu, singularities.vtu, features.vtu, field.msh, mesh.msh, field.txt)%s\n",
+                 a.output.c_str(), stop_requested() ? ", marked interrupted" : "");
   }
-  return kExitOk;
+  return finish_code();
 }
 
-int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_point t_start) {
+int run_field_3d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::steady_clock::time_point t_start) {
   FieldOptions3D o;
   o.weights = a.opt.weights;
   o.constraints.feature_angle_deg = a.opt.constraints.feature_angle_deg;
@@ -110,23 +145,33 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   o.init = a.opt.init;
   if (a.init.empty()) o.init.kind = InitKind::Smooth;  // the 3D default start
   const MboOptions defaults = default_mbo_options_3d();
-  o.mbo = a.opt.mbo;  // iteration controls and progress from the command line
+  o.mbo = a.opt.mbo;  // iteration controls from the command line
   if (a.solver.empty()) o.mbo.solver = defaults.solver;  // the 3D default
   o.mbo.tau = a.tau ? *a.tau : defaults.tau;
   o.mbo.b = a.b ? *a.b : defaults.b;
   if (a.lambda) o.lambda = *a.lambda;
   o.continuation = a.continuation;
   TetMesh mesh = build_tet_mesh(raw);
+  raw = RawMesh();
   const double t_read = seconds_since(t_start);
-  if (!a.quiet) {
-    std::fprintf(stderr, "skewframe: %s: %d tetrahedra, %d vertices\n", a.input.c_str(), mesh.num_facets(), mesh.num_vertices());
-    if (mesh.reoriented > 0) std::fprintf(stderr, "skewframe: warning: %d inverted tetrahedra were reoriented\n", mesh.reoriented);
-  }
+  Warnings w(a.quiet);
+  if (mesh.reoriented > 0) w.add(std::to_string(mesh.reoriented) + " inverted tetrahedra were reoriented");
+  const bool continuation = o.continuation > 0 && o.lambda > 0 && o.mbo.solver != MboSolver::Paper;
+  auto progress = install_progress(o.mbo, a, 3, mesh.num_facets(), continuation);
+  announce_size(a, 3, mesh.num_facets(), mesh.num_vertices(), progress->estimate_s(), w);
   FieldResult3D R = compute_field_3d(std::move(mesh), o);
+  progress->finish();
   R.timings_s["read"] = t_read;
+  if (R.stats.degenerate > 0)
+    w.add(fmt_warning("%d degenerate frames (two directions less than 10 deg apart, or nearly flat): see min_angle_deg in field.vtu; they cannot guide a hex mesh there", R.stats.degenerate));
+  stop_warnings(R.mbo.stop_reason, o.mbo.solver, o.mbo.max_iterations, w);
+  int replaced = 0;
+  for (int f : R.topo.boundary_faces) replaced += R.constraints.facets[R.topo.face_tets[f][0]].source == ConstraintSource::User;
+  if (replaced > 0)
+    w.add(fmt_warning("%d boundary tets take the user constraint instead of their boundary normal (--constraints): the boundary alignment is dropped there", replaced));
 
+  if (!a.quiet) std::fprintf(stderr, "skewframe: writing the results ...\n");
   const auto t_write = std::chrono::steady_clock::now();
-  StagedOutput out(a.output);
   FieldView3D view{R.mesh, R.topo, R.field, R.constraints, R.singular, R.energy_density};
   write_field_vtu_3d(out.path("field.vtu"), view);
   write_singular_edges_vtu_3d(out.path("singular_edges.vtu"), view);
@@ -139,16 +184,17 @@ int run_field_3d(FieldArgs& a, RawMesh raw, std::chrono::steady_clock::time_poin
   render_field_png_3d(out.path("field.png"), view, ropt);
   R.timings_s["write"] = seconds_since(t_write);
   R.timings_s["total"] = seconds_since(t_start);
-  write_report(out, report_3d(R, parameters_json(a, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg)));
+  write_report(out, report_3d(R, parameters_json(a, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg)), a, w);
   out.commit();
   if (!a.quiet) {
-    std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), singular edges: %d valence 3, %d valence 5, %d other, %.2f s\n",
+    std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), singular edges: %d valence 3, %d valence 5, %d other, %.2f s%s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
-                 R.singular.valence3, R.singular.valence5, R.singular.other, R.timings_s["total"]);
-    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, field.vtu, singular_edges.vtu, features.vtu, field.msh, mesh.msh, field.txt)\n",
-                 a.output.c_str());
+                 R.singular.valence3, R.singular.valence5, R.singular.other, R.timings_s["total"],
+                 w.list().empty() ? "" : (", " + std::to_string(w.list().size()) + " warning(s)").c_str());
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, field.vtu, singular_edges.vtu, features.vtu, field.msh, mesh.msh, field.txt)%s\n",
+                 a.output.c_str(), stop_requested() ? ", marked interrupted" : "");
   }
-  return kExitOk;
+  return finish_code();
 }
 
 int run_field_impl(FieldArgs& a) {
@@ -156,44 +202,115 @@ int run_field_impl(FieldArgs& a) {
   apply_common_field_options(a);
   if (a.dim != 0 && a.dim != 2 && a.dim != 3) throw UsageError("--dim must be 2 or 3");
   if (a.png_px < 200 || a.png_px > 20000) throw UsageError("--png-size must be in [200, 20000]");
+  check_weights(a);
   ReadOptions ro;
   parse_size(a.size, ro);
   ro.dim = a.dim == 2 ? 2 : 3;  // a model without volumes meshes to triangles only
+  // The output folder is checked (and its staging folder made) before any work.
+  StagedOutput out(a.output, ".skewframe-partial-", a.force, {a.input, a.constraints});
+  set_save_on_interrupt(a.save_on_interrupt);
+  announce_read(a.input, a.quiet);
   RawMesh raw = read_mesh(a.input, ro);
   const bool three_d = a.dim == 3 || (a.dim == 0 && !raw.tets.empty());
-  return three_d ? run_field_3d(a, std::move(raw), t_start) : run_field_2d(a, std::move(raw), t_start);
+  return three_d ? run_field_3d(a, std::move(raw), out, t_start) : run_field_2d(a, std::move(raw), out, t_start);
 }
 
 }  // namespace
 
-void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input) {
-  if (with_input) {
-    cmd->add_option("input", a.input, "Triangle or tet mesh (.msh .mesh .obj .off .vtk) or a model gmsh meshes (.geo; .step .stp .brep .iges)")->required();
-    cmd->add_option("-o,--output", a.output, "Output folder (created; existing result files are replaced)")->capture_default_str();
+// Sets the progress lines, the stage names and the stop request on the optimizer.
+std::shared_ptr<Progress> install_progress(MboOptions& m, const FieldArgs& a, int dim, long facets, bool continuation) {
+  auto p = std::make_shared<Progress>(a.quiet, dim, facets, continuation);
+  m.on_stage = [p](const char* stage) {
+    set_optimizing(true);
+    p->stage(stage);
+  };
+  m.on_iteration = [p](int it, double e, double rel, double) { p->iteration(it, e, rel); };
+  m.should_stop = [] { return stop_requested(); };
+  return p;
+}
+
+void check_weights(const FieldArgs& a) {
+  if (a.lambda && (!(*a.lambda >= 0) || !std::isfinite(*a.lambda))) throw UsageError("lambda must be a finite number >= 0");
+  if (a.tau && (!(*a.tau > 0) || !std::isfinite(*a.tau))) throw UsageError("tau must be a finite number > 0");
+  if (a.b && (!(*a.b >= 0) || !std::isfinite(*a.b))) throw UsageError("the boundary weight b must be a finite number >= 0");
+  const double fa = a.opt.constraints.feature_angle_deg;
+  if (!(fa > 0 && fa < 180)) throw UsageError("the feature angle must be in (0, 180) degrees");
+}
+
+void field_warnings_2d(const FieldResult2D& R, const FieldArgs& a, Warnings& w) {
+  if (R.stats.degenerate > 0)
+    w.add(fmt_warning("%d degenerate frames (two directions less than 10 deg apart): see angle_deg in field.vtu; a quad mesh cannot follow them there", R.stats.degenerate));
+  stop_warnings(R.mbo.stop_reason, a.opt.mbo.solver, a.opt.mbo.max_iterations, w);
+  int replaced = 0;
+  for (int e : R.topo.boundary_edges) replaced += R.constraints.facets[R.topo.edge_tris[e][0]].source == ConstraintSource::User;
+  if (replaced > 0)
+    w.add(fmt_warning("%d boundary edges' triangles take the user constraint instead of the boundary tangent (--constraints): the boundary alignment is dropped there", replaced));
+}
+
+void announce_size(const FieldArgs& a, int dim, long facets, long vertices, double estimate_s, Warnings& w) {
+  const char* kind = dim == 3 ? "tetrahedra" : "triangles";
+  if (!a.quiet) {
+    const std::string guess = estimate_s * 3 < 1 ? "under 1 s"
+                              : human_seconds(estimate_s) + " (a rough guess: " + human_seconds(estimate_s / 3) + " to " + human_seconds(estimate_s * 3) + ")";
+    std::fprintf(stderr, "skewframe: %s: %ld %s, %ld vertices; optimizing, estimated %s\n", a.input.c_str(), facets, kind,
+                 vertices, guess.c_str());
   }
-  cmd->add_option("--dim", a.dim, "Dimension 2 or 3 (default: 3 when the mesh or model has volumes, else 2)");
+  if (facets < 1000)
+    w.add(fmt_warning("only %ld %s: too coarse to resolve a smooth field and its singularities; mesh it finer (--size for .geo and CAD input)", facets, kind));
+  if (facets > 200000)
+    w.add(fmt_warning("%ld %s: a long run (estimated %s) and much memory; a coarser mesh (--size) is much faster", facets, kind, human_seconds(estimate_s).c_str()));
+}
+
+void add_trace(nlohmann::json& report, const FieldArgs& a, const Warnings& w) {
+  report["version"] = version();
+  report["command"] = invocation();
+  report["started_at"] = started_at_utc();
+  report["warnings"] = w.list();
+  report["interrupted"] = stop_requested();
+  if (!a.history) {
+    report.erase("iterations");
+    if (report.contains("continuation")) report["continuation"].erase("iterations");
+  }
+}
+
+void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
+  const bool quad = set == OptionSet::Quad;
+  if (set != OptionSet::Batch) {
+    cmd->add_option("input", a.input, quad ? "Planar triangle mesh (.msh .mesh .obj .off .vtk) or a 2D model gmsh meshes (.geo; .step .stp .brep .iges)"
+                                           : "Triangle or tet mesh (.msh .mesh .obj .off .vtk) or a model gmsh meshes (.geo; .step .stp .brep .iges)")->required();
+    cmd->add_option("-o,--output", a.output, "Output folder, replaced whole by the results (a non-empty folder without report.json needs --force)")->capture_default_str();
+    cmd->add_flag("--force", a.force, "Replace the output folder even when it does not look like a skewframe result (no report.json)");
+  }
+  if (!quad) cmd->add_option("--dim", a.dim, "Dimension 2 or 3 (default: 3 when the mesh or model has volumes, else 2)");
   cmd->add_option("--size", a.size, "Target edge length when meshing a model: a length, or P% of the bounding box diagonal (default: the .geo file's own sizes; 2.5% for STEP/BREP/IGES)");
-  cmd->add_option("--lambda", a.lambda, "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5 in 2D, 1 in 3D; the paper's 3D convention is 20.25 x this)");
-  cmd->add_option("--continuation", a.continuation, "3D: first run the MBO at this fraction of lambda, then at lambda (0: off)")->capture_default_str();
-  cmd->add_option("--tau", a.tau, "MBO proximal weight, diffusion step 1/tau (default 0.5 in 2D, 1 in 3D)");
-  cmd->add_option("--boundary-weight", a.b, "Weight b of the unit-norm term on boundary facets (default 10 in 2D, 100 in 3D)");
-  cmd->add_option("--c4", a.c4, "c4 coefficient form: equivariant | paper (Eq. 5)")->capture_default_str();
-  cmd->add_option("--energy", a.energy, "Coefficients: ours | polyvector (Eqs. 7-8)")->capture_default_str();
+  cmd->add_option("--lambda", a.lambda, quad ? "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5)"
+                                             : "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5 in 2D, 1 in 3D; the paper's 3D convention is 20.25 x this)");
+  if (!quad) cmd->add_option("--continuation", a.continuation, "3D: first run the MBO at this fraction of lambda, then at lambda (0: off)")->capture_default_str();
+  cmd->add_option("--tau", a.tau, quad ? "MBO proximal weight, diffusion step 1/tau (default 0.5)" : "MBO proximal weight, diffusion step 1/tau (default 0.5 in 2D, 1 in 3D)");
+  cmd->add_option("--boundary-weight", a.b, quad ? "Weight b of the unit-norm term on boundary facets (default 10)" : "Weight b of the unit-norm term on boundary facets (default 10 in 2D, 100 in 3D)");
+  cmd->add_option("--c4", a.c4, quad ? "c4 coefficient form: equivariant | paper (Eq. 5)" : "2D: c4 coefficient form: equivariant | paper (Eq. 5)")->capture_default_str();
+  cmd->add_option("--energy", a.energy, quad ? "Coefficients: ours | polyvector (Eqs. 7-8)" : "2D: coefficients: ours | polyvector (Eqs. 7-8)")->capture_default_str();
   cmd->add_option("--weights", a.weights, "Pair weights: uniform (Eq. 2) | geometric (edge length / centroid distance)")->capture_default_str();
-  cmd->add_option("--init", a.init, "Initial field: polyvector (2D default: the smoothest PolyVector field holding the boundary tangents) | smooth (the smoothest orthogonal cross field; the 3D default, Ray et al. 2016) | random-orthogonal | random");
+  cmd->add_option("--init", a.init, quad ? "Initial field: polyvector (default: the smoothest PolyVector field holding the boundary tangents) | smooth (the smoothest orthogonal cross field) | random-orthogonal | random"
+                                         : "Initial field: polyvector (2D default: the smoothest PolyVector field holding the boundary tangents) | smooth (the smoothest orthogonal cross field; the 3D default, Ray et al. 2016) | random-orthogonal | random");
   cmd->add_option("--seed", a.seed, "Seed of the random initial fields")->capture_default_str();
   cmd->add_option("--feature-angle", a.opt.constraints.feature_angle_deg, "Boundary turning angle (deg) from which a vertex is a sharp corner")->capture_default_str();
-  cmd->add_option("--constraints", a.constraints, "User constraints file: lines 'facet_id angle_deg [angle_deg]'");
+  cmd->add_option("--constraints", a.constraints, quad ? "User constraints file: lines 'facet_id angle_deg [angle_deg]'"
+                                                       : "User constraints file: lines 'facet_id angle_deg [angle_deg]' (3D: 'facet_id x y z [x y z [x y z]]')");
   cmd->add_option("--max-iterations", a.opt.mbo.max_iterations, "MBO iteration cap")->capture_default_str();
   cmd->add_option("--tolerance", a.opt.mbo.tolerance, "Stop when the mean relative energy decrease over the window falls below this")->capture_default_str();
   cmd->add_option("--window", a.opt.mbo.window, "Iterations the stop rule averages over")->capture_default_str();
   cmd->add_option("--explore-iterations", a.opt.mbo.explore_iterations, "Cap of the explore phase (plain MBO steps, may raise the energy); 0: descend only")->capture_default_str();
   cmd->add_option("--settle-tolerance", a.opt.mbo.settle_tolerance, "Window tolerance of the monotone MBO steps between the explore phase and the Riemannian L-BFGS of the manifold solver (1: none)")->capture_default_str();
-  cmd->add_option("--solver", a.solver, "Optimizer (default: manifold in 2D, gauss-newton in 3D): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
+  cmd->add_option("--solver", a.solver, quad ? "Optimizer (default: manifold): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step; the reference)"
+                                             : "Optimizer (default: manifold in 2D, gauss-newton in 3D): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
   cmd->add_option("--threads", a.threads, "Threads for the solver (0: all cores); results do not depend on it")->capture_default_str();
   cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step (--solver lbfgs)")->capture_default_str();
-  cmd->add_option("--png-size", a.png_px, "Long side of field.png in pixels")->capture_default_str();
-  cmd->add_flag("-q,--quiet", a.quiet, "No progress on stderr");
+  cmd->add_option("--png-size", a.png_px, quad ? "Long side of quad.png in pixels" : "Long side of field.png in pixels")->capture_default_str();
+  cmd->add_flag("--history", a.history, "Keep the per-iteration history (iterations arrays) in report.json");
+  if (set != OptionSet::Batch)
+    cmd->add_flag("--save-on-interrupt", a.save_on_interrupt, "On Ctrl-C (SIGINT) or SIGTERM while optimizing, stop and write the best field so far, marked \"interrupted\": true in report.json (exit code still 130 / 143); a second interrupt aborts");
+  cmd->add_flag("-q,--quiet", a.quiet, "Nothing on stderr but errors: no progress lines, no warnings (they stay in report.json)");
 }
 
 void apply_common_field_options(FieldArgs& a) {
@@ -211,11 +328,6 @@ void apply_common_field_options(FieldArgs& a) {
   if (o.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
   if (!(o.mbo.settle_tolerance >= 0)) throw UsageError("--settle-tolerance must be >= 0");
   if (o.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
-  if (!a.quiet) {
-    o.mbo.on_iteration = [](int it, double e, double rel, double s) {
-      std::fprintf(stderr, "mbo %4d  E_s = %.6e  decrease = %.3e  %.2f s\n", it, e, rel, s);
-    };
-  }
 }
 
 FieldOptions2D field_options_2d(FieldArgs& a) {

@@ -3,10 +3,14 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <memory>
 #include <exception>
 #include <optional>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
+#include "cli/run_control.h"
 #include "skewframe/field/pipeline_2d.h"
 
 namespace skewframe::cli {
@@ -22,19 +26,41 @@ struct FieldArgs {
   std::uint64_t seed = 1;
   int png_px = 1600;
   bool quiet = false;
+  bool force = false;              // replace a non-empty OUTDIR without report.json
+  bool save_on_interrupt = false;  // SIGINT / SIGTERM while optimizing: write the best field so far
+  bool history = false;            // per-iteration arrays in report.json
   // Unset: the dimension's default (2D: lambda 1.5, tau 0.5, b 10; 3D: 1, 1, 100).
   std::optional<double> lambda, tau, b;
   double continuation = 0.3;
   FieldOptions2D opt;
 };
 
-// Registers the field options on a (sub)command; `with_input` adds the positional input
-// and -o (batch supplies them itself).
-void add_field_options(CLI::App* cmd, FieldArgs& a, bool with_input);
+// Which command the options are registered on: each lists only its own.
+enum class OptionSet { Field, Batch, Quad };
+
+// Registers the field options on a (sub)command; Field and Quad add the positional
+// input and -o (batch supplies them itself); Quad leaves out the 3D-only ones.
+void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set);
+
+// Progress lines, stage names and the interrupt's stop request on the optimizer.
+std::shared_ptr<Progress> install_progress(MboOptions& m, const FieldArgs& a, int dim, long facets, bool continuation);
+
+// The checks of lambda, tau, b and the feature angle the pipelines make, before any work.
+void check_weights(const FieldArgs& a);
+
+// The warnings of a finished field computation: degenerate frames, the iteration cap,
+// a plateau stop, boundary constraints replaced by user ones (see run_control.h).
+void field_warnings_2d(const FieldResult2D& R, const FieldArgs& a, Warnings& w);
+
+// Element count, estimated time and size warnings before optimizing.
+void announce_size(const FieldArgs& a, int dim, long facets, long vertices, double estimate_s, Warnings& w);
+
+// The keys every report.json gets: version, command, started_at, warnings, interrupted;
+// the iteration arrays unless --history.
+void add_trace(nlohmann::json& report, const FieldArgs& a, const Warnings& w);
 
 // The options shared by both dimensions and by `quad`, into a.opt: the named choices
-// parsed, the iteration controls checked (UsageError), the thread count set, and the
-// progress lines unless quiet.
+// parsed, the iteration controls checked (UsageError) and the thread count set.
 void apply_common_field_options(FieldArgs& a);
 
 // The 2D options: a.opt (after apply_common_field_options) with the 2D coefficient
@@ -46,7 +72,7 @@ FieldOptions2D field_options_2d(FieldArgs& a);
 int run_field(FieldArgs a);
 
 // Prints the one-line message of the exception being handled and returns its exit code
-// (README "Bad input and exit codes").
+// (README "Exit codes").
 int report_exception(std::exception_ptr e);
 
 }  // namespace skewframe::cli

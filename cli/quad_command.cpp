@@ -43,7 +43,7 @@ FieldOptions2D field_options(FieldArgs& a) {
 }  // namespace
 
 void add_quad_options(CLI::App* cmd, QuadArgs& a) {
-  add_field_options(cmd, a.field, true);
+  add_field_options(cmd, a.field, OptionSet::Quad);
   cmd->add_option("--edge-length", a.edge_length, "Target quad edge length (default: 3 x the mean edge length of the triangle mesh)");
   cmd->add_option("--field", a.field_file, "field.txt of a previous `skewframe field` run; INPUT must then be that run's mesh.msh");
 }
@@ -52,18 +52,36 @@ int run_quad(QuadArgs q) {
   const auto t_start = std::chrono::steady_clock::now();
   FieldArgs& a = q.field;
   if (!std::isfinite(q.edge_length) || q.edge_length < 0) throw UsageError("--edge-length must be a positive length");
-  if (a.dim == 3) throw UsageError("quad meshing is 2D only (--dim 3 given)");
-  if (a.dim != 0 && a.dim != 2) throw UsageError("--dim must be 2 or 3");
   if (a.png_px < 200 || a.png_px > 20000) throw UsageError("--png-size must be in [200, 20000]");
   FieldOptions2D o = field_options(a);
+  check_weights(a);
   ReadOptions ro;
   parse_size(a.size, ro);
   ro.dim = 2;
+  StagedOutput out(a.output, ".skewframe-quad-partial-", a.force, {a.input, a.constraints, q.field_file});
+  set_save_on_interrupt(false);  // a quad mesh needs the whole field: an interrupt aborts
+  announce_read(a.input, a.quiet);
   RawMesh raw = read_mesh(a.input, ro);
-  if (!raw.tets.empty() && a.dim != 2) throw InputError(a.input + ": the mesh has tetrahedra: quad meshing is 2D only");
-  TriMesh2D mesh = planar_tri_mesh(raw);
+  const char* volume = "quad meshes planar 2D domains, and this is a volume: for a volume use `skewframe field` (its 3D frame field)";
+  if (!raw.tets.empty()) throw InputError(a.input + ": the mesh has tetrahedra: " + volume);
+  TriMesh2D mesh;
+  try {
+    mesh = planar_tri_mesh(raw);
+  } catch (const InputError& e) {
+    // A model with volumes meshes to its closed boundary surface.
+    if (std::string(e.what()).find("closed surface") != std::string::npos)
+      throw InputError(a.input + ": its triangles form a closed surface (the boundary of a solid?): " + volume);
+    throw;
+  }
+  raw = RawMesh();
   const double t_read = seconds_since(t_start);
-  if (!a.quiet) std::fprintf(stderr, "skewframe: %s: %d triangles, %d vertices\n", a.input.c_str(), mesh.num_facets(), mesh.num_vertices());
+  Warnings w(a.quiet);
+  auto progress = install_progress(o.mbo, a, 2, mesh.num_facets(), false);
+  if (q.field_file.empty()) {
+    announce_size(a, 2, mesh.num_facets(), mesh.num_vertices(), progress->estimate_s(), w);
+  } else if (!a.quiet) {
+    std::fprintf(stderr, "skewframe: %s: %d triangles, %d vertices\n", a.input.c_str(), mesh.num_facets(), mesh.num_vertices());
+  }
 
   FieldResult2D R;
   nlohmann::json report;
@@ -78,8 +96,11 @@ int run_quad(QuadArgs q) {
               {"singularity_summary", {{"count", R.singularities.size()}}}};
   } else {
     R = compute_field_2d(std::move(mesh), o);
+    progress->finish();
+    field_warnings_2d(R, a, w);
   }
   R.timings_s["read"] = t_read;
+  progress->step("quad extraction");
 
   QuadOptions2D qo;
   qo.edge_length = q.edge_length;
@@ -93,8 +114,10 @@ int run_quad(QuadArgs q) {
                   Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, qq.boundary_distance);
     throw NumericalError(msg);
   }
+  if (Q.attempts > 1)
+    w.add("the quad mesh at the requested edge length was not valid; edge length " + std::to_string(Q.edge_length) + " was used (" + std::to_string(Q.attempts) + " sizes tried)");
+  if (!a.quiet) std::fprintf(stderr, "skewframe: writing the results ...\n");
   const auto t_write = std::chrono::steady_clock::now();
-  StagedOutput out(a.output, ".skewframe-quad-partial-");
   const QuadMesh2D& M = Q.extraction.mesh;
   write_quad_obj(out.path("quad.obj"), M);
   write_quad_msh(out.path("quad.msh"), M);
@@ -121,6 +144,7 @@ int run_quad(QuadArgs q) {
   }
   report["parameters"]["edge_length"] = q.edge_length > 0 ? nlohmann::json(q.edge_length) : nlohmann::json(nullptr);
   report["quad"] = quad_report_json(Q, R.mesh.total_area());
+  add_trace(report, a, w);
   {
     std::ofstream js = open_output_file(out.path("report.json"));
     js << report.dump(2) << "\n";

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -209,4 +210,50 @@ TEST(CliBatch, MissingOrEmptyFolderIsAnInputError) {
   EXPECT_EQ(r.code, 2) << r.err;
   EXPECT_NE(r.err.find("lambda"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out / "summary.csv"));
+}
+
+TEST(CliBatch, ParallelJobsGiveTheSameSummary) {
+  TempDir dir;
+  const fs::path models = dir.path() / "models";
+  fs::create_directories(models);
+  write_temp_file(dir, "models/a.geo", kUnitSquareGeo);
+  write_temp_file(dir, "models/b.geo", kUnitSquareGeo);
+  write_temp_file(dir, "models/c_broken.obj", "v 0 0 0\nf 1 2 3\n");
+  write_temp_file(dir, "models/d.geo", kUnitSquareGeo);
+  const fs::path one = dir.path() / "one", two = dir.path() / "two";
+  const CliRun r1 = run_cli("batch " + models.string() + " -o " + one.string() + " --threads 1 -q", dir);
+  const CliRun r2 = run_cli("batch " + models.string() + " -o " + two.string() + " --threads 1 --jobs 3 -q", dir);
+  EXPECT_EQ(r1.code, 3) << r1.err;
+  EXPECT_EQ(r2.code, 3) << r2.err;
+  const auto c1 = parse_csv(read_all(one / "summary.csv")), c2 = parse_csv(read_all(two / "summary.csv"));
+  ASSERT_EQ(c1.size(), 5u);
+  ASSERT_EQ(c2.size(), 5u);
+  for (std::size_t i = 0; i < c1.size(); ++i) {
+    for (std::size_t k : {0, 1, 2, 4, 5, 6, 7, 8}) EXPECT_EQ(c1[i][k], c2[i][k]) << i << " " << k;  // all but time_s
+  }
+  EXPECT_EQ(c2[3][8].rfind("error (exit 3)", 0), 0u) << c2[3][8];
+}
+
+TEST(CliBatch, TimeoutStopsALongModelAndQuadCommand) {
+  TempDir dir;
+  const fs::path models = dir.path() / "models";
+  fs::create_directories(models);
+  write_temp_file(dir, "models/a_square.geo", kUnitSquareGeo);
+  // About 50k triangles of the demo plate: far longer than the limit.
+  write_temp_file(dir, "models/b_plate.geo", skewframe::test::cad_plate_geo(0.05));
+  const fs::path out = dir.path() / "out";
+  const auto t0 = std::chrono::steady_clock::now();
+  const CliRun r = run_cli("batch " + models.string() + " -o " + out.string() + " --command quad --timeout 8 --jobs 2", dir);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_LT(s, 40) << r.err;
+  const auto csv = parse_csv(read_all(out / "summary.csv"));
+  ASSERT_EQ(csv.size(), 3u);
+  EXPECT_EQ(csv[1][8], "ok");
+  EXPECT_EQ(csv[2][8].rfind("timeout: stopped after", 0), 0u) << csv[2][8];
+  EXPECT_TRUE(fs::is_regular_file(out / "a_square_geo" / "quad.obj"));
+  EXPECT_FALSE(fs::exists(out / "b_plate_geo"));
+  for (const auto& e : fs::directory_iterator(out))
+    EXPECT_NE(e.path().filename().string().rfind(".skewframe", 0), 0u) << e.path();
+  EXPECT_NE(r.err.find("b_plate.geo: timeout"), std::string::npos) << r.err;
 }

@@ -27,9 +27,9 @@ std::set<std::string> files_in(const std::string& dir) {
 void expect_identical_runs(const std::string& input, const std::string& options, const TempDir& dir,
                            const std::set<std::string>& expected) {
   const std::string a = dir.file("first"), b = dir.file("second_run");
-  const auto ra = run_cli(SKEWFRAME_CLI, "field " + input + " " + options + " -q -o " + a, dir);
+  const auto ra = run_cli(SKEWFRAME_CLI, "field " + input + " " + options + " --history -q -o " + a, dir);
   ASSERT_EQ(ra.code, 0) << ra.err;
-  const auto rb = run_cli(SKEWFRAME_CLI, "field " + input + " " + options + " -q -o " + b, dir);
+  const auto rb = run_cli(SKEWFRAME_CLI, "field " + input + " " + options + " --history -q -o " + b, dir);
   ASSERT_EQ(rb.code, 0) << rb.err;
   const auto names = files_in(a);
   EXPECT_EQ(names, files_in(b));
@@ -39,10 +39,13 @@ void expect_identical_runs(const std::string& input, const std::string& options,
     if (f == "report.json") {
       auto jx = nlohmann::json::parse(x), jy = nlohmann::json::parse(y);
       ASSERT_TRUE(jx.contains("timings_s"));
-      // Timings aside: the phase times, each iteration's clock and the peak memory.
+      // Timings aside: the phase times, each iteration's clock, the peak memory, the start
+      // time and the command line.
       for (auto* j : {&jx, &jy}) {
         j->erase("timings_s");
         j->erase("memory");
+        j->erase("command");     // names the output folder
+        j->erase("started_at");  // the clock
         for (auto& it : (*j)["iterations"]) it.erase("seconds");
         if (j->contains("continuation")) {
           for (auto& it : (*j)["continuation"]["iterations"]) if (it.is_object()) it.erase("seconds");

@@ -40,7 +40,7 @@ TEST(CliField, GeoInputWritesEveryOutput) {
   const std::string geo = skewframe::test::write_temp_file(dir, "part.geo", kSquareGeo);
   const std::string before = read_all(geo);
   const std::string out = dir.file("out");
-  const CliRun r = run_cli("field " + geo + " --size 0.1 -o " + out, dir);
+  const CliRun r = run_cli("field " + geo + " --size 0.1 --history -o " + out, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("mbo"), std::string::npos);  // progress lines on stderr
   EXPECT_EQ(read_all(geo), before);                  // the input is untouched

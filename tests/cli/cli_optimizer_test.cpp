@@ -58,7 +58,7 @@ struct FieldRun {
 
 // `skewframe field INPUT -o OUT ARGS -q`; the report and field.txt of a successful run.
 FieldRun field(const TempDir& dir, const std::string& input, const std::string& out, const std::string& args) {
-  const CliRun r = skewframe::test::run_cli(kCli, "field " + input + " -o " + dir.file(out) + " -q " + args, dir);
+  const CliRun r = skewframe::test::run_cli(kCli, "field " + input + " -o " + dir.file(out) + " -q --history " + args, dir);
   FieldRun run;
   EXPECT_EQ(r.code, 0) << args << ": " << r.err;
   if (r.code != 0) return run;

@@ -20,6 +20,23 @@ CliRun run_cli(const std::string& cli, const std::string& args, const TempDir& d
 
 std::string read_bytes(const std::string& path);
 
+// A skewframe process started in the background (fork + exec, its own process group so
+// that a signal reaches only it), stderr into a file, stdin and stdout on /dev/null.
+struct Background {
+  int pid = -1;
+  std::string err_path;
+  std::string err() const;  // stderr so far
+};
+Background spawn_cli(const std::string& cli, const std::vector<std::string>& args, const std::string& err_path);
+// Polls the process's stderr until it holds `text` (true) or timeout_s passes or the
+// process ends (false).
+bool wait_for_stderr(const Background& b, const std::string& text, double timeout_s);
+// Waits for the process to end: its exit code, or -N when killed by signal N.
+int wait_exit(const Background& b, double timeout_s = 600);
+
+// The entries of a folder whose names start with ".skewframe" (staging folders).
+std::vector<std::string> staging_left(const std::string& folder);
+
 // A failing run and what it must satisfy.
 struct BadRun {
   std::string args;                    // everything after the command name, -o included

@@ -1,4 +1,4 @@
-// Error kinds of skewframe and the exit codes the CLI maps them to (README, "Bad input and exit codes").
+// Error kinds of skewframe and the exit codes the CLI maps them to (README, "Exit codes").
 //  - UsageError      (exit 2): a bad option or parameter value.
 //  - InputError      (exit 3): a bad input file; the message names the file and, where it
 //                              can, the line or element and the problem.

@@ -1,0 +1,245 @@
+// Command line, interrupts, warnings and progress of a skewframe run (see run_control.h).
+#include "cli/run_control.h"
+
+#include "skewframe/core/temp_files.h"
+
+#include <pthread.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <mutex>
+#include <thread>
+
+#ifndef SKEWFRAME_VERSION
+#define SKEWFRAME_VERSION "unknown"
+#endif
+
+namespace fs = std::filesystem;
+
+namespace skewframe::cli {
+
+namespace {
+
+std::vector<std::string> g_argv;
+std::time_t g_started = 0;
+
+std::atomic<int> g_signal{0};
+std::atomic<bool> g_save{false}, g_optimizing{false}, g_stop{false}, g_live_line{false};
+std::mutex g_state;   // g_staging, g_hook
+std::mutex g_commit;  // held during a commit
+std::vector<fs::path> g_staging;
+std::function<void()> g_hook;
+
+void say(const char* s) {
+  const std::size_t n = std::char_traits<char>::length(s);
+  [[maybe_unused]] ssize_t r = ::write(2, s, n);
+}
+
+[[noreturn]] void abort_run(int sig) {
+  std::function<void()> hook;
+  {
+    std::lock_guard<std::mutex> l(g_state);
+    hook = g_hook;
+  }
+  if (hook) hook();
+  g_commit.lock();  // never unlocked: the process ends here
+  std::vector<fs::path> staging;
+  {
+    std::lock_guard<std::mutex> l(g_state);
+    staging = g_staging;
+  }
+  for (const auto& p : staging) {
+    // The main thread may still be writing into it: retry until it is gone.
+    for (int k = 0; k < 50; ++k) {
+      std::error_code ec;
+      fs::remove_all(p, ec);
+      if (!fs::exists(p, ec)) break;
+      ::usleep(20000);
+    }
+  }
+  for (const std::string& f : temp_files()) {
+    std::error_code ec;
+    fs::remove(f, ec);
+  }
+  if (g_live_line.load()) say("\n");
+  say(sig == SIGTERM ? "skewframe: terminated (SIGTERM): no result written\n"
+                     : "skewframe: interrupted (SIGINT): no result written\n");
+  ::_exit(128 + sig);
+}
+
+void watch(sigset_t set) {
+  for (;;) {
+    int sig = 0;
+    if (sigwait(&set, &sig) != 0) continue;
+    const bool first = g_signal.load() == 0;
+    g_signal.store(sig);
+    if (first && g_save.load() && g_optimizing.load()) {
+      g_stop.store(true);
+      if (g_live_line.load()) say("\n");
+      say("skewframe: interrupted: stopping the optimizer and writing the best field so far (interrupt again to abort)\n");
+      continue;
+    }
+    abort_run(sig);
+  }
+}
+
+}  // namespace
+
+const char* version() { return SKEWFRAME_VERSION; }
+
+void set_invocation(int argc, char** argv) {
+  g_argv.assign(argv, argv + argc);
+  g_started = std::time(nullptr);
+}
+
+const std::vector<std::string>& invocation() { return g_argv; }
+
+std::string started_at_utc() {
+  std::tm tm{};
+  const std::time_t t = g_started ? g_started : std::time(nullptr);
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+void start_signal_watch() {
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : {SIGINT, SIGTERM}) {
+    struct sigaction old {};
+    sigaction(sig, nullptr, &old);
+    if (old.sa_handler != SIG_IGN) sigaddset(&set, sig);  // keep what the shell ignores ignored
+  }
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+  std::thread(watch, set).detach();
+}
+
+void set_save_on_interrupt(bool save) { g_save.store(save); }
+void set_optimizing(bool optimizing) { g_optimizing.store(optimizing); }
+bool stop_requested() { return g_stop.load(); }
+
+int interrupt_exit_code() {
+  const int s = g_signal.load();
+  return s ? 128 + s : 0;
+}
+
+void register_staging(const fs::path& p) {
+  std::lock_guard<std::mutex> l(g_state);
+  g_staging.push_back(p);
+}
+
+void unregister_staging(const fs::path& p) {
+  std::lock_guard<std::mutex> l(g_state);
+  for (auto it = g_staging.begin(); it != g_staging.end(); ++it) {
+    if (*it == p) {
+      g_staging.erase(it);
+      return;
+    }
+  }
+}
+
+void set_abort_hook(std::function<void()> hook) {
+  std::lock_guard<std::mutex> l(g_state);
+  g_hook = std::move(hook);
+}
+
+void lock_commit() { g_commit.lock(); }
+void unlock_commit() { g_commit.unlock(); }
+
+void Warnings::add(const std::string& w) {
+  list_.push_back(w);
+  if (!quiet_) {
+    if (g_live_line.exchange(false)) std::fputc('\n', stderr);
+    std::fprintf(stderr, "skewframe: warning: %s\n", w.c_str());
+  }
+}
+
+std::string human_seconds(double s) {
+  char buf[64];
+  if (s < 1) std::snprintf(buf, sizeof buf, "under 1 s");
+  else if (s < 90) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  else if (s < 5400) std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
+  else std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
+  return buf;
+}
+
+// Measured (docs/benchmarks.md, "Current figures", 2 cores): 2D about 1 ms per triangle for the
+// whole optimization near 36k triangles, growing as n^1.15; 3D about 1 ms per tet near
+// 13k tets, growing as n^1.2 (the continuation's three runs included).
+Progress::Progress(bool quiet, int dim, long facets, bool continuation)
+    : quiet_(quiet), tty_(::isatty(2) == 1), dim_(dim), continuation_(continuation) {
+  const double n = static_cast<double>(facets);
+  estimate_s_ = dim == 2 ? 1e-3 * n * std::pow(n / 36000.0, 0.15) : 1.2e-3 * n * std::pow(n / 13000.0, 0.2);
+  expected_iterations_ = dim == 2 ? 300 : (continuation ? 220 : 80);
+  t0_ = last_draw_ = std::chrono::steady_clock::now();
+}
+
+void Progress::stage(const char* name) {
+  if (!started_) {
+    started_ = true;
+    t0_ = std::chrono::steady_clock::now();
+  }
+  const std::string s = name;
+  // A stage at or before the previous one in explore < settle < descend starts a new run
+  // (the next continuation stage, or the next connected component).
+  const int rank = s == "explore" || s == "mbo" ? 0 : s == "settle" ? 1 : s == "descend" ? 2 : 3;
+  if (rank <= last_rank_) ++run_;
+  last_rank_ = rank;
+  std::string label;
+  if (continuation_) {
+    const int k = (run_ - 1) % 3;
+    label = k == 0 ? "continuation 1/2" : k == 1 ? "continuation 2/2" : "final stage from the initial field";
+    label += ", ";
+  }
+  stage_ = label + s;
+}
+
+void Progress::iteration(int it, double energy, double rel_change) {
+  if (quiet_) return;
+  ++iterations_;
+  const auto now = std::chrono::steady_clock::now();
+  const double t = std::chrono::duration<double>(now - t0_).count();
+  // ETA: the time per iteration so far times the iterations a run of this size usually
+  // takes (the estimate before the first iterations); "?" once past it.
+  double eta = iterations_ >= 5 ? t / iterations_ * (expected_iterations_ - iterations_) : estimate_s_ - t;
+  std::string eta_s = eta > 0 ? "ETA ~" + human_seconds(eta) : "ETA ?";
+  char buf[256];
+  if (tty_) {
+    if (std::chrono::duration<double>(now - last_draw_).count() < 0.1 && iterations_ > 1) return;
+    last_draw_ = now;
+    std::snprintf(buf, sizeof buf, "[%s] iteration %d  E_s %.6e  %.1f s  %s", stage_.c_str(), it, energy, t, eta_s.c_str());
+  } else {
+    std::snprintf(buf, sizeof buf, "mbo %4d  %-s  E_s = %.6e  decrease = %.3e  %.2f s  %s", it, stage_.c_str(), energy,
+                  rel_change, t, eta_s.c_str());
+  }
+  emit(buf, false);
+}
+
+void Progress::step(const std::string& name) {
+  if (quiet_) return;
+  finish();
+  std::fprintf(stderr, "skewframe: %s ...\n", name.c_str());
+}
+
+void Progress::emit(const std::string& line, bool) {
+  if (tty_) {
+    std::fprintf(stderr, "\r\033[K%s", line.c_str());
+    std::fflush(stderr);
+    live_ = true;
+    g_live_line.store(true);
+  } else {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  }
+}
+
+void Progress::finish() {
+  if (live_ && g_live_line.exchange(false)) std::fputc('\n', stderr);
+  live_ = false;
+}
+
+}  // namespace skewframe::cli
