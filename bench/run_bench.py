@@ -253,7 +253,7 @@ def seconds_to_reach(outdir, model, label, solver, energy):
 
 def run_field(exe, msh, meta, solver, outdir, timeout, keep):
     out = os.path.join(outdir, "runs", "%s_%s_%s" % (meta["model"], meta["label"], solver))
-    cmd = [exe, "field", msh, "-o", out, "-q", "--solver", solver]
+    cmd = [exe, "field", msh, "-o", out, "-q", "--history", "--solver", solver]
     log("run %-14s %-5s %-12s (%d facets) ..." % (meta["model"], meta["label"], solver, meta["facets"]))
     load = os.getloadavg()[0]
     pid = []
