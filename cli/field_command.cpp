@@ -168,7 +168,7 @@ int run_field_3d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::stea
   int replaced = 0;
   for (int f : R.topo.boundary_faces) replaced += R.constraints.facets[R.topo.face_tets[f][0]].source == ConstraintSource::User;
   if (replaced > 0)
-    w.add(fmt_warning("%d boundary tets take the user constraint instead of their boundary normal (--constraints): the boundary alignment is dropped there", replaced));
+    w.add(fmt_warning("%d boundary faces lie on tets with a user constraint (--constraints), which replaces the boundary normal: the boundary alignment is dropped there", replaced));
 
   if (!a.quiet) std::fprintf(stderr, "skewframe: writing the results ...\n");
   const auto t_write = std::chrono::steady_clock::now();
@@ -244,7 +244,7 @@ void field_warnings_2d(const FieldResult2D& R, const FieldArgs& a, Warnings& w) 
   int replaced = 0;
   for (int e : R.topo.boundary_edges) replaced += R.constraints.facets[R.topo.edge_tris[e][0]].source == ConstraintSource::User;
   if (replaced > 0)
-    w.add(fmt_warning("%d boundary edges' triangles take the user constraint instead of the boundary tangent (--constraints): the boundary alignment is dropped there", replaced));
+    w.add(fmt_warning("%d boundary edges lie on triangles with a user constraint (--constraints), which replaces the boundary tangent: the boundary alignment is dropped there", replaced));
 }
 
 void announce_size(const FieldArgs& a, int dim, long facets, long vertices, double estimate_s, Warnings& w) {
