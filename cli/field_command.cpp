@@ -219,7 +219,7 @@ int run_field_impl(FieldArgs& a) {
 
 // Sets the progress lines, the stage names and the stop request on the optimizer.
 std::shared_ptr<Progress> install_progress(MboOptions& m, const FieldArgs& a, int dim, long facets, bool continuation) {
-  auto p = std::make_shared<Progress>(a.quiet, dim, facets, continuation);
+  auto p = std::make_shared<Progress>(a.quiet, dim, facets, continuation, m.max_iterations);
   m.on_stage = [p](const char* stage) {
     set_optimizing(true);
     p->stage(stage);
@@ -250,7 +250,7 @@ void field_warnings_2d(const FieldResult2D& R, const FieldArgs& a, Warnings& w) 
 void announce_size(const FieldArgs& a, int dim, long facets, long vertices, double estimate_s, Warnings& w) {
   const char* kind = dim == 3 ? "tetrahedra" : "triangles";
   if (!a.quiet) {
-    const std::string guess = estimate_s * 3 < 1 ? "under 1 s"
+    const std::string guess = estimate_s * 3 < 5 ? "a few seconds"
                               : human_seconds(estimate_s) + " (a rough guess: " + human_seconds(estimate_s / 3) + " to " + human_seconds(estimate_s * 3) + ")";
     std::fprintf(stderr, "skewframe: %s: %ld %s, %ld vertices; optimizing, estimated %s\n", a.input.c_str(), facets, kind,
                  vertices, guess.c_str());

@@ -7,6 +7,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstdio>
@@ -171,11 +172,16 @@ std::string human_seconds(double s) {
 // Measured (docs/benchmarks.md, "Current figures", 2 cores): 2D about 1 ms per triangle for the
 // whole optimization near 36k triangles, growing as n^1.15; 3D about 1 ms per tet near
 // 13k tets, growing as n^1.2 (the continuation's three runs included).
-Progress::Progress(bool quiet, int dim, long facets, bool continuation)
+Progress::Progress(bool quiet, int dim, long facets, bool continuation, int max_iterations)
     : quiet_(quiet), tty_(::isatty(2) == 1), dim_(dim), continuation_(continuation) {
   const double n = static_cast<double>(facets);
   estimate_s_ = dim == 2 ? 1e-3 * n * std::pow(n / 36000.0, 0.15) : 1.2e-3 * n * std::pow(n / 13000.0, 0.2);
-  expected_iterations_ = dim == 2 ? 300 : (continuation ? 220 : 80);
+  // Iterations a run of this kind usually takes (explore, settle and descend together;
+  // 3D: the continuation's three runs), at most the cap.
+  const double usual = dim == 2 ? 300 : (continuation ? 220 : 80);
+  const double cap = static_cast<double>(std::max(max_iterations, 0)) * (continuation ? 3 : 1);
+  expected_iterations_ = std::min(usual, cap);
+  estimate_s_ *= usual > 0 ? expected_iterations_ / usual : 1.0;
   t0_ = last_draw_ = std::chrono::steady_clock::now();
 }
 
@@ -207,7 +213,7 @@ void Progress::iteration(int it, double energy, double rel_change) {
   // ETA: the time per iteration so far times the iterations a run of this size usually
   // takes (the estimate before the first iterations); "?" once past it.
   double eta = iterations_ >= 5 ? t / iterations_ * (expected_iterations_ - iterations_) : estimate_s_ - t;
-  std::string eta_s = eta > 0 ? "ETA ~" + human_seconds(eta) : "ETA ?";
+  std::string eta_s = eta >= 1 ? "ETA ~" + human_seconds(eta) : eta > 0 ? "ETA <1 s" : "ETA ?";
   char buf[256];
   if (tty_) {
     if (std::chrono::duration<double>(now - last_draw_).count() < 0.1 && iterations_ > 1) return;

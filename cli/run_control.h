@@ -63,7 +63,8 @@ class Warnings {
 // place; otherwise one plain line per iteration; nothing when quiet.
 class Progress {
  public:
-  Progress(bool quiet, int dim, long facets, bool continuation);
+  // max_iterations: the cap of one optimizer run (the estimate and the ETA count no more).
+  Progress(bool quiet, int dim, long facets, bool continuation, int max_iterations);
   // Seconds the optimization is expected to take (a guess from measured runs).
   double estimate_s() const { return estimate_s_; }
   void stage(const char* name);

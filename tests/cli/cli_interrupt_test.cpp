@@ -32,7 +32,8 @@ std::string plate(const TempDir& dir, double h, const std::string& name) {
 
 // Starts `field args -o OUT`, waits for `phase` on stderr, sends `sig`, and checks the
 // exit code and that nothing is left.
-void interrupt_at(const std::vector<std::string>& args, const std::string& phase, int sig, const std::string& what) {
+void interrupt_at(const std::vector<std::string>& args, const std::string& phase, int sig, const std::string& what,
+                  const std::string& also_in_stderr = "") {
   TempDir dir;
   std::vector<std::string> a = args;
   for (auto& s : a) if (s == "@DIR") s = dir.path().string();
@@ -41,6 +42,7 @@ void interrupt_at(const std::vector<std::string>& args, const std::string& phase
   const Background b = skewframe::test::spawn_cli(SKEWFRAME_CLI, a, dir.file("err.txt"));
   ASSERT_TRUE(skewframe::test::wait_for_stderr(b, phase, 300)) << what << ": never reached '" << phase << "':\n" << b.err();
   ASSERT_EQ(::kill(b.pid, sig), 0);
+  if (!also_in_stderr.empty()) EXPECT_NE(b.err().find(also_in_stderr), std::string::npos) << what << ":\n" << b.err();
   const int code = skewframe::test::wait_exit(b, 120);
   EXPECT_EQ(code, 128 + sig) << what << ":\n" << b.err();
   EXPECT_FALSE(fs::exists(out)) << what << ": output folder left";
@@ -114,7 +116,8 @@ TEST(CliInterrupt, WhileWritingTheResults) {
   TempDir dir;
   // About 210k triangles and one MBO iteration: writing takes seconds.
   const std::string geo = plate(dir, 0.025, "big.geo");
-  interrupt_at({"field", geo, "--max-iterations", "1"}, "writing the results", SIGINT, "SIGINT while writing");
+  interrupt_at({"field", geo, "--max-iterations", "1"}, "writing the results", SIGINT, "SIGINT while writing",
+               "triangles: a long run (estimated ");  // the warning over 200,000 elements
 }
 
 TEST(CliInterrupt, QuadWhileOptimizing) {
@@ -173,4 +176,27 @@ TEST(CliInterrupt, ReplacedFolderSurvivesAnInterrupt) {
   EXPECT_EQ(skewframe::test::wait_exit(b, 120), 130);
   EXPECT_EQ(skewframe::test::read_bytes(out + "/report.json"), "{}\n");
   EXPECT_TRUE(skewframe::test::staging_left(dir.path().string()).empty());
+}
+
+TEST(CliInterrupt, BatchStopsItsModels) {
+  // SIGINT to the batch process while a model runs: the model's process is stopped, its
+  // staging folder removed, no summary written, exit 130.
+  TempDir dir;
+  const fs::path models = dir.path() / "models";
+  fs::create_directories(models);
+  skewframe::test::write_temp_file(dir, "models/plate.geo", skewframe::test::cad_plate_geo(0.05));
+  const std::string out = dir.file("out");
+  const Background b = skewframe::test::spawn_cli(SKEWFRAME_CLI, {"batch", models.string(), "-o", out, "--threads", "1"}, dir.file("err.txt"));
+  bool staging = false;
+  for (int k = 0; k < 6000 && !staging; ++k) {
+    staging = fs::exists(out) && !skewframe::test::staging_left(out).empty();
+    if (!staging) ::usleep(10000);
+  }
+  ASSERT_TRUE(staging) << "the model never started:\n" << b.err();
+  ::usleep(500000);  // into the meshing or the optimization
+  ASSERT_EQ(::kill(b.pid, SIGINT), 0);
+  EXPECT_EQ(skewframe::test::wait_exit(b, 120), 130) << b.err();
+  EXPECT_TRUE(skewframe::test::staging_left(out).empty()) << b.err();
+  EXPECT_FALSE(fs::exists(fs::path(out) / "summary.csv"));
+  EXPECT_FALSE(fs::exists(fs::path(out) / "plate_geo"));
 }

@@ -212,3 +212,19 @@ TEST(CliReport, LiveProgressLineOnATerminal) {
   EXPECT_TRUE(std::regex_search(tty, std::regex(R"(\r\x1b\[K\[explore\] iteration \d+  E_s [0-9.e+]+  [0-9.]+ s  ETA)"))) << tty;
   EXPECT_EQ(tty.find("mbo    1  explore"), std::string::npos);  // not the plain lines of a pipe
 }
+
+TEST(CliReport, DegenerateFramesWarned) {
+  TempDir dir;
+  // Random directions, not optimized: many frames nearly flat.
+  const std::string geo = skewframe::test::write_temp_file(dir, "cyl.geo", "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 0, 0, 1, 0.5};\nMesh.MeshSizeMax = 0.25;\n");
+  const CliRun r = run_cli("field " + geo + " --init random --max-iterations 0 -o " + dir.file("out"), dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = report(dir.file("out"));
+  ASSERT_GT(j["frames"]["degenerate"].get<int>(), 0);
+  EXPECT_TRUE(has_warning(j, std::to_string(j["frames"]["degenerate"].get<int>()) + " degenerate frames")) << j["warnings"];
+  EXPECT_NE(r.err.find("degenerate frames"), std::string::npos) << r.err;
+  const std::string sq = skewframe::test::write_temp_file(dir, "sq.geo", square_geo(0.1));
+  ASSERT_EQ(run_cli("field " + sq + " --init random --max-iterations 0 -q -o " + dir.file("out2"), dir).code, 0);
+  const auto j2 = report(dir.file("out2"));
+  if (j2["frames"]["degenerate"].get<int>() > 0) EXPECT_TRUE(has_warning(j2, "degenerate frames")) << j2["warnings"];
+}
