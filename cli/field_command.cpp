@@ -258,7 +258,7 @@ void announce_size(const FieldArgs& a, int dim, long facets, long vertices, doub
   if (facets < 1000)
     w.add(fmt_warning("only %ld %s: too coarse to resolve a smooth field and its singularities; mesh it finer (--size for .geo and CAD input)", facets, kind));
   if (facets > 200000)
-    w.add(fmt_warning("%ld %s: a long run (estimated %s) and much memory; a coarser mesh (--size) is much faster", facets, kind, human_seconds(estimate_s).c_str()));
+    w.add(fmt_warning("%ld %s, over 200,000: each iteration takes long and the run needs much memory; a coarser mesh (--size) is much faster", facets, kind));
 }
 
 void add_trace(nlohmann::json& report, const FieldArgs& a, const Warnings& w) {

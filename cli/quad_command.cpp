@@ -59,7 +59,8 @@ int run_quad(QuadArgs q) {
   parse_size(a.size, ro);
   ro.dim = 2;
   StagedOutput out(a.output, ".skewframe-quad-partial-", a.force, {a.input, a.constraints, q.field_file});
-  set_save_on_interrupt(false);  // a quad mesh needs the whole field: an interrupt aborts
+  // A signal while optimizing: the quad mesh of the best field so far, marked interrupted.
+  set_save_on_interrupt(a.save_on_interrupt);
   announce_read(a.input, a.quiet);
   RawMesh raw = read_mesh(a.input, ro);
   const char* volume = "quad meshes planar 2D domains, and this is a volume: for a volume use `skewframe field` (its 3D frame field)";
@@ -114,8 +115,12 @@ int run_quad(QuadArgs q) {
                   Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, qq.boundary_distance);
     throw NumericalError(msg);
   }
-  if (Q.attempts > 1)
-    w.add("the quad mesh at the requested edge length was not valid; edge length " + std::to_string(Q.edge_length) + " was used (" + std::to_string(Q.attempts) + " sizes tried)");
+  if (Q.attempts > 1) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "the quad mesh at edge length %.4g was not valid; edge length %.4g was used (%d sizes tried)",
+                  Q.requested_edge_length, Q.edge_length, Q.attempts);
+    w.add(msg);
+  }
   if (!a.quiet) std::fprintf(stderr, "skewframe: writing the results ...\n");
   const auto t_write = std::chrono::steady_clock::now();
   const QuadMesh2D& M = Q.extraction.mesh;
@@ -155,10 +160,10 @@ int run_quad(QuadArgs q) {
     std::fprintf(stderr, "skewframe: %d quads, %d vertices, H %.4g (mean edge %.4g), scaled Jacobian min %.3f mean %.3f, irregular vertices: %d interior, %d boundary, %.2f s\n",
                  qq.quads, qq.vertices, Q.edge_length, Q.mean_edge_length, qq.sj_min, qq.sj_mean, qq.irregular_interior,
                  qq.irregular_boundary, seconds_since(t_start));
-    std::fprintf(stderr, "skewframe: results in %s/ (report.json, quad.png, quad.obj, quad.msh, quad.vtu%s)\n", a.output.c_str(),
-                 q.field_file.empty() ? ", field.txt, mesh.msh" : "");
+    std::fprintf(stderr, "skewframe: results in %s/ (report.json, quad.png, quad.obj, quad.msh, quad.vtu%s)%s\n", a.output.c_str(),
+                 q.field_file.empty() ? ", field.txt, mesh.msh" : "", stop_requested() ? ", marked interrupted" : "");
   }
-  return kExitOk;
+  return stop_requested() ? interrupt_exit_code() : kExitOk;
 }
 
 }  // namespace skewframe::cli

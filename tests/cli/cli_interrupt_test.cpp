@@ -117,7 +117,7 @@ TEST(CliInterrupt, WhileWritingTheResults) {
   // About 210k triangles and one MBO iteration: writing takes seconds.
   const std::string geo = plate(dir, 0.025, "big.geo");
   interrupt_at({"field", geo, "--max-iterations", "1"}, "writing the results", SIGINT, "SIGINT while writing",
-               "triangles: a long run (estimated ");  // the warning over 200,000 elements
+               "triangles, over 200,000: each iteration takes long");  // the warning
 }
 
 TEST(CliInterrupt, QuadWhileOptimizing) {
@@ -199,4 +199,28 @@ TEST(CliInterrupt, BatchStopsItsModels) {
   EXPECT_TRUE(skewframe::test::staging_left(out).empty()) << b.err();
   EXPECT_FALSE(fs::exists(fs::path(out) / "summary.csv"));
   EXPECT_FALSE(fs::exists(fs::path(out) / "plate_geo"));
+}
+
+TEST(CliInterrupt, QuadSaveOnInterruptMeshesTheBestFieldSoFar) {
+  TempDir dir;
+  const std::string geo = plate(dir, 0.05, "plate.geo");
+  const std::string out = dir.file("saved");
+  const Background b = skewframe::test::spawn_cli(SKEWFRAME_CLI, {"quad", geo, "--threads", "1", "--save-on-interrupt", "-o", out},
+                                                  dir.file("err.txt"));
+  ASSERT_TRUE(skewframe::test::wait_for_stderr(b, "mbo   20", 300)) << b.err();
+  ASSERT_EQ(::kill(b.pid, SIGINT), 0);
+  const int code = skewframe::test::wait_exit(b, 300);
+  // The quad mesh of a field stopped early may be invalid (exit 4, nothing written);
+  // otherwise it is written whole and marked.
+  if (code == 4) {
+    EXPECT_FALSE(fs::exists(out)) << b.err();
+  } else {
+    ASSERT_EQ(code, 130) << b.err();
+    for (const char* f : {"report.json", "quad.obj", "quad.msh", "quad.vtu", "quad.png", "field.txt", "mesh.msh"})
+      EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
+    const auto j = nlohmann::json::parse(skewframe::test::read_bytes(out + "/report.json"));
+    EXPECT_EQ(j["interrupted"], true);
+    EXPECT_EQ(j["stop_reason"], "interrupted");
+  }
+  EXPECT_TRUE(skewframe::test::staging_left(dir.path().string()).empty());
 }
