@@ -9,6 +9,7 @@
 // skewframe/__init__.py, which documents it.
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
+#include <ctime>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <sys/resource.h>
@@ -32,6 +33,7 @@
 #include "skewframe/io/output_error.h"
 #include "skewframe/io/quad_outputs_2d.h"
 #include "skewframe/io/read_mesh.h"
+#include "skewframe/analysis/run_warnings.h"
 #include "skewframe/io/report_json.h"
 #include "skewframe/io/report_quad_json.h"
 #include "skewframe/meshing/quad_pipeline_2d.h"
@@ -308,6 +310,16 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
   if (a.reject_tets && !raw.tets.empty()) throw InputError(input + ": the mesh has tetrahedra: quad meshing is 2D only");
   auto F = std::make_shared<Field>();
   F->start = t_start;
+  std::vector<std::string> warnings;
+  std::string started_at;
+  {
+    std::tm tm{};
+    const std::time_t now = std::time(nullptr);
+    gmtime_r(&now, &tm);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+    started_at = buf;
+  }
   std::shared_ptr<py::error_already_set> raised;
   if (is_3d(raw, a)) {
     FieldOptions3D o = options_3d(a);
@@ -321,8 +333,10 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
     }, raised, input);
     R.timings_s["total"] = seconds_since(t_start);
     nlohmann::json params = parameters_json(a, input, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg, "smooth");
-    add_mesh_size(params, raw);
+    add_mesh_size(params, raw.mesh_size, raw.mesh_size_rule);
     F->report = report_3d(R, params);
+    warnings = size_warnings(3, R.mesh.num_facets());
+    for (auto& m : result_warnings_3d(R, input, o.mbo.solver, o.mbo.max_iterations)) warnings.push_back(std::move(m));
     F->result = std::move(R);
   } else {
     install_progress(o2.mbo, a.progress, raised);
@@ -335,12 +349,24 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
     }, raised, input);
     R.timings_s["total"] = seconds_since(t_start);
     nlohmann::json params = parameters_json(a, input, 2, o2.lambda, o2.mbo, o2.constraints.feature_angle_deg, "polyvector");
-    add_mesh_size(params, raw);
+    add_mesh_size(params, raw.mesh_size, raw.mesh_size_rule);
     F->report = report_2d(R, params);
+    warnings = size_warnings(2, R.mesh.num_facets());
+    for (auto& m : result_warnings_2d(R, input, o2.mbo.solver, o2.mbo.max_iterations)) warnings.push_back(std::move(m));
     F->result = std::move(R);
   }
   F->report["solver"] = F->report["parameters"]["solver"];
   F->report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
+  // The trace of report.json: the version, the Python command line (sys.argv), the
+  // start time and the run's warnings (the texts the command prints). The module keeps
+  // the per-iteration history (the command only with --history).
+  F->report["version"] = SKEWFRAME_VERSION;
+  nlohmann::json argv = nlohmann::json::array();
+  for (const auto& x : py::module_::import("sys").attr("argv")) argv.push_back(py::str(x).cast<std::string>());
+  F->report["command"] = argv;
+  F->report["started_at"] = started_at;
+  F->report["warnings"] = warnings;
+  F->report["interrupted"] = false;
   return F;
 }
 

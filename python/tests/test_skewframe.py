@@ -111,7 +111,7 @@ def test_version_is_the_commands():
 
 @needs_cli
 def test_2d_energy_and_frames_equal_the_commands(geo2d, tmp_path):
-    report = cli_field(geo2d, tmp_path / "cli")
+    report = cli_field(geo2d, tmp_path / "cli", "--history")  # the module keeps the history
     f = skewframe.field(geo2d, threads=1)
     assert f.dim == 2
     F = report["facets"]
@@ -129,6 +129,9 @@ def test_2d_energy_and_frames_equal_the_commands(geo2d, tmp_path):
     r = f.report
     assert set(r) == set(report)
     assert r["parameters"] == report["parameters"]
+    assert r["warnings"] == report["warnings"]  # the same texts (e.g. a mesh under 1,000 triangles)
+    assert r["version"] == report["version"] == skewframe.__version__
+    assert r["interrupted"] is False
     assert r["singularity_summary"] == report["singularity_summary"]
     assert len(f.singularities["index"]) == report["singularity_summary"]["count"]
     np.testing.assert_array_equal(f.singularities["vertex"], [s["vertex"] for s in report["singularities"]])
@@ -137,7 +140,7 @@ def test_2d_energy_and_frames_equal_the_commands(geo2d, tmp_path):
 
 @needs_cli
 def test_3d_energy_equals_the_commands(geo3d, tmp_path):
-    report = cli_field(geo3d, tmp_path / "cli")
+    report = cli_field(geo3d, tmp_path / "cli", "--history")
     f = skewframe.field(geo3d, threads=1)
     assert f.dim == 3
     K = report["facets"]
@@ -152,6 +155,8 @@ def test_3d_energy_equals_the_commands(geo3d, tmp_path):
     assert edges["vertices"].shape == (len(report["singular_edges"]["edges"]), 2)
     assert f.report["parameters"] == report["parameters"]
     assert set(f.report) == set(report)
+    assert f.report["warnings"] == report["warnings"]
+    assert f.report["version"] == report["version"] == skewframe.__version__
 
 
 def test_arrays_and_paths_give_the_same_field(geo2d, tmp_path):

@@ -25,7 +25,7 @@ TEST(CliConstraints, DroppedDirectionsAreReportedAndWarned2D) {
   TempDir dir;
   const std::string obj = skewframe::test::write_temp_file(dir, "tri.obj", "v 0 0 0\nv 1 0 0\nv 0.5 0.8660254 0\nf 1 2 3\n");
   const std::string out = dir.file("out");
-  const auto r = skewframe::test::run_cli(SKEWFRAME_CLI, "field " + obj + " -q -o " + out, dir);
+  const auto r = skewframe::test::run_cli(SKEWFRAME_CLI, "field " + obj + " -o " + out, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = report(out);
   EXPECT_GT(j["constraints"]["dropped"]["count"].get<int>(), 0);
@@ -33,6 +33,9 @@ TEST(CliConstraints, DroppedDirectionsAreReportedAndWarned2D) {
   EXPECT_TRUE(j["constraints"]["dropped"]["by_reason"].contains("a triangle at two corners"));
   EXPECT_NE(r.err.find("warning: " + obj + ": "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("not held (a triangle at two corners; first at triangle 0)"), std::string::npos) << r.err;
+  bool listed = false;  // and among report.json's warnings
+  for (const auto& w : j["warnings"]) listed = listed || w.get<std::string>().find("a triangle at two corners") != std::string::npos;
+  EXPECT_TRUE(listed) << j["warnings"].dump();
 }
 
 // A 20 deg wedge (a rhombus prism): both side normals are kept, every boundary face is
@@ -47,7 +50,7 @@ Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};
 Extrude {0, 0, 0.5} { Surface{1}; }
 )");
   const std::string out = dir.file("out");
-  const auto r = skewframe::test::run_cli(SKEWFRAME_CLI, "field " + geo + " --size 0.12 -q --threads 1 -o " + out, dir);
+  const auto r = skewframe::test::run_cli(SKEWFRAME_CLI, "field " + geo + " --size 0.12 --threads 1 -o " + out, dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const auto j = report(out);
   EXPECT_EQ(j["constraints"]["dropped"]["count"], 0);
@@ -55,5 +58,5 @@ Extrude {0, 0, 0.5} { Surface{1}; }
   EXPECT_LT(j["constraints"]["max_face_deviation_deg"].get<double>(), 1e-5);
   EXPECT_NEAR(j["frames"]["min_angle_deg"].get<double>(), 20.0, 0.05);
   EXPECT_EQ(j["frames"]["degenerate"], 0);
-  EXPECT_EQ(r.err.find("warning"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("not held"), std::string::npos) << r.err;
 }

@@ -27,6 +27,7 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "skewframe/core/temp_files.h"
 #include "skewframe/core/errors.h"
 #include "skewframe/io/gmsh_session.h"
 #include "skewframe/io/read_mesh.h"
@@ -266,6 +267,7 @@ class TempFile {
     const int fd = mkstemps(templ.data(), static_cast<int>(ext.size()));
     if (fd < 0) throw InputError("cannot create a temporary " + ext + " file in " + dir.string() + ": " + std::strerror(errno));
     path_ = templ;
+    register_temp_file(path_);  // removed by an interrupt too
     const char* p = content.data();
     std::size_t left = content.size();
     while (left > 0) {
@@ -278,12 +280,14 @@ class TempFile {
     if (left > 0) {
       std::error_code ec;
       std::filesystem::remove(path_, ec);
+      unregister_temp_file(path_);
       throw InputError(path_ + ": cannot write the temporary " + ext + " file (disk full?)");
     }
   }
   ~TempFile() {
     std::error_code ec;
     std::filesystem::remove(path_, ec);
+    unregister_temp_file(path_);
   }
   TempFile(const TempFile&) = delete;
   TempFile& operator=(const TempFile&) = delete;
@@ -1011,11 +1015,13 @@ CadSize default_cad_size(int dim, double measure, double diagonal, double shorte
 
 namespace {
 
-// The model's volume (dim 3) or area (dim 2) and its shortest curve, from OpenCASCADE
-// (0 when it does not know them, e.g. for a model without OCC entities).
+// The model's volume (dim 3) or area (dim 2), from OpenCASCADE (0 when it does not
+// know it: entities read from a STEP file by gmsh::open are not always in its OCC
+// model), and its shortest curve, by the diagonal of the curve's bounding box (exact
+// for a segment, a lower bound otherwise).
 std::pair<double, double> cad_measures(int dim) {
   double measure = 0, shortest = 0;
-  gmsh::vectorpair ents;
+  gmsh::vectorpair ents, curves;
   gmsh::model::getEntities(ents, dim);
   try {
     for (const auto& [d, tag] : ents) {
@@ -1023,17 +1029,24 @@ std::pair<double, double> cad_measures(int dim) {
       gmsh::model::occ::getMass(d, tag, m);
       measure += std::abs(m);
     }
-    gmsh::vectorpair curves;
-    gmsh::model::getEntities(curves, 1);
-    for (const auto& [d, tag] : curves) {
-      double len = 0;
-      gmsh::model::occ::getMass(d, tag, len);
-      if (len > 0 && (shortest == 0 || len < shortest)) shortest = len;
-    }
   } catch (...) {
-    return {0.0, 0.0};
+    measure = 0;
+  }
+  gmsh::model::getEntities(curves, 1);
+  for (const auto& [d, tag] : curves) {
+    double x0, y0, z0, x1, y1, z1;
+    gmsh::model::getBoundingBox(d, tag, x0, y0, z0, x1, y1, z1);
+    const double len = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+    if (len > 0 && (shortest == 0 || len < shortest)) shortest = len;
   }
   return {measure, shortest};
+}
+
+// The elements of the mesh's own dimension (a model without volumes meshed at dim 3
+// yields triangles only): their count and that dimension.
+std::pair<long, int> element_count(const RawMesh& m) {
+  if (!m.tets.empty()) return {static_cast<long>(m.tets.size()), 3};
+  return {static_cast<long>(m.triangles.size()), 2};
 }
 
 }  // namespace
@@ -1088,6 +1101,23 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
     }
     gmsh::model::mesh::generate(opt.dim);
     mesh = extract_mesh(path);
+    // The CAD default's budget, checked on the mesh itself (the estimate from the model's
+    // measure is not always available, and curvature or small features make gmsh
+    // refine): outside it by more than a quarter, mesh once more at the size the count
+    // says.
+    const auto [count, mesh_dim] = element_count(mesh);
+    const bool by_default = !(opt.size > 0) && !(relative > 0) && is_cad_file(path);
+    if (by_default && count > 0 && (count > 1.25 * kCadMaxElements || count < kCadMinElements / 1.25)) {
+      const double target = count > kCadMaxElements ? kCadMaxElements : kCadMinElements;
+      size *= std::pow(count / target, 1.0 / mesh_dim);
+      rule = count > kCadMaxElements ? "the budget of " + std::to_string(kCadMaxElements) + " elements"
+                                     : "the floor of " + std::to_string(kCadMinElements) + " elements";
+      gmsh::option::setNumber("Mesh.MeshSizeMax", size);
+      gmsh::option::setNumber("Mesh.MeshSizeMin", size / 4);
+      gmsh::model::mesh::clear();
+      gmsh::model::mesh::generate(opt.dim);
+      mesh = extract_mesh(path);
+    }
     mesh.mesh_size = size > 0 ? size : 0;
     mesh.mesh_size_rule = size > 0 ? rule : "the .geo file's own sizes";
   });

@@ -27,7 +27,9 @@ struct ReadOptions {
 // The default mesh size of a CAD model, from the model: 1/40 of its bounding box
 // diagonal, refined so that its shortest curve gets at least two edges, then held
 // within the element budget [kCadMinElements, kCadMaxElements] estimated from the
-// model's volume (dim 3) or area (dim 2). `rule` says which of these decided.
+// model's volume (dim 3) or area (dim 2), and checked on the mesh itself: a mesh
+// outside the budget by more than a quarter is made once more at the size its count
+// calls for. `rule` says which of these decided.
 constexpr int kCadMinElements = 5000, kCadMaxElements = 60000;
 struct CadSize {
   double size = 0;

@@ -3,7 +3,7 @@
 #pragma once
 #include <nlohmann/json.hpp>
 
-#include "skewframe/mesh/raw_mesh.h"
+#include <string>
 
 #include "skewframe/field/pipeline_2d.h"
 #include "skewframe/field/pipeline_3d.h"
@@ -16,6 +16,6 @@ nlohmann::json report_3d(const FieldResult3D& result, const nlohmann::json& para
 
 // Adds parameters.mesh_size (the target edge length the model was meshed at, null for
 // an input mesh or a .geo file's own sizes) and parameters.mesh_size_rule (why).
-void add_mesh_size(nlohmann::json& parameters, const RawMesh& raw);
+void add_mesh_size(nlohmann::json& parameters, double mesh_size, const std::string& rule);
 
 }  // namespace skewframe

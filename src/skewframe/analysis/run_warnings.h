@@ -1,0 +1,26 @@
+// The warnings a field run deserves (report.json "warnings", printed on stderr by the
+// command): meshes too coarse or too large, degenerate frames, stops before a
+// stationarity test held, boundary alignment replaced by user constraints, boundary
+// directions a facet could not hold. Shared by the command and the Python module, so
+// that both report the same texts.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "skewframe/field/mbo.h"
+#include "skewframe/field/pipeline_2d.h"
+#include "skewframe/field/pipeline_3d.h"
+
+namespace skewframe {
+
+// Under 1,000 or over 200,000 facets (dim 2: triangles, 3: tetrahedra).
+std::vector<std::string> size_warnings(int dim, long facets);
+
+// From a finished run; `input` names the file in the constraint warnings. The stop
+// reason warnings depend on the solver that ran and the iteration cap in effect.
+std::vector<std::string> result_warnings_2d(const FieldResult2D& R, const std::string& input, MboSolver solver,
+                                            int max_iterations);
+std::vector<std::string> result_warnings_3d(const FieldResult3D& R, const std::string& input, MboSolver solver,
+                                            int max_iterations);
+
+}  // namespace skewframe
