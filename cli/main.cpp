@@ -86,7 +86,7 @@ int main(int argc, char** argv) {
       "Each command: skewframe COMMAND --help. Exit codes: 0 ok, 2 bad usage, 3 bad input or output folder,\n"
       "4 numerical failure, 1 internal error, 130 / 143 interrupted (SIGINT / SIGTERM).");
   cli::FieldArgs a;
-  auto* field = app.add_subcommand("field", "Compute a frame field (2D: planar triangle mesh; 3D: tet mesh) and write report.json, field.vtu, field.msh, field.txt, field.png and singularities.vtu (2D) / singular_edges.vtu, features.vtu (3D)");
+  auto* field = app.add_subcommand("field", "Compute a frame field (2D: planar triangle mesh; 3D: tet mesh) and write report.json, field.png, result.pvd (field.vtu, frames.vtp, features.vtu and singularities.vtu in 2D / singular_edges.vtu in 3D), field.msh (with field.msh.opt and frames.pos), mesh.msh and field.txt");
   cli::add_field_options(field, a, cli::OptionSet::Field);
   field->footer(
       "Examples:\n"
