@@ -81,21 +81,7 @@ struct Options {
 };
 
 // --size: a positive length, or "P%" of the bounding box diagonal.
-void parse_size(const std::string& text, ReadOptions& ro) {
-  if (text.empty()) return;
-  const bool relative = text.back() == '%';
-  const std::string num = relative ? text.substr(0, text.size() - 1) : text;
-  std::size_t used = 0;
-  double v = 0;
-  try {
-    v = std::stod(num, &used);
-  } catch (...) {
-    used = 0;
-  }
-  if (used != num.size() || num.empty() || !std::isfinite(v) || !(v > 0))
-    throw UsageError("size must be a positive length or a percentage such as 2.5%, not '" + text + "'");
-  if (relative) ro.size_relative = v / 100; else ro.size = v;
-}
+void parse_size(const std::string& text, ReadOptions& ro) { parse_mesh_size(text, ro, "size"); }
 
 // The options both dimensions share, into a FieldOptions2D (as the command does).
 FieldOptions2D common_options(const Options& a) {

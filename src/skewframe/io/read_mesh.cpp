@@ -58,6 +58,23 @@ std::string read_file_contents(const std::string& path) {
   return data;
 }
 
+void parse_mesh_size(const std::string& text, ReadOptions& ro, const std::string& option) {
+  if (text.empty()) return;
+  const bool relative = text.back() == '%';
+  const std::string num = relative ? text.substr(0, text.size() - 1) : text;
+  std::size_t used = 0;
+  double v = 0;
+  try {
+    v = std::stod(num, &used);
+  } catch (...) {
+    used = 0;
+  }
+  if (used != num.size() || num.empty() || !std::isfinite(v) || !(v > 0)) {
+    throw UsageError(option + " must be a positive length or a percentage such as 2.5%, not '" + text + "'");
+  }
+  if (relative) ro.size_relative = v / 100; else ro.size = v;
+}
+
 RawMesh read_mesh(const std::string& path, const ReadOptions& opt) {
   check_input_file(path);
   const std::string ext = lower(fs::path(path).extension().string());

@@ -39,6 +39,10 @@ struct CadSize {
 // length; <= 0 when unknown): the rule alone, so that it can be tested without gmsh.
 CadSize default_cad_size(int dim, double measure, double diagonal, double shortest_curve);
 
+// Sets ro.size or ro.size_relative from a size option's text: a positive length, or
+// "P%" of the bounding box diagonal ("" leaves both). UsageError naming `option`.
+void parse_mesh_size(const std::string& text, ReadOptions& ro, const std::string& option);
+
 // Dispatches on the extension (case-insensitive). Unknown extension: InputError.
 RawMesh read_mesh(const std::string& path, const ReadOptions& opt = {});
 
