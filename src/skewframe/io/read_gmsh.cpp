@@ -1000,6 +1000,12 @@ RawMesh read_msh(const std::string& path) {
 // triangle ~0.45 h^2.
 constexpr double kTetVolume = 0.2, kTriangleArea = 0.45;
 
+// The rule text of the budget's two bounds.
+std::string budget_rule(bool too_many) {
+  return too_many ? "the budget of " + std::to_string(kCadMaxElements) + " elements"
+                  : "the floor of " + std::to_string(kCadMinElements) + " elements";
+}
+
 CadSize default_cad_size(int dim, double measure, double diagonal, double shortest_curve) {
   CadSize c{diagonal / 40, "1/40 of the bounding box diagonal"};
   if (shortest_curve > 0 && shortest_curve / 2 < c.size) c = {shortest_curve / 2, "half the shortest model curve"};
@@ -1007,8 +1013,8 @@ CadSize default_cad_size(int dim, double measure, double diagonal, double shorte
     const double unit = dim == 3 ? kTetVolume : kTriangleArea;
     auto size_for = [&](double elements) { return std::pow(measure / (unit * elements), 1.0 / dim); };
     const double finest = size_for(kCadMaxElements), coarsest = size_for(kCadMinElements);
-    if (c.size < finest) c = {finest, "the budget of " + std::to_string(kCadMaxElements) + " elements"};
-    else if (c.size > coarsest) c = {coarsest, "the floor of " + std::to_string(kCadMinElements) + " elements"};
+    if (c.size < finest) c = {finest, budget_rule(true)};
+    else if (c.size > coarsest) c = {coarsest, budget_rule(false)};
   }
   return c;
 }
@@ -1077,6 +1083,7 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
     double size = opt.size;
     const double relative = opt.size_relative;
     std::string rule = size > 0 ? "the size given" : "";
+    bool cad_default = false;  // the size comes from default_cad_size
     if (!(size > 0) && (relative > 0 || is_cad_file(path))) {
       double x0, y0, z0, x1, y1, z1;
       gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
@@ -1089,16 +1096,18 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
         const CadSize c = default_cad_size(opt.dim, measure, diagonal, shortest);
         size = c.size;
         rule = c.rule;
+        cad_default = true;
       }
     }
-    if (size > 0) {
-      // Set after open() so that they win over the file's own Mesh.* settings. Point
-      // sizes are switched off too: otherwise a size larger than the file's could not
-      // coarsen the mesh. Size fields in the file may still refine down to size / 4.
-      gmsh::option::setNumber("Mesh.MeshSizeMax", size);
-      gmsh::option::setNumber("Mesh.MeshSizeMin", size / 4);
+    // Set after open() so that they win over the file's own Mesh.* settings. Point
+    // sizes are switched off too: otherwise a size larger than the file's could not
+    // coarsen the mesh. Size fields in the file may still refine down to size / 4.
+    auto set_size = [](double h) {
+      gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+      gmsh::option::setNumber("Mesh.MeshSizeMin", h / 4);
       gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
-    }
+    };
+    if (size > 0) set_size(size);
     gmsh::model::mesh::generate(opt.dim);
     mesh = extract_mesh(path);
     // The CAD default's budget, checked on the mesh itself (the estimate from the model's
@@ -1106,14 +1115,11 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
     // refine): outside it by more than a quarter, mesh once more at the size the count
     // says.
     const auto [count, mesh_dim] = element_count(mesh);
-    const bool by_default = !(opt.size > 0) && !(relative > 0) && is_cad_file(path);
-    if (by_default && count > 0 && (count > 1.25 * kCadMaxElements || count < kCadMinElements / 1.25)) {
-      const double target = count > kCadMaxElements ? kCadMaxElements : kCadMinElements;
-      size *= std::pow(count / target, 1.0 / mesh_dim);
-      rule = count > kCadMaxElements ? "the budget of " + std::to_string(kCadMaxElements) + " elements"
-                                     : "the floor of " + std::to_string(kCadMinElements) + " elements";
-      gmsh::option::setNumber("Mesh.MeshSizeMax", size);
-      gmsh::option::setNumber("Mesh.MeshSizeMin", size / 4);
+    if (cad_default && count > 0 && (count > 1.25 * kCadMaxElements || count < kCadMinElements / 1.25)) {
+      const bool too_many = count > kCadMaxElements;
+      size *= std::pow(count / static_cast<double>(too_many ? kCadMaxElements : kCadMinElements), 1.0 / mesh_dim);
+      rule = budget_rule(too_many);
+      set_size(size);
       gmsh::model::mesh::clear();
       gmsh::model::mesh::generate(opt.dim);
       mesh = extract_mesh(path);
