@@ -56,11 +56,9 @@ FaceAlignment3D face_alignment_3d(const FrameField3D& F, const TetMesh& mesh, co
     if (reps.size() > 3) { a.faces_skipped += static_cast<int>(fs.size()); continue; }
     for (int j : fs) {
       const Vec3& n = topo.boundary_normal[j];
-      double best = 90, cos_best = 0;
-      for (int i = 0; i < 3; ++i) {
-        best = std::min(best, rad2deg(line_angle_3d(n, F.dirs[k][i])));
-        cos_best = std::max(cos_best, std::abs(n.dot(F.dirs[k][i].normalized())));
-      }
+      double cos_best = 0;  // of the line angle to the nearest direction
+      for (int i = 0; i < 3; ++i) cos_best = std::max(cos_best, std::abs(n.dot(F.dirs[k][i].normalized())));
+      const double best = rad2deg(std::acos(std::min(1.0, cos_best)));
       ++a.faces_checked;
       a.max_residual = std::max(a.max_residual, 1.0 - std::min(1.0, cos_best));
       a.max_deviation_deg = std::max(a.max_deviation_deg, best);
