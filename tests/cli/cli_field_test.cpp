@@ -24,14 +24,7 @@ CliRun run_cli(const std::string& args, const TempDir& dir) { return skewframe::
 
 std::string read_all(const std::string& p) { return skewframe::test::read_bytes(p); }
 
-const char* kSquareGeo = R"(h = 0.2;
-Point(1) = {0, 0, 0, h}; Point(2) = {2, 0, 0, h}; Point(3) = {2, 1, 0, h}; Point(4) = {0, 1, 0, h};
-Point(5) = {1.4, 0.5, 0, h}; Point(6) = {1.65, 0.5, 0, h}; Point(7) = {1.15, 0.5, 0, h};
-Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
-Circle(5) = {6, 5, 7}; Circle(6) = {7, 5, 6};
-Curve Loop(1) = {1, 2, 3, 4}; Curve Loop(2) = {5, 6};
-Plane Surface(1) = {1, 2};
-)";
+const std::string kSquareGeo = skewframe::test::plate_with_hole_geo(0.2);
 
 }  // namespace
 

@@ -31,14 +31,7 @@ namespace {
 const std::string kCli = std::string("OMP_WAIT_POLICY=passive ") + SKEWFRAME_CLI;
 
 // A 2 x 1 rectangle with a round hole (built-in kernel, about 340 triangles).
-const char* kPlateGeo = R"(h = 0.12;
-Point(1) = {0, 0, 0, h}; Point(2) = {2, 0, 0, h}; Point(3) = {2, 1, 0, h}; Point(4) = {0, 1, 0, h};
-Point(5) = {1.4, 0.5, 0, h}; Point(6) = {1.65, 0.5, 0, h}; Point(7) = {1.15, 0.5, 0, h};
-Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
-Circle(5) = {6, 5, 7}; Circle(6) = {7, 5, 6};
-Curve Loop(1) = {1, 2, 3, 4}; Curve Loop(2) = {5, 6};
-Plane Surface(1) = {1, 2};
-)";
+const std::string kPlateGeo = skewframe::test::plate_with_hole_geo(0.12);
 
 // A cylinder, radius 0.5, height 1 (OpenCASCADE; about 1,300 tets at --size 0.15).
 const char* kCylinderGeo = R"(SetFactory("OpenCASCADE");

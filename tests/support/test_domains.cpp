@@ -145,6 +145,17 @@ RawMesh rectangle_with_hole(double w, double h_rect, double r, double h) {
 
 std::string cad_plate_geo(double h) { return "h = " + num(h) + ";\n" + kPlateBody; }
 
+std::string plate_with_hole_geo(double h) {
+  return "h = " + num(h) + R"(;
+Point(1) = {0, 0, 0, h}; Point(2) = {2, 0, 0, h}; Point(3) = {2, 1, 0, h}; Point(4) = {0, 1, 0, h};
+Point(5) = {1.4, 0.5, 0, h}; Point(6) = {1.65, 0.5, 0, h}; Point(7) = {1.15, 0.5, 0, h};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
+Circle(5) = {6, 5, 7}; Circle(6) = {7, 5, 6};
+Curve Loop(1) = {1, 2, 3, 4}; Curve Loop(2) = {5, 6};
+Plane Surface(1) = {1, 2};
+)";
+}
+
 RawMesh cad_plate(double h) { return mesh_geo_source(cad_plate_geo(h), ReadOptions{}, "cad_plate"); }
 
 double cad_plate_area() { return 10.0 * 6.0 - 0.5 - 0.75 - kPi * 1.25 * 1.25; }

@@ -23,6 +23,9 @@ RawMesh rectangle_with_hole(double w, double h_rect, double r, double h);
 RawMesh cad_plate(double h);
 // Its .geo text with `h = <h>;` (data/plate.geo is this text with h = 0.15).
 std::string cad_plate_geo(double h);
+// The .geo text (built-in kernel) of a 2 x 1 rectangle with a round hole of radius 0.25
+// centred at (1.4, 0.5), every point at mesh size h: the small 2D model of the CLI tests.
+std::string plate_with_hole_geo(double h);
 // Exact area of the plate (hole as a true circle).
 double cad_plate_area();
 
