@@ -335,6 +335,12 @@ TEST(Constraints3D, AcuteWedgesKeepBothFaceNormals) {
         }
       }
       EXPECT_GT(acute, 0) << what;
+      // The same after a rotation and a scaling of the input.
+      const Eigen::Matrix3d M = 3.5 * Eigen::AngleAxisd(0.9, Vec3(1, 2, -0.7).normalized()).toRotationMatrix();
+      const Solid moved = make(test::affine(test::extruded_rhombus(wedge, h, 0.5), M, Vec3(2, -1, 5)));
+      EXPECT_EQ(faces_off_their_tet(moved, 1e-6), 0) << what << " moved";
+      EXPECT_EQ(moved.C.dropped.count(), 0) << what << " moved";
+      EXPECT_EQ(moved.C.fixed_directions(), s.C.fixed_directions()) << what << " moved";
     }
   }
 }
