@@ -41,11 +41,12 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 find_package(OpenMP REQUIRED)
 find_path(LBFGSPP_INCLUDE_DIR LBFGS.h PATH_SUFFIXES include REQUIRED)
 find_package(ZLIB REQUIRED)  # the compressed binary VTK files
+find_package(CHOLMOD REQUIRED)  # sparse Cholesky factorizations (SuiteSparse)
 
 file(GLOB_RECURSE SKEWFRAME_SOURCES CONFIGURE_DEPENDS src/skewframe/*.cpp)
 add_library(skewframe_lib STATIC ${SKEWFRAME_SOURCES})
 target_include_directories(skewframe_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${LBFGSPP_INCLUDE_DIR})
-target_link_libraries(skewframe_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Gmsh::Gmsh PkgConfig::CAIRO OpenMP::OpenMP_CXX ZLIB::ZLIB)
+target_link_libraries(skewframe_lib PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json Gmsh::Gmsh PkgConfig::CAIRO OpenMP::OpenMP_CXX ZLIB::ZLIB CHOLMOD::CHOLMOD)
 target_compile_options(skewframe_lib PRIVATE -Wall -Wextra)
 set_target_properties(skewframe_lib PROPERTIES OUTPUT_NAME skewframe)
 

@@ -17,7 +17,9 @@
 #include <string>
 
 #include "skewframe/field/energy_2d.h"
+#include "skewframe/core/threads.h"
 #include "skewframe/field/energy_3d.h"
+#include "skewframe/field/gauss_newton.h"
 #include "skewframe/field/init_3d.h"
 #include "skewframe/io/read_mesh.h"
 #include "skewframe/mesh/tet_mesh.h"
@@ -141,10 +143,32 @@ void BM_Energy3D_EvaluateValueOnly(benchmark::State& state) {
   evaluate_value_only(state, problem_3d(state.range(0) * 1e-3));
 }
 
+// One Gauss-Newton diffusion step (field/gauss_newton.h: an evaluation with the
+// Jacobians, the preconditioned CG, the line search) from X, every direction free, at
+// tau = 0.5 and the CLI's default CG settings; state.range(0) is h in units of 1e-3,
+// state.range(1) the thread count. Reports the CG iterations of a step.
+void BM_GaussNewtonStep2D(benchmark::State& state) {
+  const Problem2D& p = problem_2d(state.range(0) * 1e-3);
+  const ScopedThreads threads(static_cast<int>(state.range(1)));
+  std::vector<int> free_slots(2 * p.facets);
+  for (int s = 0; s < 2 * p.facets; ++s) free_slots[s] = s;
+  const GaussNewtonDiffusion gn(p.energy->model(), p.facets, 2, free_slots, {}, 10.0);
+  int cg = 0;
+  for (auto _ : state) {
+    Eigen::VectorXd X = p.X;
+    cg = gn.solve(X, 0.5, GaussNewtonOptions{});
+    benchmark::DoNotOptimize(X.data());
+  }
+  report(state, p);
+  state.counters["cg_iterations"] = cg;
+  state.counters["threads"] = threads.used();
+}
+
 // 2D: h = 0.15, 0.06, 0.03 (about 5.9k, 37k, 150k triangles).
 // 3D: h = 0.2, 0.1, 0.07, 0.05 (about 2.7k, 19k, 55k, 148k tets).
 BENCHMARK(BM_Energy2D_EvaluateWithGradient)->Arg(150)->Arg(60)->Arg(30)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Energy2D_EvaluateValueOnly)->Arg(150)->Arg(60)->Arg(30)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GaussNewtonStep2D)->Args({60, 1})->Args({60, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Energy3D_EvaluateWithGradient)->Arg(200)->Arg(100)->Arg(70)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Energy3D_EvaluateValueOnly)->Arg(200)->Arg(100)->Arg(70)->Arg(50)->Unit(benchmark::kMicrosecond);
 

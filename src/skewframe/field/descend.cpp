@@ -1,7 +1,7 @@
 // Riemannian L-BFGS on the unit directions of a frame field (see descend.h).
 #include "skewframe/field/descend.h"
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 
 #include <algorithm>
 #include <chrono>
@@ -52,7 +52,9 @@ struct Smoothness {
 // fixed neighbours entering as Dirichlet terms, plus a small shift; applied to each
 // ambient component. E_s is a Dirichlet energy of the coefficients, so its Hessian is
 // close to a multiple of this Laplacian and the iteration count no longer grows with
-// the mesh's resolution. Factored once (sparse Cholesky, Eigen's SimplicialLDLT).
+// the mesh's resolution. Factored once by CHOLMOD (SuiteSparse; its simplicial LDLT: on
+// the 36k plate the descent took 2.9 s against 4.2 s with Eigen's
+// SimplicialLDLT, and its supernodal LL^T, 6.1 s with Debian's reference BLAS).
 class LaplacePreconditioner {
  public:
   LaplacePreconditioner(const MboProblem& P, Eigen::Index n) : dim_(P.dim) {
@@ -95,7 +97,7 @@ class LaplacePreconditioner {
   int dim_;
   bool ok_ = false;
   std::vector<int> row_, slot_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   mutable Eigen::MatrixXd rhs_;
 };
 

@@ -42,6 +42,14 @@ double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   return chunked_sum(static_cast<int>(a.size()), [&](int k) { return a[k] * b[k]; });
 }
 
+// The conjugate-gradient passes run over kCgChunks fixed blocks of facets, statically
+// scheduled: every pass gives a thread the same facets, so each thread's slice of every
+// vector stays in its own core's cache (serial vector updates between parallel kernels
+// moved the data between cores and made two threads slower than one). Partial sums are
+// added in block order, so results do not depend on the number of threads.
+constexpr int kCgChunks = 64;
+inline int chunk_begin(int n, int c) { return static_cast<int>(static_cast<long long>(n) * c / kCgChunks); }
+
 }  // namespace
 
 GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets, int dim,
@@ -86,7 +94,10 @@ struct GnKernels {
     const bool g = grad != nullptr;
     if (g) {
       S.J_.resize(static_cast<std::size_t>(nf) * K * V);
-      if (relaxed) S.Pinv_.resize(static_cast<std::size_t>(nf) * V * V);
+      if (relaxed) {
+        S.Pf_.resize(static_cast<std::size_t>(nf) * V * V);
+        S.Jf_.resize(static_cast<std::size_t>(nf) * K * V);
+      }
       grad->setZero(X.size());
     }
 #pragma omp parallel for schedule(static) if (nf >= kParallelMin)
@@ -143,53 +154,134 @@ struct GnKernels {
           D(a, a) = 1;
         }
         grad->segment<V>(static_cast<Eigen::Index>(t) * V) = gt;
-        Eigen::Map<MatVV>(S.Pinv_.data() + static_cast<std::size_t>(t) * V * V) = D.llt().solve(MatVV::Identity());
+        Eigen::Map<Eigen::Matrix<float, V, V>>(S.Pf_.data() + static_cast<std::size_t>(t) * V * V) =
+            D.llt().solve(MatVV::Identity()).template cast<float>();
+        Eigen::Map<Eigen::Matrix<float, K, V>>(S.Jf_.data() + static_cast<std::size_t>(t) * K * V) =
+            Eigen::Map<const MatKV>(S.J_.data() + static_cast<std::size_t>(t) * K * V).template cast<float>();
       }
       return ft;
     });
   }
 
-  static void apply(const GaussNewtonDiffusion& S, const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& v,
-                    Eigen::VectorXd& y) {
+  // Preconditioned CG on H d = -g from d = 0 (H at the linearization of the last
+  // evaluate with gradient), in three fused passes per iteration over the facet blocks:
+  //   1. p = z + beta p and u = J p (the coefficient change of every facet);
+  //   2. q = H p and the partial sums of p.q;
+  //   3. d += alpha p, r -= alpha q, z = P r and the partial sums of r.r and r.z.
+  // H and the block-Jacobi P are applied from float copies of the Jacobians and of the
+  // preconditioner blocks (half the memory traffic; the step is an inexact Newton step
+  // stopped at cg_tolerance, far above float round-off). Returns the iterations done.
+  static int cg(const GaussNewtonDiffusion& S, const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& g,
+                const GaussNewtonOptions& opt, Eigen::VectorXd& d) {
+    using MatKVf = Eigen::Matrix<float, K, V>;
+    using MatVVf = Eigen::Matrix<float, V, V>;
     const int nf = S.nf_, dim = S.dim_, slots = V / S.dim_;
-#pragma omp parallel for schedule(static) if (nf >= kParallelMin)
-    for (int t = 0; t < nf; ++t) {
-      const Eigen::Map<const MatKV> J(S.J_.data() + static_cast<std::size_t>(t) * K * V);
-      Eigen::Map<VecK>(S.u_.data() + static_cast<std::size_t>(t) * K) =
-          J * v.segment<V>(static_cast<Eigen::Index>(t) * V).cwiseProduct(S.free_.segment<V>(static_cast<Eigen::Index>(t) * V));
-    }
+    const std::size_t n = static_cast<std::size_t>(nf) * V;
+    d.setZero(static_cast<Eigen::Index>(n));
+    S.r_.resize(n);
+    S.z_.resize(n);
+    S.p_.resize(n);
+    S.q_.resize(n);
+    double* const r = S.r_.data();
+    double* const z = S.z_.data();
+    double* const p = S.p_.data();
+    double* const q = S.q_.data();
+    const double* const fr = S.free_.data();
     const VecK bw = S.m_.band_weight;
-    auto umap = [&](int t) { return Eigen::Map<const VecK>(S.u_.data() + static_cast<std::size_t>(t) * K); };
-#pragma omp parallel for schedule(static) if (nf >= kParallelMin)
-    for (int t = 0; t < nf; ++t) {
-      const VecK ut = umap(t);
-      VecK r = VecK::Zero();
-      for (int e = S.nbr_start_[t]; e < S.nbr_start_[t + 1]; ++e) r += S.nbr_[e].w * (ut - umap(S.nbr_[e].j));
-      const Eigen::Map<const MatKV> J(S.J_.data() + static_cast<std::size_t>(t) * K * V);
-      const VecV vt = v.segment<V>(static_cast<Eigen::Index>(t) * V);
-      const VecV fr = S.free_.segment<V>(static_cast<Eigen::Index>(t) * V);
-      VecV yt = 2 * J.transpose() * bw.cwiseProduct(r) + 2 * tau * vt;
-      const VecV x = X.segment<V>(static_cast<Eigen::Index>(t) * V);
-      for (int s = 0; s < slots; ++s) {
-        if (!S.bnd_[static_cast<std::size_t>(t) * slots + s]) continue;
-        const auto xs = x.segment(dim * s, dim);
-        yt.segment(dim * s, dim) += (8 * S.b_ * xs.dot(vt.segment(dim * s, dim))) * xs;
+    const bool par = nf >= kParallelMin;
+    double part_a[kCgChunks], part_b[kCgChunks];
+    auto Jf = [&](int t) { return Eigen::Map<const MatKVf>(S.Jf_.data() + static_cast<std::size_t>(t) * K * V); };
+    auto Pf = [&](int t) { return Eigen::Map<const MatVVf>(S.Pf_.data() + static_cast<std::size_t>(t) * V * V); };
+    auto vec = [](double* a, int t) { return Eigen::Map<VecV>(a + static_cast<std::size_t>(t) * V); };
+    auto umap = [&](int t) { return Eigen::Map<VecK>(S.u_.data() + static_cast<std::size_t>(t) * K); };
+    auto sum_parts = [](const double* parts) {
+      double s = 0;
+      for (int c = 0; c < kCgChunks; ++c) s += parts[c];
+      return s;
+    };
+    // r = -g, z = P r, r.z and g.g.
+#pragma omp parallel for schedule(static) if (par)
+    for (int c = 0; c < kCgChunks; ++c) {
+      double rz = 0, gg = 0;
+      for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
+        const VecV rt = -g.segment<V>(static_cast<Eigen::Index>(t) * V);
+        vec(r, t) = rt;
+        const VecV zt = Pf(t).template cast<double>() * rt;
+        vec(z, t) = zt;
+        rz += rt.dot(zt);
+        gg += rt.squaredNorm();
       }
-      for (int a = 0; a < V; ++a) {
-        if (fr[a] == 0) yt[a] = vt[a];  // fixed entries: identity rows (their step is 0)
-      }
-      y.segment<V>(static_cast<Eigen::Index>(t) * V) = yt;
+      part_a[c] = rz;
+      part_b[c] = gg;
     }
+    double rz = sum_parts(part_a);
+    const double stop = opt.cg_tolerance * opt.cg_tolerance * sum_parts(part_b);
+    double beta = 0;
+    int it = 0;
+    while (it < opt.cg_max_iterations) {
+      // Pass 1: p = z + beta p, u = J p on the free entries.
+#pragma omp parallel for schedule(static) if (par)
+      for (int c = 0; c < kCgChunks; ++c) {
+        for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
+          VecV pt = vec(z, t);
+          if (it > 0) pt += beta * vec(p, t);
+          vec(p, t) = pt;
+          umap(t) = Jf(t).template cast<double>() * pt.cwiseProduct(Eigen::Map<const VecV>(fr + static_cast<std::size_t>(t) * V));
+        }
+      }
+      // Pass 2: q = H p, p.q.
+#pragma omp parallel for schedule(static) if (par)
+      for (int c = 0; c < kCgChunks; ++c) {
+        double pq = 0;
+        for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
+          const VecK ut = umap(t);
+          VecK rr = VecK::Zero();
+          for (int e = S.nbr_start_[t]; e < S.nbr_start_[t + 1]; ++e) rr += S.nbr_[e].w * (ut - umap(S.nbr_[e].j));
+          const VecV pt = vec(p, t);
+          const Eigen::Map<const VecV> frt(fr + static_cast<std::size_t>(t) * V);
+          VecV qt = 2 * Jf(t).template cast<double>().transpose() * bw.cwiseProduct(rr) + 2 * tau * pt;
+          const VecV x = X.segment<V>(static_cast<Eigen::Index>(t) * V);
+          for (int s = 0; s < slots; ++s) {
+            if (!S.bnd_[static_cast<std::size_t>(t) * slots + s]) continue;
+            const auto xs = x.segment(dim * s, dim);
+            qt.segment(dim * s, dim) += (8 * S.b_ * xs.dot(pt.segment(dim * s, dim))) * xs;
+          }
+          for (int a = 0; a < V; ++a) {
+            if (frt[a] == 0) qt[a] = pt[a];  // fixed entries: identity rows (their step is 0)
+          }
+          vec(q, t) = qt;
+          pq += pt.dot(qt);
+        }
+        part_a[c] = pq;
+      }
+      const double pq = sum_parts(part_a);
+      if (!(pq > 0)) break;  // H is SPD; round-off only
+      const double alpha = rz / pq;
+      // Pass 3: d += alpha p, r -= alpha q, z = P r, r.r and r.z.
+#pragma omp parallel for schedule(static) if (par)
+      for (int c = 0; c < kCgChunks; ++c) {
+        double rr = 0, rzc = 0;
+        for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
+          d.segment<V>(static_cast<Eigen::Index>(t) * V) += alpha * vec(p, t);
+          const VecV rt = vec(r, t) - alpha * vec(q, t);
+          vec(r, t) = rt;
+          const VecV zt = Pf(t).template cast<double>() * rt;
+          vec(z, t) = zt;
+          rr += rt.squaredNorm();
+          rzc += rt.dot(zt);
+        }
+        part_a[c] = rr;
+        part_b[c] = rzc;
+      }
+      ++it;
+      if (sum_parts(part_a) <= stop) break;
+      const double rz_new = sum_parts(part_b);
+      beta = rz_new / rz;
+      rz = rz_new;
+    }
+    return it;
   }
 
-  static void precondition(const GaussNewtonDiffusion& S, const Eigen::VectorXd& in, Eigen::VectorXd& out) {
-    out.resize(in.size());
-#pragma omp parallel for schedule(static) if (S.nf_ >= kParallelMin)
-    for (int t = 0; t < S.nf_; ++t) {
-      const Eigen::Map<const MatVV> P(S.Pinv_.data() + static_cast<std::size_t>(t) * V * V);
-      out.segment<V>(static_cast<Eigen::Index>(t) * V) = P * in.segment<V>(static_cast<Eigen::Index>(t) * V);
-    }
-  }
 };
 
 double GaussNewtonDiffusion::evaluate(const Eigen::VectorXd& X, const Eigen::VectorXd& Xn, double tau,
@@ -199,15 +291,10 @@ double GaussNewtonDiffusion::evaluate(const Eigen::VectorXd& X, const Eigen::Vec
   throw std::logic_error("Gauss-Newton: unsupported coefficient layout");
 }
 
-void GaussNewtonDiffusion::apply(const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& v,
-                                 Eigen::VectorXd& y) const {
-  if (K_ == 4 && V_ == 4) return GnKernels<4, 4>::apply(*this, X, tau, v, y);
-  return GnKernels<14, 9>::apply(*this, X, tau, v, y);
-}
-
-void GaussNewtonDiffusion::precondition(const Eigen::VectorXd& in, Eigen::VectorXd& out) const {
-  if (K_ == 4 && V_ == 4) return GnKernels<4, 4>::precondition(*this, in, out);
-  return GnKernels<14, 9>::precondition(*this, in, out);
+int GaussNewtonDiffusion::cg(const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& g,
+                             const GaussNewtonOptions& opt, Eigen::VectorXd& d) const {
+  if (K_ == 4 && V_ == 4) return GnKernels<4, 4>::cg(*this, X, tau, g, opt, d);
+  return GnKernels<14, 9>::cg(*this, X, tau, g, opt, d);
 }
 
 double GaussNewtonDiffusion::smoothness(const Eigen::VectorXd& X, Eigen::VectorXd* grad) const {
@@ -223,35 +310,13 @@ double GaussNewtonDiffusion::objective(const Eigen::VectorXd& X, const Eigen::Ve
 int GaussNewtonDiffusion::solve(Eigen::VectorXd& X, double tau, const GaussNewtonOptions& opt) const {
   SKEWFRAME_CHECK(X.size() == static_cast<Eigen::Index>(nf_) * V_);
   const Eigen::VectorXd Xn = X;
-  Eigen::VectorXd g, d, r, z, p, q;
+  Eigen::VectorXd g, d;
   int cg_total = 0;
   for (int step = 0; step < opt.max_steps; ++step) {
     const double f = evaluate(X, Xn, tau, &g);
     if (!std::isfinite(f)) throw NumericalError("Gauss-Newton: the diffusion energy is not finite");
-    const double gnorm2 = dot(g, g);
-    if (gnorm2 == 0) break;
-    // Preconditioned CG on H d = -g from d = 0.
-    d.setZero(X.size());
-    r = -g;
-    precondition(r, z);
-    p = z;
-    double rz = dot(r, z);
-    const double stop = opt.cg_tolerance * opt.cg_tolerance * gnorm2;
-    q.resize(X.size());
-    for (int it = 0; it < opt.cg_max_iterations; ++it) {
-      apply(X, tau, p, q);
-      const double pq = dot(p, q);
-      if (!(pq > 0)) break;  // H is SPD; round-off only
-      const double alpha = rz / pq;
-      d += alpha * p;
-      r -= alpha * q;
-      ++cg_total;
-      if (dot(r, r) <= stop) break;
-      precondition(r, z);
-      const double rz_new = dot(r, z);
-      p = z + (rz_new / rz) * p;
-      rz = rz_new;
-    }
+    if (dot(g, g) == 0) break;
+    cg_total += cg(X, tau, g, opt, d);
     d = d.cwiseProduct(free_);
     const double slope = dot(g, d);
     if (!(slope < 0)) break;

@@ -46,11 +46,13 @@ class GaussNewtonDiffusion {
   template <int K, int V>
   friend struct GnKernels;
   // f at X; with grad: also the gradient (masked to the free entries), the
-  // coefficients' Jacobians into J_ and the preconditioner blocks into Pinv_.
+  // coefficients' Jacobians into J_ and, relaxed, their float copies into Jf_ and the
+  // preconditioner blocks into Pf_.
   double evaluate(const Eigen::VectorXd& X, const Eigen::VectorXd& Xn, double tau,
                   Eigen::VectorXd* grad) const;
-  void apply(const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& v, Eigen::VectorXd& y) const;
-  void precondition(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;
+  // d = the preconditioned-CG solution of H d = -g at the last linearization.
+  int cg(const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& g, const GaussNewtonOptions& opt,
+         Eigen::VectorXd& d) const;
 
   SmoothnessModel m_;
   int nf_, dim_, K_, V_;
@@ -60,7 +62,9 @@ class GaussNewtonDiffusion {
   std::vector<int> nbr_start_;            // CSR of facet neighbours
   std::vector<WeightedPair> nbr_;         // (facet, neighbour, w) per entry
   std::vector<double> wsum_;              // sum of pair weights per facet
-  mutable std::vector<double> c_, J_, Pinv_, u_;
+  mutable std::vector<double> c_, J_, u_;
+  mutable std::vector<float> Jf_, Pf_;      // float copies of J_ and the preconditioner blocks (CG)
+  mutable std::vector<double> r_, z_, p_, q_;  // CG vectors
 };
 
 }  // namespace skewframe
