@@ -12,6 +12,7 @@
 #include "cli/field_command.h"
 #include "cli/quad_command.h"
 #include "cli/run_control.h"
+#include "skewframe/core/allocator.h"
 #include "skewframe/core/errors.h"
 
 using namespace skewframe;
@@ -73,6 +74,7 @@ int main(int argc, char** argv) {
   // First, before any thread exists: every thread inherits the blocked signals.
   cli::start_signal_watch();
   cli::set_invocation(argc, argv);
+  keep_freed_memory_for_reuse();
   CLI::App app{"skewframe: smooth non-orthogonal frame fields on triangle and tetrahedral meshes (Desobry et al.), and quad meshes that follow them"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("skewframe ") + cli::version());

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "skewframe/field/energy_2d.h"
+#include "skewframe/core/allocator.h"
 #include "skewframe/core/threads.h"
 #include "skewframe/field/energy_3d.h"
 #include "skewframe/field/gauss_newton.h"
@@ -146,13 +147,14 @@ void BM_Energy3D_EvaluateValueOnly(benchmark::State& state) {
 // One Gauss-Newton diffusion step (field/gauss_newton.h: an evaluation with the
 // Jacobians, the preconditioned CG, the line search) from X, every direction free, at
 // tau = 0.5 and the CLI's default CG settings; state.range(0) is h in units of 1e-3,
-// state.range(1) the thread count. Reports the CG iterations of a step.
-void BM_GaussNewtonStep2D(benchmark::State& state) {
-  const Problem2D& p = problem_2d(state.range(0) * 1e-3);
+// state.range(1) the thread count. Reports the CG iterations of a step. 2D on the plate,
+// 3D on the twisted bar (as above).
+template <class P>
+void gauss_newton_step(benchmark::State& state, const P& p, int dim) {
   const ScopedThreads threads(static_cast<int>(state.range(1)));
-  std::vector<int> free_slots(2 * p.facets);
-  for (int s = 0; s < 2 * p.facets; ++s) free_slots[s] = s;
-  const GaussNewtonDiffusion gn(p.energy->model(), p.facets, 2, free_slots, {}, 10.0);
+  std::vector<int> free_slots(dim * p.facets);
+  for (int s = 0; s < dim * p.facets; ++s) free_slots[s] = s;
+  const GaussNewtonDiffusion gn(p.energy->model(), p.facets, dim, free_slots, {}, 10.0);
   int cg = 0;
   for (auto _ : state) {
     Eigen::VectorXd X = p.X;
@@ -163,15 +165,27 @@ void BM_GaussNewtonStep2D(benchmark::State& state) {
   state.counters["cg_iterations"] = cg;
   state.counters["threads"] = threads.used();
 }
+void BM_GaussNewtonStep2D(benchmark::State& state) { gauss_newton_step(state, problem_2d(state.range(0) * 1e-3), 2); }
+void BM_GaussNewtonStep3D(benchmark::State& state) { gauss_newton_step(state, problem_3d(state.range(0) * 1e-3), 3); }
 
 // 2D: h = 0.15, 0.06, 0.03 (about 5.9k, 37k, 150k triangles).
 // 3D: h = 0.2, 0.1, 0.07, 0.05 (about 2.7k, 19k, 55k, 148k tets).
 BENCHMARK(BM_Energy2D_EvaluateWithGradient)->Arg(150)->Arg(60)->Arg(30)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Energy2D_EvaluateValueOnly)->Arg(150)->Arg(60)->Arg(30)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_GaussNewtonStep2D)->Args({60, 1})->Args({60, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GaussNewtonStep2D)->Args({60, 1})->Args({60, 2})->Args({30, 1})->Args({30, 2})->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GaussNewtonStep3D)->Args({100, 1})->Args({100, 2})->Args({70, 1})->Args({70, 2})->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Energy3D_EvaluateWithGradient)->Arg(200)->Arg(100)->Arg(70)->Arg(50)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Energy3D_EvaluateValueOnly)->Arg(200)->Arg(100)->Arg(70)->Arg(50)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
-BENCHMARK_MAIN();
+// The allocator setting of the command line tool (core/allocator.h), so that the
+// kernels are measured as the tool runs them.
+int main(int argc, char** argv) {
+  skewframe::keep_freed_memory_for_reuse();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

@@ -26,6 +26,7 @@
 #include <string>
 #include <variant>
 
+#include "skewframe/core/allocator.h"
 #include "skewframe/core/errors.h"
 #include "skewframe/field/pipeline_2d.h"
 #include "skewframe/field/pipeline_3d.h"
@@ -511,6 +512,7 @@ Options options_from(const py::kwargs& kw) {
 PYBIND11_MODULE(_core, m) {
   m.doc() = "skewframe bindings (use the skewframe package)";
   m.attr("__version__") = SKEWFRAME_VERSION;
+  skewframe::keep_freed_memory_for_reuse();
 
   py::register_exception_translator([](std::exception_ptr p) {
     try {

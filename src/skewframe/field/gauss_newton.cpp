@@ -5,6 +5,7 @@
 #include "skewframe/field/gauss_newton.h"
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 
@@ -14,18 +15,21 @@ namespace skewframe {
 
 namespace {
 
-// Loops over fewer items than this run on the calling thread alone: waking the team for
-// a few microseconds of work costs more than it saves, and far more when the cores are
-// busy with other processes (idle OpenMP threads spin). Results do not depend on it.
-constexpr int kParallelMin = 20000;
+// The per-facet loops run on the OpenMP team only when the problem holds at least
+// this many Jacobian entries (facets x K x V): below it the fork-join and the moves of
+// the vectors between the cores' caches cost more than the second core gives. Measured
+// with bench/micro BM_GaussNewtonStep2D/3D on 2 cores: 2D (16 entries per facet) 35k
+// triangles 11.9 ms on one thread, 20.8 ms on two, 140k 113 / 109 ms; 3D (126 per tet)
+// 19k tets 68 / 70 ms, 55k 232 / 151 ms. Results do not depend on it.
+constexpr long long kParallelWork = 2500000;
 
 // Sum of f(k) for k in [0, n), over 64 fixed chunks added in order: the result does not
 // depend on the number of threads.
 template <class F>
-double chunked_sum(int n, F&& f) {
+double chunked_sum(int n, bool parallel, F&& f) {
   constexpr int kChunks = 64;
   double part[kChunks] = {};
-#pragma omp parallel for schedule(static) if (n >= kParallelMin)
+#pragma omp parallel for schedule(static) if (parallel)
   for (int c = 0; c < kChunks; ++c) {
     const int lo = static_cast<int>(static_cast<long long>(n) * c / kChunks);
     const int hi = static_cast<int>(static_cast<long long>(n) * (c + 1) / kChunks);
@@ -38,8 +42,8 @@ double chunked_sum(int n, F&& f) {
   return s;
 }
 
-double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return chunked_sum(static_cast<int>(a.size()), [&](int k) { return a[k] * b[k]; });
+double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, bool parallel) {
+  return chunked_sum(static_cast<int>(a.size()), parallel, [&](int k) { return a[k] * b[k]; });
 }
 
 // The conjugate-gradient passes run over kCgChunks fixed blocks of facets, statically
@@ -55,7 +59,8 @@ inline int chunk_begin(int n, int c) { return static_cast<int>(static_cast<long 
 GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets, int dim,
                                            const std::vector<int>& free_slots,
                                            const std::vector<int>& boundary_slots, double b)
-    : m_(std::move(model)), nf_(num_facets), dim_(dim), K_(m_.coeffs), V_(m_.vars), b_(b) {
+    : m_(std::move(model)), nf_(num_facets), dim_(dim), K_(m_.coeffs), V_(m_.vars), b_(b),
+      parallel_(static_cast<long long>(nf_) * K_ * V_ >= kParallelWork) {
   SKEWFRAME_CHECK(K_ > 0 && V_ > 0 && V_ % dim_ == 0 && m_.band_weight.size() == K_);
   free_.setZero(static_cast<Eigen::Index>(nf_) * V_);
   for (int s : free_slots) free_.segment(dim_ * s, dim_).setOnes();
@@ -100,7 +105,7 @@ struct GnKernels {
       }
       grad->setZero(X.size());
     }
-#pragma omp parallel for schedule(static) if (nf >= kParallelMin)
+#pragma omp parallel for schedule(static) if (S.parallel_)
     for (int t = 0; t < nf; ++t) {
       S.m_.coefficients(X.data() + static_cast<std::size_t>(t) * V, S.c_.data() + static_cast<std::size_t>(t) * K,
                         g ? S.J_.data() + static_cast<std::size_t>(t) * K * V : nullptr);
@@ -109,7 +114,7 @@ struct GnKernels {
     auto cmap = [&](int t) { return Eigen::Map<const VecK>(S.c_.data() + static_cast<std::size_t>(t) * K); };
     // Per facet: half of its pair terms (each pair is seen from both sides), its E_b and
     // proximal terms; the gradient and the preconditioner block of its variables.
-    return chunked_sum(nf, [&](int t) {
+    return chunked_sum(nf, S.parallel_, [&](int t) {
       const VecK ct = cmap(t);
       VecK r = VecK::Zero();
       double ft = 0;
@@ -154,8 +159,13 @@ struct GnKernels {
           D(a, a) = 1;
         }
         grad->segment<V>(static_cast<Eigen::Index>(t) * V) = gt;
+        // D is SPD (the 2 tau shift); 4 x 4: Eigen's closed-form inverse (the LLT's
+        // solve against the identity takes the generic triangular-solve path).
+        MatVV Dinv;
+        if constexpr (V == 4) Dinv = D.inverse();
+        else Dinv = D.llt().solve(MatVV::Identity());
         Eigen::Map<Eigen::Matrix<float, V, V>>(S.Pf_.data() + static_cast<std::size_t>(t) * V * V) =
-            D.llt().solve(MatVV::Identity()).template cast<float>();
+            Dinv.template cast<float>();
         Eigen::Map<Eigen::Matrix<float, K, V>>(S.Jf_.data() + static_cast<std::size_t>(t) * K * V) =
             Eigen::Map<const MatKV>(S.J_.data() + static_cast<std::size_t>(t) * K * V).template cast<float>();
       }
@@ -188,7 +198,7 @@ struct GnKernels {
     double* const q = S.q_.data();
     const double* const fr = S.free_.data();
     const VecK bw = S.m_.band_weight;
-    const bool par = nf >= kParallelMin;
+    const bool par = S.parallel_;
     double part_a[kCgChunks], part_b[kCgChunks];
     auto Jf = [&](int t) { return Eigen::Map<const MatKVf>(S.Jf_.data() + static_cast<std::size_t>(t) * K * V); };
     auto Pf = [&](int t) { return Eigen::Map<const MatVVf>(S.Pf_.data() + static_cast<std::size_t>(t) * V * V); };
@@ -315,10 +325,10 @@ int GaussNewtonDiffusion::solve(Eigen::VectorXd& X, double tau, const GaussNewto
   for (int step = 0; step < opt.max_steps; ++step) {
     const double f = evaluate(X, Xn, tau, &g);
     if (!std::isfinite(f)) throw NumericalError("Gauss-Newton: the diffusion energy is not finite");
-    if (dot(g, g) == 0) break;
+    if (dot(g, g, parallel_) == 0) break;
     cg_total += cg(X, tau, g, opt, d);
     d = d.cwiseProduct(free_);
-    const double slope = dot(g, d);
+    const double slope = dot(g, d, parallel_);
     if (!(slope < 0)) break;
     // Backtracking line search on the true diffusion objective.
     double a = 1;

@@ -10,7 +10,8 @@
 // preconditioner (one V x V block per facet), then a backtracking (Armijo) line search
 // on the true objective. A few such steps replace the L-BFGS run of each MBO iteration.
 //
-// Per-facet work (coefficients, Jacobians, the operator) runs on all threads (OpenMP);
+// Per-facet work (coefficients, Jacobians, the operator) runs on all threads (OpenMP)
+// when the problem is large enough to gain from it (gauss_newton.cpp, kParallelWork);
 // every sum is taken over fixed chunks in a fixed order, so results do not depend on
 // the number of threads.
 #pragma once
@@ -57,6 +58,7 @@ class GaussNewtonDiffusion {
   SmoothnessModel m_;
   int nf_, dim_, K_, V_;
   double b_;
+  bool parallel_;                         // the per-facet loops run on the OpenMP team
   Eigen::VectorXd free_;                  // 1 on free entries, 0 on fixed ones
   std::vector<char> bnd_;                 // per slot: in the E_b term
   std::vector<int> nbr_start_;            // CSR of facet neighbours
