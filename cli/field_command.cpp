@@ -151,9 +151,10 @@ int run_field_3d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::stea
   write_report(out, report_3d(R, with_mesh_size(parameters_json(a, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg), mesh_size, mesh_size_rule)), a, w);
   out.commit();
   if (!a.quiet) {
-    std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), singular edges: %d valence 3, %d valence 5, %d other, %.2f s%s\n",
+    std::fprintf(stderr, "skewframe: E_s %.6e -> %.6e in %zu MBO iterations (%s), singular edges: %d valence 3, %d valence 5, %d other; on the boundary %d +1/4, %d -1/4, %d other; %.2f s%s\n",
                  R.mbo.initial_energy, R.mbo.final_energy, R.mbo.iterations.size(), R.mbo.stop_reason.c_str(),
-                 R.singular.valence3, R.singular.valence5, R.singular.other, R.timings_s["total"],
+                 R.singular.valence3, R.singular.valence5, R.singular.other, R.singular.boundary_plus,
+                 R.singular.boundary_minus, R.singular.boundary_other, R.timings_s["total"],
                  w.list().empty() ? "" : (", " + std::to_string(w.list().size()) + " warning(s)").c_str());
     std::fprintf(stderr, "skewframe: results in %s/ (report.json, field.png, result.pvd: field.vtu, frames.vtp, singular_edges.vtu, features.vtu; field.msh, mesh.msh, field.txt)%s\n",
                  a.output.c_str(), stop_requested() ? ", marked interrupted" : "");

@@ -264,6 +264,121 @@ TEST(SingularEdges3D, SmoothFieldsOnABoxHaveNoSingularEdges) {
     if (T.edge_boundary[e]) EXPECT_EQ(classify_edge_3d(m, T, F, static_cast<int>(e)), EdgeKind::Regular);
 }
 
+namespace {
+
+// A sector of prisms around the z axis (its axis edge on the boundary) and a field that
+// turns by k quarter turns about z from the first prism to the last, frames held
+// exactly on the two end prisms (as boundary constraints hold them): `base` at the
+// first, base turned by k pi / 2 at the last. Under a linear map `motion` (rigid or a
+// reflection) of mesh and frames.
+struct SectorCase {
+  TetMesh mesh;
+  TetTopology topo;
+  FrameField3D field;
+  std::vector<int> axis_edges;
+};
+
+SectorCase sector_case(double sector, int k, const std::array<Vec3, 3>& base,
+                       const Eigen::Matrix3d& motion = Eigen::Matrix3d::Identity()) {
+  const int n = 12;
+  SectorCase c;
+  c.mesh = build_tet_mesh(test::affine(test::prism_sector(n, sector), motion));
+  c.topo = build_tet_topology(c.mesh);
+  const Eigen::Matrix3d inv = motion.inverse();
+  const double first = sector / n, last = sector * (n - 1) / n;
+  for (int t = 0; t < c.mesh.num_facets(); ++t) {
+    const Vec3 p = inv * c.mesh.centroid(t);
+    double phi = std::atan2(p.y(), p.x());
+    if (phi < -1e-9) phi += 2 * kPi;
+    const double s = std::clamp((phi - first) / (last - first), 0.0, 1.0);
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(k * kPi / 2 * s, Vec3::UnitZ()).toRotationMatrix();
+    c.field.dirs.push_back({(motion * R * base[0]).normalized(), (motion * R * base[1]).normalized(),
+                            (motion * R * base[2]).normalized()});
+  }
+  for (std::size_t e = 0; e < c.topo.edges.size(); ++e) {
+    const int a = c.mesh.raw_vertex[c.topo.edges[e][0]], b = c.mesh.raw_vertex[c.topo.edges[e][1]];
+    if (std::min(a, b) == 0 && std::max(a, b) == 1) c.axis_edges.push_back(static_cast<int>(e));
+  }
+  return c;
+}
+
+const std::array<Vec3, 3> kAxisFrame{Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)};
+
+}  // namespace
+
+TEST(SingularEdges3D, BoundaryEdgesOnAFlatBoundaryCountTheirHexes) {
+  // A half disk of prisms: the axis edge lies on the flat face y = 0. A field turning by
+  // k quarter turns across it puts 2 - k hexes around the edge: k = 0 regular, k = 1 one
+  // hex (+1/4), k = -1 three (-1/4), k = +-2 other.
+  const std::vector<std::pair<int, BoundaryEdgeKind>> cases{{0, BoundaryEdgeKind::Regular},
+                                                            {1, BoundaryEdgeKind::PlusQuarter},
+                                                            {-1, BoundaryEdgeKind::MinusQuarter},
+                                                            {2, BoundaryEdgeKind::Other},
+                                                            {-2, BoundaryEdgeKind::Other}};
+  for (const auto& [k, kind] : cases) {
+    const SectorCase c = sector_case(kPi, k, kAxisFrame);
+    ASSERT_EQ(c.axis_edges.size(), 1u);
+    const int e = c.axis_edges[0];
+    ASSERT_TRUE(c.topo.edge_boundary[e]);
+    int hexes = -5;
+    EXPECT_EQ(classify_boundary_edge_3d(c.mesh, c.topo, c.field, e, 30.0, &hexes), kind) << "k = " << k;
+    if (k >= -1 && k <= 1) EXPECT_EQ(hexes, 2 - k) << "k = " << k;
+    // In the whole analysis: listed apart from the interior edges, with its kind (the
+    // synthetic field does not hold the normals of the curved rim, so only the axis
+    // edge is looked at).
+    const SingularEdges3D S = singular_edges_3d(c.mesh, c.topo, c.field);
+    for (const auto& s : S.edges) EXPECT_FALSE(c.topo.edge_boundary[s.edge]);
+    int listed = 0;
+    for (const auto& b : S.boundary_edges) {
+      if (b.edge != e) continue;
+      ++listed;
+      EXPECT_EQ(b.kind, kind) << "k = " << k;
+    }
+    EXPECT_EQ(listed, kind == BoundaryEdgeKind::Regular ? 0 : 1) << "k = " << k;
+    EXPECT_GT(S.boundary_checked, 0);
+    EXPECT_EQ(S.boundary_plus + S.boundary_minus + S.boundary_other, static_cast<int>(S.boundary_edges.size()));
+  }
+}
+
+TEST(SingularEdges3D, BoundaryEdgeHexCountIsInvariantUnderMotionsAndReflections) {
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
+  mirror(0, 0) = -1;
+  for (const Eigen::Matrix3d& M : {rot, mirror, Eigen::Matrix3d(rot * mirror)}) {
+    for (int k : {0, 1, -1}) {
+      const SectorCase c = sector_case(kPi, k, kAxisFrame, M);
+      int hexes = 0;
+      classify_boundary_edge_3d(c.mesh, c.topo, c.field, c.axis_edges.at(0), 30.0, &hexes);
+      EXPECT_EQ(hexes, 2 - k) << "k = " << k;
+    }
+  }
+}
+
+TEST(SingularEdges3D, SkewedFramesOnABoundaryAndSharpEdges) {
+  // A skewed frame holding the face normal y (the second direction 60 deg from it, the
+  // third tilted off the axis) is regular on a flat boundary; a sector of 90 or 300 deg
+  // is a sharp feature edge and is left to the constraints (hexes = 0).
+  const std::array<Vec3, 3> skewed{Vec3(0, 1, 0), Vec3(std::sin(deg2rad(60)), std::cos(deg2rad(60)), 0),
+                                   Vec3(0.1, 0.2, 1).normalized()};
+  const SectorCase flat = sector_case(kPi, 0, skewed);
+  int hexes = 0;
+  EXPECT_EQ(classify_boundary_edge_3d(flat.mesh, flat.topo, flat.field, flat.axis_edges.at(0), 30.0, &hexes),
+            BoundaryEdgeKind::Regular);
+  EXPECT_EQ(hexes, 2);
+  // Slightly curved (dihedral 170 deg, under the feature angle): still checked.
+  const SectorCase bent = sector_case(deg2rad(170), 0, kAxisFrame);
+  EXPECT_EQ(classify_boundary_edge_3d(bent.mesh, bent.topo, bent.field, bent.axis_edges.at(0), 30.0, &hexes),
+            BoundaryEdgeKind::Regular);
+  EXPECT_EQ(hexes, 2);
+  for (double deg : {90.0, 300.0}) {
+    const SectorCase sharp = sector_case(deg2rad(deg), 0, kAxisFrame);
+    EXPECT_EQ(classify_boundary_edge_3d(sharp.mesh, sharp.topo, sharp.field, sharp.axis_edges.at(0), 30.0, &hexes),
+              BoundaryEdgeKind::Regular);
+    EXPECT_EQ(hexes, 0) << deg << " deg";
+    EXPECT_GT(singular_edges_3d(sharp.mesh, sharp.topo, sharp.field).boundary_skipped, 0);
+  }
+}
+
 TEST(FrameStats3D, AnglesDegenerateFramesAndResiduals) {
   FrameField3D F;
   F.dirs.push_back({Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(0, 0, 1)});

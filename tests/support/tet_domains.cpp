@@ -160,6 +160,26 @@ RawMesh prism_fan(int n, int layers, double radius, double height, int shift) {
   return m;
 }
 
+RawMesh prism_sector(int n, double sector, int layers, double radius, double height) {
+  RawMesh m;
+  m.source = "prism_sector";
+  for (int l = 0; l <= layers; ++l) m.points.emplace_back(0, 0, height * l / layers);
+  for (int l = 0; l <= layers; ++l)
+    for (int i = 0; i <= n; ++i) {
+      const double a = sector * i / n;
+      m.points.emplace_back(radius * std::cos(a), radius * std::sin(a), height * l / layers);
+    }
+  auto ring = [&](int l, int i) { return layers + 1 + l * (n + 1) + i; };
+  for (int l = 0; l < layers; ++l)
+    for (int i = 0; i < n; ++i) {
+      const int c0 = l, c1 = l + 1, p0 = ring(l, i), p1 = ring(l, i + 1), q0 = ring(l + 1, i), q1 = ring(l + 1, i + 1);
+      push_positive(m, {c0, p0, p1, c1});
+      push_positive(m, {p0, p1, c1, q0});
+      push_positive(m, {p1, c1, q0, q1});
+    }
+  return m;
+}
+
 RawMesh affine(const RawMesh& raw, const Eigen::Matrix3d& mat, const Eigen::Vector3d& shift) {
   RawMesh m = raw;
   for (auto& p : m.points) p = mat * p + shift;

@@ -46,6 +46,12 @@ RawMesh grid_box(int nx, int ny, int nz, double lx = 1, double ly = 1, double lz
 // order in which the prisms are listed.
 RawMesh prism_fan(int n, int layers = 1, double radius = 1, double height = 1, int shift = 0);
 
+// The part of such a fan within the sector of angle `sector` (radians, below 2 pi) from
+// the x axis: n prisms, ring vertex i of layer l at angle sector * i / n (i = 0..n).
+// The axis edges are boundary edges with interior dihedral angle `sector`; their open
+// rings run from the prism on the face y = 0 to the one on the last face.
+RawMesh prism_sector(int n, double sector, int layers = 1, double radius = 1, double height = 1);
+
 // The mesh with every point p replaced by m p + shift (tets and tags unchanged).
 RawMesh affine(const RawMesh& raw, const Eigen::Matrix3d& m, const Eigen::Vector3d& shift = Eigen::Vector3d::Zero());
 

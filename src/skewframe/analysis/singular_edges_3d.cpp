@@ -22,7 +22,9 @@
 //    index +1/4: valence 3; -pi/2 is index -1/4: valence 5; any other multiple
 //    (e.g. 3/4 turns) is "other";
 //  - anything else (half turns, three-cycles, improper P from a field that jumps): other.
-// Boundary edges are not classified (classify_edge_3d returns Regular for them).
+// Boundary edges: classify_boundary_edge_3d (the hexes around the edge from the turn of
+// the direction that holds the boundary normal, see the header); classify_edge_3d
+// returns Regular for them.
 #include "skewframe/analysis/singular_edges_3d.h"
 
 #include <algorithm>
@@ -126,6 +128,101 @@ EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo, const Fr
   return EdgeKind::Other;
 }
 
+BoundaryEdgeKind classify_boundary_edge_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field,
+                                           int edge, double feature_angle_deg, int* hexes) {
+  if (hexes) *hexes = 0;
+  if (!topo.edge_boundary[edge]) return BoundaryEdgeKind::Regular;
+  const auto& ring = topo.edge_tets[edge];
+  const int n = static_cast<int>(ring.size());
+  SKEWFRAME_CHECK(n >= 1);
+  const int a = topo.edges[edge][0], b = topo.edges[edge][1];
+  const Vec3& xa = mesh.vertices[a];
+  const Vec3 t = (mesh.vertices[b] - xa).normalized();
+  // The two vertices of tet k off the edge, and whether consecutive tets share a face.
+  auto off_edge = [&](int k) {
+    std::array<int, 2> o{-1, -1};
+    int m = 0;
+    for (int v : mesh.tets[k])
+      if (v != a && v != b && m < 2) o[m++] = v;
+    return o;
+  };
+  auto shares_face = [&](int k0, int k1) {
+    int common = 0;
+    for (int v : off_edge(k0))
+      for (int w : off_edge(k1)) common += v == w;
+    return common == 1;
+  };
+  for (int s = 0; s + 1 < n; ++s)
+    if (!shares_face(ring[s], ring[s + 1])) return BoundaryEdgeKind::Regular;  // a pinch: several fans
+  // The off-edge vertex of a tet on its boundary face through the edge (the ring's end
+  // tets have one; the other off-edge vertex is shared with the ring neighbour).
+  auto end_vertex = [&](int s, int neighbour) {
+    const auto o = off_edge(ring[s]);
+    if (neighbour < 0) {
+      // A ring of one tet: its two faces through the edge are both on the boundary.
+      return s == 0 ? o[0] : o[1];
+    }
+    const auto on = off_edge(ring[neighbour]);
+    return (o[0] == on[0] || o[0] == on[1]) ? o[1] : o[0];
+  };
+  int p_first = end_vertex(0, n > 1 ? 1 : -1), p_last = end_vertex(n - 1, n > 1 ? n - 2 : -1);
+  // A ring of more than one tet runs counter-clockwise about a -> b; order a lone tet's
+  // two faces the same way.
+  if (n == 1 && angle_about(t, mesh.vertices[p_first] - xa, mesh.vertices[p_last] - xa) < 0) std::swap(p_first, p_last);
+  // The interior dihedral angle, swept counter-clockwise about a -> b (the ring's sense).
+  double alpha = 0;
+  {
+    int prev = p_first;
+    for (int s = 0; s < n; ++s) {
+      const auto o = off_edge(ring[s]);
+      const int next = (n == 1) ? p_last : (o[0] == prev ? o[1] : o[0]);
+      alpha += std::abs(angle_about(t, mesh.vertices[prev] - xa, mesh.vertices[next] - xa));
+      prev = next;
+    }
+  }
+  if (std::abs(alpha - kPi) >= deg2rad(feature_angle_deg)) return BoundaryEdgeKind::Regular;
+  // The normals of the two end faces (lines); the field holds each as a direction of its
+  // tet (the boundary constraints).
+  const Vec3 n_first = t.cross(mesh.vertices[p_first] - xa).normalized();
+  const Vec3 n_last = t.cross(mesh.vertices[p_last] - xa).normalized();
+  auto nearest = [](const std::array<Vec3, 3>& F, const Vec3& n) {
+    int m = 0;
+    for (int d = 1; d < 3; ++d)
+      if (std::abs(F[d].dot(n)) > std::abs(F[m].dot(n))) m = d;
+    return m;
+  };
+  std::array<Vec3, 3> T = unit_frame(field, ring[0]);
+  const int m = nearest(T, n_first);
+  std::array<double, 3> rot{0, 0, 0};
+  for (int s = 1; s < n; ++s) {
+    const std::array<Vec3, 3> B = unit_frame(field, ring[s]);
+    const Match mt = best_match(T, B);
+    for (int d = 0; d < 3; ++d) {
+      const Vec3 next = double(mt.sign[d]) * B[mt.pi[d]];
+      rot[d] += angle_about(t, T[d], next);
+      T[d] = next;
+    }
+  }
+  // The tracked normal direction turned about the edge by rot[m]; the boundary's own
+  // normal turned by `bend` (in (-90, 90] deg: 0 on a flat boundary). Each quarter turn
+  // of the difference takes a hex away (the field turns with the sweep) or adds one.
+  double bend = angle_about(t, n_first, n_last);
+  if (bend > kPi / 2) bend -= kPi;
+  if (bend <= -kPi / 2) bend += kPi;
+  const long q = std::lround((rot[m] - bend) / (kPi / 2));
+  const bool normal_kept = nearest(T, n_last) == m;
+  if ((q == 0) != normal_kept) {  // a turn that does not match which direction ends normal
+    if (hexes) *hexes = -1;
+    return BoundaryEdgeKind::Other;
+  }
+  const int count = 2 - static_cast<int>(q);
+  if (hexes) *hexes = count;
+  if (count == 2) return BoundaryEdgeKind::Regular;
+  if (count == 1) return BoundaryEdgeKind::PlusQuarter;
+  if (count == 3) return BoundaryEdgeKind::MinusQuarter;
+  return BoundaryEdgeKind::Other;
+}
+
 // Polylines: from every vertex of singular degree other than 2 (in the order of the
 // edges), along each of its singular edges while the path runs through degree-2
 // vertices; what is left are closed loops, listed with their first vertex repeated at
@@ -163,12 +260,24 @@ std::vector<std::vector<int>> singular_polylines(const TetTopology& topo, const 
   return polylines;
 }
 
-SingularEdges3D singular_edges_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field) {
+SingularEdges3D singular_edges_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field,
+                                  double feature_angle_deg) {
   SKEWFRAME_CHECK(field.size() == mesh.num_facets());
   SingularEdges3D out;
   const int ne = static_cast<int>(topo.edges.size());
   for (int e = 0; e < ne; ++e) {
-    if (topo.edge_boundary[e]) continue;
+    if (topo.edge_boundary[e]) {
+      int hexes = 0;
+      const BoundaryEdgeKind kind = classify_boundary_edge_3d(mesh, topo, field, e, feature_angle_deg, &hexes);
+      if (hexes == 0) { ++out.boundary_skipped; continue; }
+      ++out.boundary_checked;
+      if (kind == BoundaryEdgeKind::Regular) continue;
+      out.boundary_edges.push_back({e, kind, hexes});
+      if (kind == BoundaryEdgeKind::PlusQuarter) ++out.boundary_plus;
+      else if (kind == BoundaryEdgeKind::MinusQuarter) ++out.boundary_minus;
+      else ++out.boundary_other;
+      continue;
+    }
     const EdgeKind kind = classify_edge_3d(mesh, topo, field, e);
     if (kind == EdgeKind::Regular) continue;
     out.edges.push_back({e, kind});

@@ -10,6 +10,10 @@
 //    two transverse directions about the edge's orientation, gives valence 3 (+1/4) or
 //    5 (-1/4);
 //  - anything else: "other" (invalid for hex meshing).
+// Boundary edges where the boundary is smooth (its dihedral angle within the feature
+// angle of 180 deg; sharp feature edges are the constraints' business) are classified
+// by the hexes the field puts around them (as 2D boundary vertices by their quads),
+// reported apart: see classify_boundary_edge_3d.
 #pragma once
 #include <vector>
 
@@ -26,9 +30,25 @@ struct SingularEdge {
   EdgeKind kind;
 };
 
+// A boundary edge by the number n of hexes the field puts around it (2 on a smooth
+// boundary): n = 1 is index +1/4, n = 3 index -1/4, anything else (or a frame whose
+// direction along the edge changes on the way) other.
+enum class BoundaryEdgeKind { Regular = 0, PlusQuarter = 1, MinusQuarter = -1, Other = 2 };
+
+struct BoundarySingularEdge {
+  int edge;
+  BoundaryEdgeKind kind;
+  int hexes;  // n; -1 for Other without a count
+};
+
 struct SingularEdges3D {
   std::vector<SingularEdge> edges;       // the non-regular interior edges
   int valence3 = 0, valence5 = 0, other = 0;
+  // Boundary edges on smooth parts of the boundary (boundary_checked of them): the
+  // non-regular ones, by kind. boundary_skipped: sharp feature edges and pinches.
+  std::vector<BoundarySingularEdge> boundary_edges;
+  int boundary_plus = 0, boundary_minus = 0, boundary_other = 0;
+  int boundary_checked = 0, boundary_skipped = 0;
   // The singular graph as polylines: chains of singular edges through vertices where
   // exactly two singular edges meet; each polyline is a list of vertex ids.
   std::vector<std::vector<int>> polylines;
@@ -37,8 +57,23 @@ struct SingularEdges3D {
 EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo,
                           const FrameField3D& field, int edge);
 
+// A boundary edge (topo.edge_boundary): the open ring is walked from the tet on its
+// first boundary face to the tet on its last, tracking the frame by the same matching
+// as interior rings. The direction that holds the first face's normal is followed: on a
+// regular edge it ends as the last face's normal, having turned about the edge as the
+// boundary bends; each quarter turn more (in the sense of the ring) takes a hex away
+// from the 2 around a smooth boundary edge, each quarter turn less adds one, so
+// n = 2 - round((its turn - the bend) / 90 deg). A turn that does not match which
+// direction ends on the normal is other. *hexes (if non-null) receives n (-1 for
+// other without a count). Returns Regular for an edge that is sharp (|alpha - 180 deg|
+// at least the feature angle, alpha the interior dihedral angle: *hexes = 0) or where
+// the domain pinches (several fans: *hexes = 0).
+BoundaryEdgeKind classify_boundary_edge_3d(const TetMesh& mesh, const TetTopology& topo,
+                                           const FrameField3D& field, int edge,
+                                           double feature_angle_deg, int* hexes = nullptr);
+
 SingularEdges3D singular_edges_3d(const TetMesh& mesh, const TetTopology& topo,
-                                  const FrameField3D& field);
+                                  const FrameField3D& field, double feature_angle_deg = 30.0);
 
 // The polylines of SingularEdges3D for a given set of edges: maximal chains through
 // vertices of singular degree 2, each starting at a vertex of another degree, in the

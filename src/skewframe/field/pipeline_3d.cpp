@@ -197,7 +197,7 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   const Eigen::VectorXd X = pack_field_3d(R.field);
   R.final_bands = energy.bands(X);
   R.energy_density = energy.facet_density(X);
-  R.singular = singular_edges_3d(R.mesh, R.topo, R.field);
+  R.singular = singular_edges_3d(R.mesh, R.topo, R.field, opt.constraints.feature_angle_deg);
   R.stats = frame_stats_3d(R.field, R.constraints);
   R.alignment = face_alignment_3d(R.field, R.mesh, R.topo, opt.constraints.feature_angle_deg);
   R.timings_s["analysis"] = lap(t);

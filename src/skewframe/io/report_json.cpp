@@ -171,8 +171,26 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
     for (int v : pl) pts.push_back({R.mesh.vertices[v].x(), R.mesh.vertices[v].y(), R.mesh.vertices[v].z()});
     lines.push_back(pts);
   }
+  // Boundary edges on smooth parts of the boundary, by the hexes the field puts around
+  // them (2 regular; 1: index +1/4; 3: -1/4), apart from the interior ones.
+  json blist = json::array();
+  for (const auto& b : R.singular.boundary_edges) {
+    const auto& e = R.topo.edges[b.edge];
+    blist.push_back({{"vertices", {R.mesh.raw_vertex[e[0]], R.mesh.raw_vertex[e[1]]}},
+                     {"hexes", b.hexes},
+                     {"kind", b.kind == BoundaryEdgeKind::PlusQuarter    ? "+1/4"
+                              : b.kind == BoundaryEdgeKind::MinusQuarter ? "-1/4"
+                                                                         : "other"}});
+  }
+  const json boundary = {{"index_plus_quarter", R.singular.boundary_plus},
+                         {"index_minus_quarter", R.singular.boundary_minus},
+                         {"other", R.singular.boundary_other},
+                         {"checked", R.singular.boundary_checked},
+                         {"skipped_sharp_or_pinched", R.singular.boundary_skipped},
+                         {"edges", blist}};
   j["singular_edges"] = {{"valence3", R.singular.valence3}, {"valence5", R.singular.valence5},
-                         {"other", R.singular.other}, {"edges", list}, {"polylines", lines}};
+                         {"other", R.singular.other}, {"edges", list}, {"polylines", lines},
+                         {"boundary", boundary}};
   return j;
 }
 
