@@ -189,6 +189,7 @@ std::shared_ptr<Progress> install_progress(MboOptions& m, const FieldArgs& a, in
     set_optimizing(true);
     p->stage(stage);
   };
+  m.on_run = [p](const char* run) { p->run(run); };
   m.on_iteration = [p](int it, double e, double rel, double) { p->iteration(it, e, rel); };
   m.should_stop = [] { return stop_requested(); };
   return p;

@@ -191,19 +191,11 @@ void Progress::stage(const char* name) {
     t0_ = std::chrono::steady_clock::now();
   }
   const std::string s = name;
-  // A stage at or before the previous one in explore < settle < descend starts a new run
-  // (the next continuation stage, or the next connected component).
-  const int rank = s == "explore" || s == "mbo" ? 0 : s == "settle" ? 1 : s == "descend" ? 2 : 3;
-  if (rank <= last_rank_) ++run_;
-  last_rank_ = rank;
-  std::string label;
-  if (continuation_) {
-    const int k = (run_ - 1) % 3;
-    label = k == 0 ? "continuation 1/2" : k == 1 ? "continuation 2/2" : "final stage from the initial field";
-    label += ", ";
-  }
-  stage_ = label + s;
+  // The run's name comes from the pipeline (run()): the continuation stages of 3D.
+  stage_ = continuation_ && !run_label_.empty() ? run_label_ + ", " + s : s;
 }
+
+void Progress::run(const char* name) { run_label_ = name; }
 
 void Progress::iteration(int it, double energy, double rel_change) {
   if (quiet_) return;

@@ -68,6 +68,8 @@ class Progress {
   // Seconds the optimization is expected to take (a guess from measured runs).
   double estimate_s() const { return estimate_s_; }
   void stage(const char* name);
+  // The optimizer run that starts (MboOptions::on_run: "continuation 1/2", ...).
+  void run(const char* name);
   void iteration(int it, double energy, double rel_change);
   // A named step outside the optimizer (e.g. "quad extraction").
   void step(const std::string& name);
@@ -79,7 +81,8 @@ class Progress {
   bool quiet_, tty_;
   int dim_;
   bool continuation_;
-  int run_ = 0, last_rank_ = 1000, iterations_ = 0;
+  int iterations_ = 0;
+  std::string run_label_;  // the optimizer run in progress (MboOptions::on_run)
   std::string stage_;
   double estimate_s_ = 0, expected_iterations_ = 0;
   std::chrono::steady_clock::time_point t0_, last_draw_;

@@ -172,9 +172,17 @@ TEST(CliReport, ContinuationStagesIn3D) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.err.find("tetrahedra"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("continuation 1/2, explore"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("continuation 2/2, "), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("final stage from the initial field, "), std::string::npos) << r.err;
-  EXPECT_TRUE(has_warning(report(dir.file("out")), "only "));
+  // The final stages named as they ran (report.json says which).
+  const auto j = report(dir.file("out"));
+  const bool continued = j["continuation"]["final_stage_from_continuation_run"].get<bool>();
+  const bool direct = j["continuation"]["final_stage_from_initial_field_run"].get<bool>();
+  EXPECT_TRUE(continued || direct);
+  EXPECT_EQ(r.err.find("continuation 2/2, ") != std::string::npos, continued) << r.err;
+  EXPECT_EQ(r.err.find("final stage from the initial field, ") != std::string::npos, direct) << r.err;
+  // A final stage from the continuation is kept unless the other also ran.
+  if (!direct) EXPECT_TRUE(j["continuation"]["accepted"].get<bool>());
+  if (!continued) EXPECT_FALSE(j["continuation"]["accepted"].get<bool>());
+  EXPECT_TRUE(has_warning(j, "only "));
 }
 
 TEST(CliReport, LiveProgressLineOnATerminal) {

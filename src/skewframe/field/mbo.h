@@ -68,6 +68,11 @@ struct MboOptions {
   // Called when a phase begins: "explore", "settle" (the monotone MBO steps of Manifold),
   // "descend" (two-phase solvers' monotone steps, Manifold's Riemannian L-BFGS), "mbo" (Paper).
   std::function<void(const char* stage)> on_stage;
+  // Called by a pipeline that chains optimizer runs (the 3D continuation,
+  // field/pipeline_3d.cpp) before each run, with its name: "continuation 1/2",
+  // "continuation 2/2" (the final stage from the continuation's field), "final stage
+  // from the initial field". optimize_mbo itself never calls it.
+  std::function<void(const char* run)> on_run;
   // Polled after every iteration: true ends the optimization with the best field so far
   // and stop_reason "interrupted".
   std::function<bool()> should_stop;

@@ -23,6 +23,8 @@ struct MboStages3D {
   MboResult continuation, final;  // X cleared in both
   FrameField3D field;
   bool continuation_accepted = false;
+  bool continued_run = false;    // a final stage ran from the continuation's field
+  bool direct_run = false;       // a final stage ran from the initial field
   int discarded_iterations = 0;  // iterations of a final stage run and not kept
 };
 
@@ -69,30 +71,56 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     const SmoothnessEnergy3D relaxed(pairs, mesh.num_facets(), continuation_lambda);
     P.energy = [&relaxed](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return relaxed.evaluate(X, g); };
     P.model = relaxed.model();
+    auto run = [&](const char* name) { if (opt.mbo.on_run) opt.mbo.on_run(name); };
+    run("continuation 1/2");
     S.continuation = optimize_mbo(X0, P, opt.mbo);
     at_target();
-    S.final = optimize_mbo(S.continuation.X, P, opt.mbo);
-    S.continuation.X = Eigen::VectorXd();
-    // The final stage also runs from the initial field, and the better of the two is
-    // kept: first the one valid for hex meshing (no degenerate frame, no singular edge of
-    // another kind than valence 3 and 5), then the lower energy. (MATH.md sec. 8: the
-    // continuation lets a rhombus prism reach its constant field, while on round parts
-    // the low lambda skews and collapses frames, and the final stage keeps that.) The
-    // iterations of the run not kept still count.
+    // Which final stage to run, and whether both: the one valid for hex meshing (no
+    // degenerate frame, no singular edge of another kind than valence 3 and 5) is kept,
+    // then the lower energy. (MATH.md sec. 8: the continuation lets a rhombus prism
+    // reach its constant field, while on round parts the low lambda skews and collapses
+    // frames, and the final stage keeps that.)
+    //  - The continuation made faults the initial field did not have: the final stage
+    //    runs from the initial field only (measured: a cylinder of 3,975 tets, 15 faults
+    //    after the continuation, 12 after its final stage, 0 from the initial field; a
+    //    ball of 2,704 tets, 725 / 259 / 2).
+    //  - Otherwise from the continuation's field; only when that ends with faults does
+    //    the final stage also run from the initial field, and the better is kept
+    //    (measured without faults: a sheared box ties, the twisted bar of 18.8k tets ends
+    //    at 240.542 against 240.558 from the initial field).
+    // The iterations of a run not kept still count.
     auto faults = [&](const Eigen::VectorXd& X) {
       return degenerate_frames(X) + singular_edges_3d(mesh, topo, unpack_field_3d(X)).other;
     };
-    MboResult direct = optimize_mbo(X0, P, opt.mbo);
-    const int continued_faults = faults(S.final.X), direct_faults = faults(direct.X);
-    S.continuation_accepted = continued_faults < direct_faults ||
-                              (continued_faults == direct_faults && S.final.final_energy <= direct.final_energy);
-    if (!S.continuation_accepted) {
-      // The direct run started after the continued one: its clock starts that much later.
-      const double t_continued = S.final.iterations.empty() ? 0.0 : S.final.iterations.back().seconds;
-      for (auto& it : direct.iterations) it.seconds += t_continued;
-      std::swap(S.final, direct);
+    const int initial_faults = faults(X0);
+    S.direct_run = faults(S.continuation.X) > initial_faults;
+    if (S.direct_run) {
+      run("final stage from the initial field");
+      S.final = optimize_mbo(X0, P, opt.mbo);
+      S.continuation_accepted = false;
+    } else {
+      run("continuation 2/2");
+      S.continued_run = true;
+      S.final = optimize_mbo(S.continuation.X, P, opt.mbo);
+      S.continuation_accepted = true;
+      const int continued_faults = faults(S.final.X);
+      if (continued_faults > 0) {
+        S.direct_run = true;
+        run("final stage from the initial field");
+        MboResult direct = optimize_mbo(X0, P, opt.mbo);
+        const int direct_faults = faults(direct.X);
+        S.continuation_accepted = continued_faults < direct_faults ||
+                                  (continued_faults == direct_faults && S.final.final_energy <= direct.final_energy);
+        if (!S.continuation_accepted) {
+          // The direct run started after the continued one: its clock starts that much later.
+          const double t_continued = S.final.iterations.empty() ? 0.0 : S.final.iterations.back().seconds;
+          for (auto& it : direct.iterations) it.seconds += t_continued;
+          std::swap(S.final, direct);
+        }
+        S.discarded_iterations = direct.iterations_run();
+      }
     }
-    S.discarded_iterations = direct.iterations_run();
+    S.continuation.X = Eigen::VectorXd();
   } else {
     at_target();
     S.final = optimize_mbo(X0, P, opt.mbo);
@@ -162,6 +190,8 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
       g0 += s.final.initial_gradient_norm * s.final.initial_gradient_norm;
       g1 += s.final.gradient_norm * s.final.gradient_norm;
       R.continuation_accepted = R.continuation_accepted && s.continuation_accepted;
+      R.direct_stage_run = R.direct_stage_run || s.direct_run;
+      R.continued_stage_run = R.continued_stage_run || s.continued_run;
       R.discarded_iterations += s.discarded_iterations;
       R.continuation_mbo.initial_energy += s.continuation.initial_energy;
       R.continuation_mbo.final_energy += s.continuation.final_energy;
@@ -185,6 +215,8 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     R.mbo = std::move(s.final);
     R.continuation_mbo = std::move(s.continuation);
     R.continuation_accepted = s.continuation_accepted;
+    R.direct_stage_run = s.direct_run;
+    R.continued_stage_run = s.continued_run;
     R.discarded_iterations = s.discarded_iterations;
     R.field = std::move(s.field);
     R.component_solves = {{R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,

@@ -56,9 +56,12 @@ struct FieldResult3D {
   MboResult continuation_mbo;  // the stage at continuation * lambda (empty when disabled)
   double continuation_lambda = 0;
   // The kept final stage is the one started from the continuation's field (false: the
-  // one started from the initial field was valid where it was not, or lower; or no
-  // continuation ran). Both run when the continuation is on.
+  // continuation made faults, or the one started from the initial field was valid where
+  // it was not, or lower; or no continuation ran). See pipeline_3d.cpp for which stages
+  // run; continued_stage_run / direct_stage_run: a final stage ran from the
+  // continuation's field / from the initial field (in any component).
   bool continuation_accepted = false;
+  bool continued_stage_run = false, direct_stage_run = false;
   int threads = 0;  // OpenMP threads the computation ran with (read back)
   int discarded_iterations = 0;  // iterations of the final stage run and not kept (summed)
   EnergyBands initial_bands, final_bands;

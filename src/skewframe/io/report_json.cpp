@@ -135,6 +135,8 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
   add_run(j, R.mbo, R.component_solves, R.threads, R.timings_s);
   j["continuation"] = {{"lambda", R.continuation_lambda},
                        {"accepted", R.continuation_accepted},
+                       {"final_stage_from_continuation_run", R.continued_stage_run},
+                       {"final_stage_from_initial_field_run", R.direct_stage_run},
                        {"discarded_final_iterations", R.discarded_iterations},
                        {"iterations_run", R.continuation_mbo.iterations_run()},
                        {"rejected_steps", R.continuation_mbo.rejected_steps},
