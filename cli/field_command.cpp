@@ -49,6 +49,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
       {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"inner_iterations", mbo.inner_max_iterations},
       {"solver", solver_name(mbo.solver)}};
   if (dim == 2) {
+    p["surface"] = a.surface;
     p["c4"] = a.c4;
     p["energy"] = a.energy;
   } else {
@@ -83,7 +84,7 @@ int finish_code() { return stop_requested() ? interrupt_exit_code() : kExitOk; }
 
 int run_field_2d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::steady_clock::time_point t_start) {
   FieldOptions2D o = field_options_2d(a);
-  TriMesh2D mesh = planar_tri_mesh(raw);
+  TriMesh2D mesh = build_tri_mesh(raw);  // a planar domain or a curved surface
   const double mesh_size = raw.mesh_size;
   const std::string mesh_size_rule = raw.mesh_size_rule;
   raw = RawMesh();
@@ -169,13 +170,14 @@ int run_field_impl(FieldArgs& a) {
   check_weights(a);
   ReadOptions ro;
   parse_size(a.size, ro);
-  ro.dim = a.dim == 2 ? 2 : 3;  // a model without volumes meshes to triangles only
+  if (a.surface && a.dim == 3) throw UsageError("--surface computes a 2D field on a surface: it excludes --dim 3");
+  ro.dim = a.dim == 2 || a.surface ? 2 : 3;  // a model without volumes meshes to triangles only
   // The output folder is checked (and its staging folder made) before any work.
   StagedOutput out(a.output, ".skewframe-partial-", a.force, {a.input, a.constraints});
   set_save_on_interrupt(a.save_on_interrupt);
   announce_read(a.input, a.quiet);
   RawMesh raw = read_mesh(a.input, ro);
-  const bool three_d = a.dim == 3 || (a.dim == 0 && !raw.tets.empty());
+  const bool three_d = a.dim == 3 || (a.dim == 0 && !a.surface && !raw.tets.empty());
   return three_d ? run_field_3d(a, std::move(raw), out, t_start) : run_field_2d(a, std::move(raw), out, t_start);
 }
 
@@ -237,6 +239,10 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
     cmd->add_flag("--force", a.force, "Replace the output folder even when it does not look like a skewframe result (no report.json)");
   }
   if (!quad) cmd->add_option("--dim", a.dim, "Dimension 2 or 3 (default: 3 when the mesh or model has volumes, else 2)");
+  if (!quad) {
+    cmd->add_flag("--surface", a.surface,
+                  "The 2D field on the boundary surface of a model (.geo, STEP, ...: gmsh meshes its surfaces, the CAD curves are feature curves), or on the triangles of a mesh with tets");
+  }
   cmd->add_option("--size", a.size, "Target edge length when meshing a model: a length, or P% of the bounding box diagonal (default: the .geo file's own sizes; for STEP/BREP/IGES 2.5% of the diagonal, refined to two edges on the shortest curve, within 5000 to 60000 elements)");
   cmd->add_option("--lambda", a.lambda, quad ? "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5)"
                                              : "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5 in 2D, 1 in 3D; the paper's 3D convention is 20.25 x this)");

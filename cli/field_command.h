@@ -18,6 +18,7 @@ namespace skewframe::cli {
 struct FieldArgs {
   std::string input, output = "out";
   int dim = 0;
+  bool surface = false;  // --surface: a model's boundary surface (its surfaces meshed by gmsh), 2D field on it
   std::string size;  // "" (default), an absolute length, or "P%" of the bounding box diagonal
   std::string c4 = "equivariant", energy = "ours", weights = "uniform", init;  // init "": the dimension's default
   std::string constraints;

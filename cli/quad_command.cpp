@@ -2,6 +2,7 @@
 #include "cli/quad_command.h"
 #include "cli/cli_support.h"
 
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -65,14 +66,16 @@ int run_quad(QuadArgs q) {
   RawMesh raw = read_mesh(a.input, ro);
   const char* volume = "quad meshes planar 2D domains, and this is a volume: for a volume use `skewframe field` (its 3D frame field)";
   if (!raw.tets.empty()) throw InputError(a.input + ": the mesh has tetrahedra: " + volume);
-  TriMesh2D mesh;
-  try {
-    mesh = planar_tri_mesh(raw);
-  } catch (const InputError& e) {
-    // A model with volumes meshes to its closed boundary surface.
-    if (std::string(e.what()).find("closed surface") != std::string::npos)
+  TriMesh2D mesh = build_tri_mesh(raw);
+  if (mesh.is_surface()) {
+    // A model with volumes meshes to its closed boundary surface: it is a volume.
+    std::string ext = fs::path(a.input).extension().string();
+    for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    const bool model = ext == ".geo" || ext == ".step" || ext == ".stp" || ext == ".brep" || ext == ".iges" || ext == ".igs";
+    if (model && build_tri_topology(mesh).boundary_edges.empty())
       throw InputError(a.input + ": its triangles form a closed surface (the boundary of a solid?): " + volume);
-    throw;
+    throw UsageError(a.input + ": the triangles form a curved surface; quad meshing of curved surfaces is not "
+                     "supported yet (`skewframe field` computes the surface's frame field)");
   }
   raw = RawMesh();
   const double t_read = seconds_since(t_start);

@@ -11,7 +11,7 @@ add_library(skewframe_fuzz_lib STATIC ${FUZZ_LIB_SOURCES})
 target_include_directories(skewframe_fuzz_lib PUBLIC ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
 target_link_libraries(skewframe_fuzz_lib PUBLIC Eigen3::Eigen Gmsh::Gmsh)
 
-set(SKEWFRAME_FUZZ_TARGETS msh medit obj off vtk constraints_2d constraints_3d)
+set(SKEWFRAME_FUZZ_TARGETS msh medit obj off vtk stl constraints_2d constraints_3d)
 foreach(t ${SKEWFRAME_FUZZ_TARGETS})
   add_executable(fuzz_${t} fuzz_${t}.cpp)
   target_link_libraries(fuzz_${t} PRIVATE skewframe_fuzz_lib)

@@ -39,7 +39,7 @@ def read_mesh(path, *, dim=None, size=None):
     return _core.read_mesh(path, dim=dim, size=size)
 
 
-def field(source, elements=None, *, dim=None, size=None, lambda_=None, continuation=None,
+def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=None, continuation=None,
           tau=None, boundary_weight=None, c4=None, energy=None, weights=None, init=None,
           seed=None, feature_angle=None, constraints=None, solver=None,
           settle_tolerance=None, threads=None, max_iterations=None, tolerance=None,
@@ -51,6 +51,8 @@ def field(source, elements=None, *, dim=None, size=None, lambda_=None, continuat
     keywords are the command's options (``lambda_`` is ``--lambda``,
     ``boundary_weight`` ``--boundary-weight``, ``feature_angle`` ``--feature-angle``,
     ...), with its defaults when None; ``constraints`` is a constraints file.
+    Non-planar triangles are a curved surface (directions tangent to each triangle);
+    ``surface=True`` is ``--surface``: a model's surfaces meshed, the 2D field on them.
     ``progress(iteration, energy, decrease, seconds)`` is called after each MBO or
     descent iteration; an exception it raises stops the solve and propagates.
 
@@ -62,7 +64,7 @@ def field(source, elements=None, *, dim=None, size=None, lambda_=None, continuat
     the input's order; point_ids: each mesh point's index in the input), ``report``
     (the dict report.json holds) and ``save(outdir, png_size=1600, vtu_ascii=False)``.
     """
-    options = dict(dim=dim, size=size, lambda_=lambda_, continuation=continuation, tau=tau,
+    options = dict(dim=dim, surface=surface, size=size, lambda_=lambda_, continuation=continuation, tau=tau,
                    boundary_weight=boundary_weight, c4=c4, energy=energy, weights=weights,
                    init=init, seed=seed, feature_angle=feature_angle, constraints=constraints,
                    solver=solver, settle_tolerance=settle_tolerance, threads=threads,

@@ -78,6 +78,8 @@ struct Options {
   int threads = 0;
   py::object progress;  // None or a callable(iteration, energy, decrease, seconds)
   bool reject_tets = false;  // quad() without dim: a tet mesh is an input error
+  bool surface = false;      // as --surface: a model's surfaces, the 2D field on them
+  bool planar_only = false;  // quad(): a curved surface is refused before the solve
 };
 
 // --size: a positive length, or "P%" of the bounding box diagonal.
@@ -153,6 +155,7 @@ nlohmann::json parameters_json(const Options& a, const std::string& input, int d
       {"settle_tolerance", mbo.settle_tolerance}, {"inner_iterations", mbo.inner_max_iterations},
       {"solver", solver_name(mbo.solver)}};
   if (dim == 2) {
+    p["surface"] = a.surface;
     p["c4"] = a.c4;
     p["energy"] = a.energy;
   } else {
@@ -220,7 +223,8 @@ RawMesh raw_from_arrays(const py::array& points_in, const py::array& elements_in
 RawMesh read_input(const py::object& source, const py::object& elements, const Options& a, std::string& input) {
   ReadOptions ro;
   parse_size(a.size, ro);
-  ro.dim = a.dim && *a.dim == 2 ? 2 : 3;  // a model without volumes meshes to triangles only
+  if (a.surface && a.dim && *a.dim == 3) throw UsageError("surface computes a 2D field on a surface: it excludes dim=3");
+  ro.dim = (a.dim && *a.dim == 2) || a.surface ? 2 : 3;  // a model without volumes meshes to triangles only
   const bool is_path = py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__");
   if (is_path) {
     if (!elements.is_none()) throw UsageError("elements must not be given with a path");
@@ -235,7 +239,9 @@ RawMesh read_input(const py::object& source, const py::object& elements, const O
   return raw_from_arrays(points, elems);
 }
 
-bool is_3d(const RawMesh& raw, const Options& a) { return (a.dim && *a.dim == 3) || (!a.dim && !raw.tets.empty()); }
+bool is_3d(const RawMesh& raw, const Options& a) {
+  return (a.dim && *a.dim == 3) || (!a.dim && !a.surface && !raw.tets.empty());
+}
 
 // ---------------------------------------------------------------------------------
 // Results.
@@ -328,7 +334,11 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
     install_progress(o2.mbo, a.progress, raised);
     FieldResult2D R;
     run_solver([&] {
-      TriMesh2D mesh = planar_tri_mesh(raw);
+      TriMesh2D mesh = build_tri_mesh(raw);  // a planar domain or a curved surface
+      if (a.planar_only && mesh.is_surface()) {
+        throw UsageError(mesh.source + ": the triangles form a curved surface; quad meshing of curved surfaces is "
+                         "not supported yet (field() computes the surface's frame field)");
+      }
       const double t_read = seconds_since(t_start);
       R = compute_field_2d(std::move(mesh), o2);
       R.timings_s["read"] = t_read;
@@ -374,7 +384,7 @@ py::array_t<double> directions(const Field& F) {
   auto o = out.mutable_unchecked<3>();
   for (int t = 0; t < nf; ++t)
     for (int i = 0; i < 2; ++i) {
-      const Vec3 d = R.mesh.plane.dir3d(line_direction(i == 0 ? R.field.ub[t] : R.field.vb[t]));
+      const Vec3 d = R.mesh.dir3d(t, line_direction(i == 0 ? R.field.ub[t] : R.field.vb[t]));
       for (int c = 0; c < 3; ++c) o(t, i, c) = d[c];
     }
   return out;
@@ -408,7 +418,7 @@ py::array_t<std::int64_t> index_rows(const std::vector<std::array<int, N>>& v) {
 std::vector<Vec3> mesh_points(const Field& F) {
   if (F.three_d()) return F.r3().mesh.vertices;
   std::vector<Vec3> p;
-  for (const Vec2& q : F.r2().mesh.vertices) p.push_back(F.r2().mesh.plane.to3d(q));
+  for (int v = 0; v < F.r2().mesh.num_vertices(); ++v) p.push_back(F.r2().mesh.point3d(v));
   return p;
 }
 
@@ -468,6 +478,7 @@ Options options_from(const py::kwargs& kw) {
       return value.cast<std::string>();
     };
     if (k == "dim") a.dim = static_cast<int>(integer());
+    else if (k == "surface") a.surface = value.cast<bool>();
     else if (k == "size") {
       if (py::isinstance<py::str>(value)) a.size = value.cast<std::string>();
       else {
@@ -534,7 +545,7 @@ PYBIND11_MODULE(_core, m) {
     {
       py::gil_scoped_release release;  // the command's checks, so that errors are the same
       if (three) (void)build_tet_mesh(raw);
-      else (void)planar_tri_mesh(raw);
+      else (void)build_tri_mesh(raw);
     }
     py::array_t<std::int64_t> elements = three ? index_rows(raw.tets) : index_rows(raw.triangles);
     return py::make_tuple(vec3_rows(raw.points), elements);
@@ -578,7 +589,7 @@ PYBIND11_MODULE(_core, m) {
         if (F.three_d())
           for (int k = 0; k < F.r3().mesh.num_facets(); ++k) c.push_back(F.r3().mesh.centroid(k));
         else
-          for (int t = 0; t < F.r2().mesh.num_facets(); ++t) c.push_back(F.r2().mesh.plane.to3d(F.r2().mesh.centroid(t)));
+          for (int t = 0; t < F.r2().mesh.num_facets(); ++t) c.push_back(F.r2().mesh.centroid3d(t));
         return vec3_rows(c);
       })
       .def_property_readonly("singularities", [](const Field& F) -> py::object {
@@ -593,7 +604,7 @@ PYBIND11_MODULE(_core, m) {
           vertex.mutable_at(i) = R.mesh.raw_vertex[s[i].vertex];
           index.mutable_at(i) = s[i].index;
           boundary.mutable_at(i) = s[i].boundary;
-          pos.push_back(R.mesh.plane.to3d(s[i].position));
+          pos.push_back(singularity_point_3d(R.mesh, s[i]));
         }
         py::dict d;
         d["vertex"] = vertex;
@@ -639,6 +650,7 @@ PYBIND11_MODULE(_core, m) {
     if (a.dim && *a.dim == 3) throw UsageError("quad meshing is 2D only (dim=3 given)");
     a.reject_tets = !a.dim;  // as `skewframe quad`: tets are an error unless dim=2 is given
     a.dim = 2;
+    a.planar_only = true;
     std::shared_ptr<Field> F = compute(source, elements, a);
     const FieldResult2D& R = F->r2();
     QuadOptions2D qo;

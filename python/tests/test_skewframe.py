@@ -184,9 +184,18 @@ def test_read_mesh_gives_tets_for_a_volume(geo3d):
     points, tets = skewframe.read_mesh(geo3d)
     assert tets.shape[1] == 4
     assert len(points) == tets.max() + 1
-    # As a 2D domain, the box is its boundary surface: rejected as by the command.
-    with pytest.raises(ValueError, match="closed surface with no boundary"):
-        skewframe.read_mesh(geo3d, dim=2)
+    # As a 2D domain, the box is its boundary surface: a closed surface (chi 2) that
+    # the field is computed on, its directions tangent to the triangles.
+    points2, tris = skewframe.read_mesh(geo3d, dim=2)
+    assert tris.shape[1] == 3
+    f = skewframe.field(points2, tris, threads=1)
+    assert f.report["surface"] is True
+    assert f.report["euler_characteristic"] == 2
+    assert f.report["index_sum"] + f.report["singularity_summary"]["corner_terms"] == 2
+    p = f.points[f.elements]
+    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    assert np.abs(np.einsum("fk,fdk->fd", n, f.directions)).max() < 1e-9
 
 
 SQUARE_POINTS = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0]], dtype=float)
@@ -363,3 +372,25 @@ def test_quad_returns_the_quad_mesh_as_arrays(tmp_path):
     cube = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
     with pytest.raises(ValueError, match="<arrays>: the mesh has tetrahedra: quad meshing is 2D only"):
         skewframe.quad(cube, np.array([[0, 1, 2, 3]]))
+
+
+def test_surface_field_and_quad_refusal(tmp_path):
+    # A torus (chi 0) from arrays: a curved surface, tangent directions, no singularity.
+    nu, nv, R, r = 24, 8, 2.0, 0.7
+    u, v = np.meshgrid(2 * np.pi * np.arange(nu) / nu, 2 * np.pi * np.arange(nv) / nv, indexing="ij")
+    points = np.stack([(R + r * np.cos(v)) * np.cos(u), (R + r * np.cos(v)) * np.sin(u), r * np.sin(v)], -1).reshape(-1, 3)
+    idx = lambda i, j: (i % nu) * nv + (j % nv)
+    tris = []
+    for i in range(nu):
+        for j in range(nv):
+            tris += [[idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)], [idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)]]
+    tris = np.array(tris)
+    f = skewframe.field(points, tris, threads=1)
+    assert f.report["surface"] is True
+    assert f.report["euler_characteristic"] == 0 and f.report["index_sum"] == 0
+    p = f.points[f.elements]
+    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    assert np.abs(np.einsum("fk,fdk->fd", n, f.directions)).max() < 1e-9
+    with pytest.raises(ValueError, match="quad meshing of curved surfaces is not supported yet"):
+        skewframe.quad(points, tris)

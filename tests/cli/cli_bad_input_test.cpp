@@ -4,6 +4,8 @@
 // leave no output folder behind and leave the input bytes unchanged. 2D and generic
 // cases; the 3D ones are in cli_bad_input_3d_test.cpp.
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -209,12 +211,32 @@ TEST(CliBadInput, NonManifoldAndOverlappingTriangles) {
             {"non-manifold vertex"}});
 }
 
-TEST(CliBadInput, NonPlanarSurfaceAndNoBoundary) {
-  run_case({"folded surface", "bent.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 1\nf 1 2 3\nf 1 3 4\n", "", 3,
-            {"not in one plane", "only planar 2D domains"}});
-  // The surface of a tetrahedron: closed, no boundary at all.
-  run_case({"closed surface", "closed.off", "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n", "", 3,
-            {"closed surface with no boundary"}});
+TEST(CliBadInput, NonOrientableAndNonManifoldSurfaces) {
+  // A curved surface is solved as one (tests/cli/cli_surface_test.cpp); a Moebius strip
+  // has no consistent orientation, and two cones touching at their apex no manifold
+  // neighbourhood there.
+  std::string strip;
+  const int n = 12;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * 3.14159265358979 * i / n;
+    for (int s : {-1, 1}) {
+      const double w = 0.3 * s;
+      strip += "v " + std::to_string((1 + w * std::cos(a / 2)) * std::cos(a)) + " " +
+               std::to_string((1 + w * std::cos(a / 2)) * std::sin(a)) + " " + std::to_string(w * std::sin(a / 2)) + "\n";
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const int a0 = 2 * i + 1, a1 = 2 * i + 2;
+    const bool last = i == n - 1;
+    const int b0 = last ? 2 : 2 * i + 3, b1 = last ? 1 : 2 * i + 4;
+    strip += "f " + std::to_string(a0) + " " + std::to_string(b0) + " " + std::to_string(b1) + "\n";
+    strip += "f " + std::to_string(a0) + " " + std::to_string(b1) + " " + std::to_string(a1) + "\n";
+  }
+  run_case({"Moebius strip", "moebius.obj", strip, "", 3, {"the surface is not orientable"}});
+  run_case({"cones touching", "cones.obj",
+            "v 0 0 0\nv 1 0 1\nv -1 1 1\nv -1 -1 1\nv 1 0 -1\nv -1 1 -1\nv -1 -1 -1\n"
+            "f 1 2 3\nf 1 3 4\nf 1 4 2\nf 1 6 5\nf 1 7 6\nf 1 5 7\n",
+            "", 3, {"non-manifold vertex 0"}});
 }
 
 TEST(CliBadInput, Constraints) {

@@ -76,12 +76,12 @@ TEST(CliHelp, QuadOnAVolumeSaysWhatToUse) {
 
 TEST(CliHelp, UnknownFormatListsCadFormats) {
   TempDir dir;
-  const std::string stl = skewframe::test::write_temp_file(dir, "part.stl", "solid x\nendsolid x\n");
+  const std::string ply = skewframe::test::write_temp_file(dir, "part.ply", "ply\nformat ascii 1.0\nend_header\n");
   skewframe::test::BadRun c;
-  c.args = "field " + stl + " -o " + dir.file("out");
-  c.message = {"part.stl", "unknown mesh format '.stl'", ".step", ".stp", ".brep", ".iges", ".geo", ".msh"};
+  c.args = "field " + ply + " -o " + dir.file("out");
+  c.message = {"part.ply", "unknown mesh format '.ply'", ".stl", ".step", ".stp", ".brep", ".iges", ".geo", ".msh"};
   c.output = dir.file("out");
-  skewframe::test::expect_clean_failure(SKEWFRAME_CLI, c, dir, "stl");
+  skewframe::test::expect_clean_failure(SKEWFRAME_CLI, c, dir, "ply");
 }
 
 TEST(CliHelp, BatchHexIsNotImplemented) {

@@ -913,7 +913,7 @@ TEST_F(ReadersTest, FileProblemsAreInputErrors) {
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              xyz + ": unknown mesh format '.xyz' (expected a mesh: .msh, .mesh, .obj, .off, .vtk; or a model gmsh meshes: .geo, "
+              xyz + ": unknown mesh format '.xyz' (expected a mesh: .msh, .mesh, .obj, .off, .vtk, .stl; or a model gmsh meshes: .geo, "
               "CAD .step, .stp, .brep, .iges, .igs)");
   }
   expect_input_error([&] { read_mesh(file("noext", "v 0 0 0\n")); }, {"noext", "unknown mesh format"});

@@ -1,6 +1,7 @@
 // Singularity indices of 2D non-orthogonal frame fields by matched rotation around
 // each interior vertex (MATH.md sec. 6; Desobry et al. Sec. 4 count singularities the
-// same way on their results).
+// same way on their results); on curved surfaces relative to the discrete Levi-Civita
+// connection, plus the angle defect (MATH.md sec. 9; Ray et al. 2008).
 #include "skewframe/analysis/singularities_2d.h"
 
 #include <cmath>
@@ -68,26 +69,29 @@ int boundary_vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& 
   // sectors cut out by the frame's rays: n = 1 + the rays the sweep crosses, counted
   // per line as the integers strictly between (A - th_i)/pi at the start and
   // (A + phi - th_i)/pi at the end. The index is (2 - n) quarters.
+  // On a surface every angle is in the first triangle's tangent basis, the fan unfolded
+  // into its plane: a line at angle a in triangle n's basis is at a - S there, S the sum
+  // of the connection angles along the fan (0 on a planar domain).
   const auto& f0 = mesh.triangles[t];
   const int k0 = position_in(f0, v);
-  const Vec2 ray = mesh.vertices[f0[(k0 + 1) % 3]] - mesh.vertices[v];
+  const Vec2 ray = mesh.tangent(t, v, f0[(k0 + 1) % 3]);
   const double A = std::atan2(ray.y(), ray.x());
   double th1 = line_angle(field.ub[t]), th2 = line_angle(field.vb[t]);
   const double th1_0 = th1, th2_0 = th2;
   double phi = 0;  // interior angle at v, summed over the fan
+  double S = 0;
   for (std::size_t step = 0; step < ring.size(); ++step) {
     const auto& f = mesh.triangles[t];
     const int k = position_in(f, v);
-    const Vec2 p = mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[v];
-    const Vec2 q = mesh.vertices[f[(k + 2) % 3]] - mesh.vertices[v];
-    phi += std::atan2(std::abs(p.x() * q.y() - p.y() * q.x()), p.dot(q));
+    phi += mesh.corner_angle(t, k);
     const int n = across(topo, topo.tri_edges[t][(k + 2) % 3], t);
     if (n < 0) {
       const int crossed = integers_between((A - th1_0) / kPi, (A + phi - th1) / kPi) +
                           integers_between((A - th2_0) / kPi, (A + phi - th2) / kPi);
       return 2 - (1 + crossed);
     }
-    track(line_angle(field.ub[n]), line_angle(field.vb[n]), th1, th2);
+    S += mesh.connection_angle(t, n, v, f[(k + 2) % 3]);
+    track(line_angle(field.ub[n]) - S, line_angle(field.vb[n]) - S, th1, th2);
     t = n;
   }
   return 0;  // not a simple fan (a non-manifold vertex)
@@ -102,18 +106,31 @@ int vertex_index_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo,
   double th1 = line_angle(field.ub[t0]), th2 = line_angle(field.vb[t0]);
   const double start = th1 + th2;
   int t = t0;
+  double S = 0;       // connection angles along the ring (see the boundary case)
+  double defect = 0;  // angle defect: 2 pi minus the angles at v (0 on a planar domain)
   for (std::size_t step = 0; step < ring.size(); ++step) {
     // Next triangle counter-clockwise around v: across the edge (v, f[k+2]).
-    const int k = position_in(mesh.triangles[t], v);
+    const auto& f = mesh.triangles[t];
+    const int k = position_in(f, v);
+    if (mesh.is_surface()) defect -= mesh.corner_angle(t, k);
     const int n = across(topo, topo.tri_edges[t][(k + 2) % 3], t);
     SKEWFRAME_CHECK(n >= 0);
-    track(line_angle(field.ub[n]), line_angle(field.vb[n]), th1, th2);
+    S += mesh.connection_angle(t, n, v, f[(k + 2) % 3]);
+    track(line_angle(field.ub[n]) - S, line_angle(field.vb[n]) - S, th1, th2);
     t = n;
     if (t == t0) break;
   }
   SKEWFRAME_CHECK(t == t0);
-  const double rot = th1 + th2 - start;  // a multiple of pi
-  return static_cast<int>(std::lround(rot / kPi));
+  if (mesh.is_surface()) defect += 2 * kPi;
+  // The turning relative to the connection, both directions (planar: a multiple of pi),
+  // plus twice the defect: (rot + 2 defect) / (4 pi) is the index.
+  const double rot = th1 + th2 - start;
+  return static_cast<int>(std::lround((rot + 2 * defect) / kPi));
+}
+
+int corner_term_quarters_2d(const TriMesh2D& mesh, const TriTopology& topo, const FrameField2D& field, int v) {
+  return topo.boundary_vertex[v] ? boundary_vertex_index_quarters_2d(mesh, topo, field, v)
+                                 : vertex_index_quarters_2d(mesh, topo, field, v);
 }
 
 std::vector<Singularity2D> singularities_2d(const TriMesh2D& mesh, const TriTopology& topo,
@@ -125,11 +142,12 @@ std::vector<Singularity2D> singularities_2d(const TriMesh2D& mesh, const TriTopo
     if (topo.boundary_vertex[v]) {
       if (corner[v] || topo.vertex_tris[v].empty()) continue;
       const int q = boundary_vertex_index_quarters_2d(mesh, topo, field, v);
-      if (q != 0) out.push_back({v, q / 4.0, mesh.vertices[v], true});
+      if (q != 0) out.push_back({v, q / 4.0, mesh.vertices[v], true, mesh.point3d(v)});
       continue;
     }
+    if (corner[v] || topo.vertex_tris[v].empty()) continue;
     const int q = vertex_index_quarters_2d(mesh, topo, field, v);
-    if (q != 0) out.push_back({v, q / 4.0, mesh.vertices[v], false});
+    if (q != 0) out.push_back({v, q / 4.0, mesh.vertices[v], false, mesh.point3d(v)});
   }
   return out;
 }

@@ -1,5 +1,6 @@
 // Boundary, sharp-corner and user constraints of 2D frame fields (Desobry et al.,
-// Sec. 2.4 "boundary alignment" and "sharp features"; MATH.md sec. 5).
+// Sec. 2.4 "boundary alignment" and "sharp features"; MATH.md sec. 5), in each facet's
+// tangent basis; on curved surfaces also the sharp or CAD feature curves (MATH.md sec. 9).
 #include "skewframe/field/constraints_2d.h"
 
 #include <algorithm>
@@ -42,9 +43,102 @@ double line_gap(const Vec2& a, const Vec2& b) {
   return std::acos(std::min(1.0, c));
 }
 
-struct CornerInfo {
-  Vec2 t_in, t_out;
-};
+// Turning angle of the boundary at loop[i]: planar, of the polyline; on a surface, pi
+// minus the interior angle of the vertex's fan (the discrete geodesic curvature).
+double boundary_turning(const TriMesh2D& mesh, const TriTopology& topo, const std::vector<int>& loop, int i) {
+  const int n = static_cast<int>(loop.size());
+  if (!mesh.is_surface()) {
+    return turning(mesh.vertices[loop[(i + n - 1) % n]], mesh.vertices[loop[i]], mesh.vertices[loop[(i + 1) % n]]);
+  }
+  const int v = loop[i];
+  double inner = 0;
+  for (int t : topo.vertex_tris[v]) {
+    const auto& f = mesh.triangles[t];
+    inner += mesh.corner_angle(t, f[0] == v ? 0 : f[1] == v ? 1 : 2);
+  }
+  return kPi - inner;
+}
+
+}  // namespace
+
+std::vector<int> feature_edges_2d(const TriMesh2D& mesh, const TriTopology& topo, const ConstraintOptions2D& opt) {
+  std::vector<int> out;
+  if (!mesh.is_surface()) return out;
+  if (!mesh.line_hints.empty()) {
+    std::vector<char> hinted(topo.edges.size(), 0);
+    std::map<std::pair<int, int>, int> id;
+    for (int e = 0; e < static_cast<int>(topo.edges.size()); ++e) id[{topo.edges[e][0], topo.edges[e][1]}] = e;
+    for (const auto& l : mesh.line_hints) {
+      const auto it = id.find(std::minmax(l[0], l[1]));
+      if (it != id.end() && !topo.is_boundary_edge(it->second)) hinted[it->second] = 1;
+    }
+    for (int e = 0; e < static_cast<int>(topo.edges.size()); ++e)
+      if (hinted[e]) out.push_back(e);
+    return out;
+  }
+  const double c = std::cos(deg2rad(opt.feature_angle_deg));
+  for (int e : topo.pairs) {
+    const Vec3 a = mesh.basis[topo.edge_tris[e][0]].n, b = mesh.basis[topo.edge_tris[e][1]].n;
+    if (a.dot(b) <= c + 1e-12) out.push_back(e);
+  }
+  return out;
+}
+
+namespace {
+
+// Position of v in triangle f.
+int corner_of(const Tri& f, int v) { return f[0] == v ? 0 : f[1] == v ? 1 : 2; }
+
+// The vertices at which feature curves (edges marked in `curve`, boundary edges count
+// too) meet or turn sharply: three or more curve edges, or two with at least one a
+// feature edge turning by at least the feature angle (inside a uniformly turning run,
+// at least max(2 x feature angle, 60 deg), as on boundaries). CAD input: only the
+// model's points are candidates.
+std::vector<int> feature_corners(const TriMesh2D& mesh, const TriTopology& topo, const std::vector<char>& feature,
+                                 const ConstraintOptions2D& opt) {
+  const int nv = mesh.num_vertices();
+  std::vector<std::vector<int>> at(nv);
+  bool any = false;
+  for (int e = 0; e < static_cast<int>(topo.edges.size()); ++e) {
+    if (!feature[e] && !topo.is_boundary_edge(e)) continue;
+    at[topo.edges[e][0]].push_back(e);
+    at[topo.edges[e][1]].push_back(e);
+    any = any || feature[e];
+  }
+  std::vector<int> corners;
+  if (!any) return corners;
+  std::vector<char> hinted(nv, 0);
+  for (int v : mesh.corner_hints) hinted[v] = 1;
+  const bool cad = !mesh.corner_hints.empty();
+  const double fa = deg2rad(opt.feature_angle_deg), run_threshold = std::max(2 * fa, deg2rad(60.0));
+  // Turning of the curve through v along edges e and g (pi minus the angle between them).
+  auto other = [&](int e, int v) { return topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0]; };
+  auto turn = [&](int v, int e, int g) {
+    const Vec3 a = mesh.points[other(e, v)] - mesh.points[v], b = mesh.points[other(g, v)] - mesh.points[v];
+    return kPi - std::atan2(a.cross(b).norm(), a.dot(b));
+  };
+  // Turning at the far end of e from v (0 unless the curve goes on there with two edges).
+  auto far_turn = [&](int v, int e) {
+    const int w = other(e, v);
+    if (at[w].size() != 2) return 0.0;
+    return turn(w, at[w][0], at[w][1]);
+  };
+  for (int v = 0; v < nv; ++v) {
+    const auto& es = at[v];
+    bool has_feature = false;
+    for (int e : es) has_feature = has_feature || feature[e];
+    if (!has_feature || es.size() < 2) continue;
+    if (cad && !hinted[v]) continue;
+    if (es.size() >= 3) { corners.push_back(v); continue; }
+    const double a = turn(v, es[0], es[1]);
+    if (a < fa - 1e-9) continue;
+    const double p = far_turn(v, es[0]), q = far_turn(v, es[1]);
+    const bool uniform_run = !cad && p >= 0.5 * a && q >= 0.5 * a;
+    if (uniform_run && a < run_threshold - 1e-9) continue;
+    corners.push_back(v);
+  }
+  return corners;
+}
 
 }  // namespace
 
@@ -59,10 +153,7 @@ std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& top
   for (const auto& loop : topo.boundary_loops) {
     const int n = static_cast<int>(loop.size());
     std::vector<double> th(n);
-    for (int i = 0; i < n; ++i) {
-      th[i] = turning(mesh.vertices[loop[(i + n - 1) % n]], mesh.vertices[loop[i]],
-                      mesh.vertices[loop[(i + 1) % n]]);
-    }
+    for (int i = 0; i < n; ++i) th[i] = boundary_turning(mesh, topo, loop, i);
     for (int i = 0; i < n; ++i) {
       const double a = std::abs(th[i]);
       if (cad) {
@@ -98,8 +189,21 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
     const auto& f = mesh.triangles[t];
     int k = 0;
     while (topo.tri_edges[t][k] != e) ++k;
-    tangents[t].push_back((mesh.vertices[f[(k + 1) % 3]] - mesh.vertices[f[k]]).normalized());
+    tangents[t].push_back(mesh.tangent(t, f[k], f[(k + 1) % 3]).normalized());
   }
+  // Feature edges (surfaces): both triangles take the edge's tangent, signed like the
+  // triangle's first tangent so that nearly parallel ones merge below.
+  const std::vector<int> features = feature_edges_2d(mesh, topo, opt);
+  std::vector<char> is_feature(topo.edges.size(), 0);
+  for (int e : features) {
+    is_feature[e] = 1;
+    for (int t : topo.edge_tris[e]) {
+      Vec2 d = mesh.tangent(t, topo.edges[e][0], topo.edges[e][1]).normalized();
+      if (!tangents[t].empty() && d.dot(tangents[t][0]) < 0) d = -d;
+      tangents[t].push_back(d);
+    }
+  }
+  C.feature_edges = features;
   std::vector<int> third_tangent;  // triangles with a tangent left over (if not at a corner)
   for (int t = 0; t < mesh.num_facets(); ++t) {
     auto& ts = tangents[t];
@@ -118,7 +222,7 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
       if (!done) merged.push_back(d);
     }
     auto& fc = C.facets[t];
-    fc.source = ConstraintSource::Boundary;
+    fc.source = ConstraintSource::Boundary;  // a feature curve counts as boundary
     fc.count = 0;
     for (const Vec2& m : merged) {
       bool same = false;
@@ -131,15 +235,19 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
   // Sharp corners: every incident triangle takes both corner tangents.
   C.corner_vertices = detect_corners_2d(mesh, topo, opt);
   C.from_cad = !mesh.corner_hints.empty();
+  const std::vector<int> fcorners = feature_corners(mesh, topo, is_feature, opt);
   std::vector<char> taken(mesh.num_facets(), 0);
+  // Planar domains: the corner's two boundary edges, whose tangents are the same in
+  // every triangle's basis (surfaces: the fan sectors below).
   for (const auto& loop : topo.boundary_loops) {
+    if (mesh.is_surface()) break;
     const int n = static_cast<int>(loop.size());
     for (int i = 0; i < n; ++i) {
       const int v = loop[i];
       if (std::find(C.corner_vertices.begin(), C.corner_vertices.end(), v) == C.corner_vertices.end()) continue;
-      const Vec2 t_in = (mesh.vertices[v] - mesh.vertices[loop[(i + n - 1) % n]]).normalized();
-      const Vec2 t_out = (mesh.vertices[loop[(i + 1) % n]] - mesh.vertices[v]).normalized();
       for (int t : topo.vertex_tris[v]) {
+        const Vec2 t_in = mesh.tangent(t, loop[(i + n - 1) % n], v).normalized();
+        const Vec2 t_out = mesh.tangent(t, v, loop[(i + 1) % n]).normalized();
         auto& fc = C.facets[t];
         if (taken[t]) {
           // A triangle at two corners keeps the first one's tangents; the second's that
@@ -158,6 +266,78 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
         fc.count = 1;
         if (line_gap(t_in, t_out) >= deg2rad(1.0)) fc.dir[fc.count++] = t_out;
       }
+    }
+  }
+  // Corners of a surface (boundary and feature corners): the fan around the vertex is cut
+  // into sectors by the curve edges (feature and boundary) at it; each triangle takes the
+  // two curve edges that bound its sector, carried into its basis by the connection
+  // angles along the sector (the sector unfolded).
+  for (int v : fcorners) {
+    if (std::find(C.corner_vertices.begin(), C.corner_vertices.end(), v) == C.corner_vertices.end()) {
+      C.corner_vertices.push_back(v);
+    }
+  }
+  for (int v : C.corner_vertices) {
+    if (!mesh.is_surface()) break;
+    const auto& ring = topo.vertex_tris[v];
+    // Triangle (v, p, q) counter-clockwise: entry edge (v, p), exit edge (q, v); the next
+    // triangle counter-clockwise is across the exit edge. Start after a curve edge.
+    auto entry = [&](int t) { return topo.tri_edges[t][corner_of(mesh.triangles[t], v)]; };
+    auto exit_edge = [&](int t) { return topo.tri_edges[t][(corner_of(mesh.triangles[t], v) + 2) % 3]; };
+    auto curve = [&](int e) { return is_feature[e] || topo.is_boundary_edge(e); };
+    int start = -1;
+    for (int t : ring)
+      if (curve(entry(t))) { start = t; break; }
+    if (start < 0) continue;
+    std::vector<int> sector;
+    std::vector<double> S;  // connection angles from the sector's first triangle
+    double run = 0;
+    int t = start;
+    for (std::size_t step = 0; step <= ring.size() && t >= 0; ++step) {
+      S.push_back(run);
+      sector.push_back(t);
+      const int e = exit_edge(t);
+      const int n = topo.edge_tris[e][0] == t ? topo.edge_tris[e][1] : topo.edge_tris[e][0];
+      if (curve(e) || n < 0) {
+        const int e_in = entry(sector.front());
+        const int a = topo.edges[e_in][0] == v ? topo.edges[e_in][1] : topo.edges[e_in][0];
+        const int b = topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0];
+        const Vec2 ta = mesh.tangent(sector.front(), v, a), tb = mesh.tangent(sector.back(), v, b);
+        const double alpha = std::atan2(ta.y(), ta.x()), beta = std::atan2(tb.y(), tb.x()) - S.back();
+        for (std::size_t k = 0; k < sector.size(); ++k) {
+          const int s = sector[k];
+          const Vec2 d1(std::cos(alpha + S[k]), std::sin(alpha + S[k])), d2(std::cos(beta + S[k]), std::sin(beta + S[k]));
+          auto& fc = C.facets[s];
+          if (taken[s]) {
+            for (const Vec2& d : {d1, d2}) {
+              bool held = false;
+              for (int k = 0; k < fc.count; ++k) held = held || line_gap(fc.dir[k], d) < deg2rad(1.0);
+              if (!held && fc.count < 2) fc.dir[fc.count++] = d;
+              else if (!held) C.dropped.add(s, "a triangle at two corners");
+            }
+            continue;
+          }
+          taken[s] = 1;
+          fc.source = ConstraintSource::Corner;
+          fc.count = 1;
+          if (d1.dot(d2) < -std::cos(fa)) {
+            // A curve running on almost straight through the vertex (another curve, a
+            // seam say, ends on it): one direction, its mean tangent.
+            fc.dir[0] = (d2 - d1).normalized();
+          } else {
+            fc.dir[0] = d1;
+            if (line_gap(d1, d2) >= deg2rad(1.0)) fc.dir[fc.count++] = d2;
+          }
+        }
+        sector.clear();
+        S.clear();
+        run = 0;
+      } else if (n >= 0) {
+        run += mesh.connection_angle(t, n, v, topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0]);
+      }
+      if (n < 0) break;
+      t = n;
+      if (t == start) break;
     }
   }
   for (int t : third_tangent)

@@ -1,9 +1,15 @@
-// Constraints of a 2D frame field (MATH.md sec. 5, Desobry et al. Sec. 2.4):
+// Constraints of a 2D frame field (MATH.md sec. 5 and 9, Desobry et al. Sec. 2.4), as
+// directions in each facet's tangent basis (TriMesh2D::tangent):
 //  - a triangle with a boundary edge has one direction fixed to that edge's tangent;
 //    two boundary edges of one triangle meeting almost straight (turning below the
 //    feature angle) count as one constraint (their mean tangent);
 //  - every triangle incident to a sharp corner vertex has both directions fixed to the
 //    two corner tangents;
+//  - on a curved surface, the feature curves (feature_edges_2d) constrain one direction
+//    of both their triangles to the edge's tangent, and their corners (three or more
+//    curve edges meeting, boundary edges included, or a curve turning by at least the
+//    feature angle) fix both directions of every triangle around them: the two curve
+//    edges bounding the triangle's sector of the fan;
 //  - user constraints (a file, see read_user_constraints_2d) win over boundary ones.
 #pragma once
 #include <array>
@@ -45,7 +51,8 @@ struct DroppedConstraints {
 
 struct Constraints2D {
   std::vector<FacetConstraint2D> facets;  // #F
-  std::vector<int> corner_vertices;       // sharp corners found (vertex ids)
+  std::vector<int> corner_vertices;       // sharp corners found (vertex ids; surfaces: feature corners too)
+  std::vector<int> feature_edges;         // surfaces: interior feature edges (TriTopology edge ids)
   bool from_cad = false;                  // corners were looked for at the model's points only
   DroppedConstraints dropped;             // e.g. a triangle at two corners: two directions fit
   int fixed_directions() const;
@@ -71,12 +78,20 @@ struct ConstraintOptions2D {
 std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& topo,
                                    const ConstraintOptions2D& opt);
 
+// Feature edges of a curved surface (none on a planar domain): the interior edges on
+// the model's curves when the mesh carries them (TriMesh2D::line_hints, as gmsh writes
+// a CAD model's curves), else the interior edges whose dihedral angle (between the two
+// facet normals) is at least the feature angle.
+std::vector<int> feature_edges_2d(const TriMesh2D& mesh, const TriTopology& topo,
+                                  const ConstraintOptions2D& opt);
+
 Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& topo,
                                       const ConstraintOptions2D& opt);
 
 // User constraints file: one line per facet, `facet_id angle_deg [angle_deg]`, angles in
 // degrees from the x axis of the mesh's plane frame (the input's x axis for meshes in
-// the z = const plane), '#' starts a comment, blank lines are ignored. Facet ids are
+// the z = const plane; on a curved surface from the facet's edge f[0] -> f[1], toward
+// its third vertex), '#' starts a comment, blank lines are ignored. Facet ids are
 // 0-based in the order of the input's triangles. Throws InputError naming the file and
 // line for malformed lines, out-of-range ids, non-finite angles, repeated facets, and
 // two directions closer than 1 deg (linearly dependent).

@@ -10,6 +10,7 @@
 #include <memory>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/field/connection_laplacian.h"
 
 namespace skewframe {
 
@@ -57,6 +58,11 @@ class LaplacePreconditioner {
  public:
   LaplacePreconditioner(const MboProblem& P, Eigen::Index n) : dim_(P.dim) {
     if (P.model.coeffs == 0 || P.model.pairs.empty()) return;
+    if (ConnectionLaplacian2D::needed(P.model, P.dim)) {  // curved surfaces: with transport
+      connection_ = std::make_unique<ConnectionLaplacian2D>(P.model, P.free_slots, n);
+      ok_ = connection_->ok();
+      return;
+    }
     const int slots = P.model.vars / P.dim;
     const Eigen::Index nslots = n / P.dim;
     row_.assign(static_cast<std::size_t>(nslots), -1);
@@ -83,6 +89,7 @@ class LaplacePreconditioner {
   bool ok() const { return ok_; }
   // out = M^-1 v on the free slots (other entries 0).
   void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
+    if (connection_) return connection_->apply(v, out);
     for (std::size_t r = 0; r < slot_.size(); ++r)
       for (int c = 0; c < dim_; ++c) rhs_(static_cast<Eigen::Index>(r), c) = v[dim_ * slot_[r] + c];
     const Eigen::MatrixXd sol = ldlt_.solve(rhs_);
@@ -97,6 +104,7 @@ class LaplacePreconditioner {
   std::vector<int> row_, slot_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   mutable Eigen::MatrixXd rhs_;
+  std::unique_ptr<ConnectionLaplacian2D> connection_;  // curved surfaces (connection_laplacian.h)
 };
 
 // v minus, per free slot, its component along the slot's direction in X (X unit there).

@@ -3,7 +3,10 @@
 // State vector X: 4 values per facet, (ub1, ub2, vb1, vb2) in double-angle variables.
 //   E_s(X) = sum_{(i,j) in E} w_ij [ lambda |c2_i - c2_j|^2 + |c4_i - c4_j|^2 ]   (Eq. 2)
 //   E_b(X) = sum over boundary facets, over their free directions x: (|x|^2 - 1)^2
-// with c = frame_coefficients_2d (representation/fourier_2d.h). Pair weights w_ij are 1
+// with c = frame_coefficients_2d (representation/fourier_2d.h). On a curved surface c_j
+// is first transported into facet i's tangent basis, band k turned by e^{-i k t_ij}
+// (MATH.md sec. 9; t_ij = FacetPair::angle); a planar domain has every t_ij = 0 and
+// skips the rotation. Pair weights w_ij are 1
 // (uniform, the paper's Eq. 2) or the shared edge length over the distance between
 // the two centroids (geometric: a discrete Dirichlet energy, mesh-independent).
 #pragma once
@@ -24,6 +27,8 @@ enum class PairWeighting { Uniform, Geometric };
 struct FacetPair {
   int i, j;
   double w;
+  // Connection angle t_ij of the pair (TriMesh2D::connection_angle; 0 on planar domains).
+  double angle = 0;
 };
 
 std::vector<FacetPair> facet_pairs_2d(const TriMesh2D& mesh, const TriTopology& topo,
@@ -58,6 +63,10 @@ class SmoothnessEnergy2D {
   int nf_;
   double lambda_;
   FourierOptions fourier_;
+  std::vector<Vec4> rot_;  // per pair: band_rotation_2d(angle); empty when every angle is 0
+  Vec4 seen(const std::vector<Vec4>& c, std::size_t p) const {
+    return rot_.empty() ? c[pairs_[p].j] : transport_coefficients_2d(c[pairs_[p].j], rot_[p]);
+  }
 };
 
 // Indices (into X, in units of 2: slot s covers X[2s], X[2s+1]) of the free directions

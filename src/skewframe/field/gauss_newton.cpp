@@ -60,11 +60,22 @@ GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets
   nbr_.resize(2 * m_.pairs.size());
   wsum_.assign(nf_, 0.0);
   std::vector<int> fill(count.begin(), count.end() - 1);
+  bool transport = false;
+  for (const auto& p : m_.pairs) transport = transport || (p.angle != 0 && !m_.transport_orders.empty());
   for (const auto& p : m_.pairs) {
-    nbr_[fill[p.i]++] = {p.i, p.j, p.w};
-    nbr_[fill[p.j]++] = {p.j, p.i, p.w};
+    nbr_[fill[p.i]++] = {p.i, p.j, p.w, p.angle};
+    nbr_[fill[p.j]++] = {p.j, p.i, p.w, -p.angle};
     wsum_[p.i] += p.w;
     wsum_[p.j] += p.w;
+  }
+  if (transport) {
+    SKEWFRAME_CHECK(2 * static_cast<int>(m_.transport_orders.size()) == K_);
+    nbr_rot_.resize(nbr_.size() * K_);
+    for (std::size_t e = 0; e < nbr_.size(); ++e)
+      for (int q = 0; q < K_ / 2; ++q) {
+        nbr_rot_[e * K_ + 2 * q] = std::cos(m_.transport_orders[q] * nbr_[e].angle);
+        nbr_rot_[e * K_ + 2 * q + 1] = std::sin(m_.transport_orders[q] * nbr_[e].angle);
+      }
   }
   c_.resize(static_cast<std::size_t>(nf_) * K_);
   u_.resize(static_cast<std::size_t>(nf_) * K_);
@@ -77,6 +88,20 @@ struct GnKernels {
   using VecV = Eigen::Matrix<double, V, 1>;
   using MatKV = Eigen::Matrix<double, K, V>;
   using MatVV = Eigen::Matrix<double, V, V>;
+
+  // Neighbour entry e's coefficients c in its facet's tangent basis (curved surfaces:
+  // each pair turned by e^{-i k t}; unchanged when nothing is transported).
+  template <class C>
+  static VecK seen(const GaussNewtonDiffusion& S, int e, const C& c) {
+    if (S.nbr_rot_.empty()) return c;
+    const double* r = S.nbr_rot_.data() + static_cast<std::size_t>(e) * K;
+    VecK out;
+    for (int q = 0; q < K / 2; ++q) {
+      out[2 * q] = c[2 * q] * r[2 * q] + c[2 * q + 1] * r[2 * q + 1];
+      out[2 * q + 1] = c[2 * q + 1] * r[2 * q] - c[2 * q] * r[2 * q + 1];
+    }
+    return out;
+  }
 
   // relaxed: the diffusion objective (E_s + b E_b + tau |x - xn|^2, with the
   // preconditioner blocks); otherwise E_s alone (Xn and tau unused).
@@ -103,7 +128,7 @@ struct GnKernels {
       VecK r = VecK::Zero();
       double ft = 0;
       for (int e = S.nbr_start_[t]; e < S.nbr_start_[t + 1]; ++e) {
-        const VecK d = ct - cmap(S.nbr_[e].j);
+        const VecK d = ct - seen(S, e, cmap(S.nbr_[e].j));
         r += S.nbr_[e].w * d;
         ft += 0.5 * S.nbr_[e].w * d.dot(bw.cwiseProduct(d));
       }
@@ -164,7 +189,7 @@ struct GnKernels {
     for (int t = 0; t < nf; ++t) {
       const VecK ut = umap(t);
       VecK r = VecK::Zero();
-      for (int e = S.nbr_start_[t]; e < S.nbr_start_[t + 1]; ++e) r += S.nbr_[e].w * (ut - umap(S.nbr_[e].j));
+      for (int e = S.nbr_start_[t]; e < S.nbr_start_[t + 1]; ++e) r += S.nbr_[e].w * (ut - seen(S, e, umap(S.nbr_[e].j)));
       const Eigen::Map<const MatKV> J(S.J_.data() + static_cast<std::size_t>(t) * K * V);
       const VecV vt = v.segment<V>(static_cast<Eigen::Index>(t) * V);
       const VecV fr = S.free_.segment<V>(static_cast<Eigen::Index>(t) * V);

@@ -60,6 +60,10 @@ class GaussNewtonDiffusion {
   std::vector<int> nbr_start_;            // CSR of facet neighbours
   std::vector<WeightedPair> nbr_;         // (facet, neighbour, w) per entry
   std::vector<double> wsum_;              // sum of pair weights per facet
+  // Transport on curved surfaces (smoothness_model.h): per entry, (cos k t, sin k t) of
+  // each coefficient pair, t the entry's connection angle seen from its facet; empty
+  // when every angle is 0 (planar domains, 3D).
+  std::vector<double> nbr_rot_;
   mutable std::vector<double> c_, J_, Pinv_, u_;
 };
 

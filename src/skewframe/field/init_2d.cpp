@@ -1,6 +1,7 @@
 // Initial fields: smooth cross field by one sparse Laplace solve in the complex
 // representation z = e^{4ia}, and random starts (Desobry et al. Sec. 2.3 and Fig. 13);
-// the PolyVector start lives in polyvector_init_2d.cpp.
+// the PolyVector start lives in polyvector_init_2d.cpp. On a curved surface the pair
+// terms compare z_i with e^{-4it} z_j (MATH.md sec. 9), a complex Hermitian solve.
 #include "skewframe/field/init_2d.h"
 
 #include <Eigen/Sparse>
@@ -27,6 +28,52 @@ void apply_constraints_2d(FrameField2D& F, const Constraints2D& C) {
   }
 }
 
+namespace {
+
+// The unit-norm minimizer of sum w |z_i - e^{-4it} z_j|^2 over the facets with fidx >= 0
+// (whole components without constraints), per component: inverse iteration on the
+// connection Laplacian with a small shift.
+void free_component_cross_field(int nf, const std::vector<FacetPair>& pairs, const std::vector<int>& fidx,
+                                int nfree, std::vector<std::complex<double>>& z) {
+  using Cx = std::complex<double>;
+  std::vector<Eigen::Triplet<Cx>> trip;
+  double diag = 0;
+  for (const auto& p : pairs) {
+    const int a = fidx[p.i], b = fidx[p.j];
+    if (a < 0 || b < 0) continue;
+    const Cx r = std::polar(1.0, -4 * p.angle);
+    trip.emplace_back(a, a, p.w);
+    trip.emplace_back(b, b, p.w);
+    trip.emplace_back(a, b, -p.w * r);
+    trip.emplace_back(b, a, -p.w * std::conj(r));
+    diag += 2 * p.w;
+  }
+  const double shift = 1e-6 * diag / nfree + 1e-300;
+  for (int k = 0; k < nfree; ++k) trip.emplace_back(k, k, shift);
+  Eigen::SparseMatrix<Cx> L(nfree, nfree);
+  L.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(L);
+  if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
+  // Components among the free facets, to normalize each on its own.
+  std::vector<int> parent(nfree);
+  for (int k = 0; k < nfree; ++k) parent[k] = k;
+  auto root = [&](int x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
+  for (const auto& p : pairs)
+    if (fidx[p.i] >= 0 && fidx[p.j] >= 0) parent[root(fidx[p.i])] = root(fidx[p.j]);
+  Eigen::VectorXcd x = Eigen::VectorXcd::Ones(nfree);
+  std::vector<double> norm2(nfree);
+  for (int it = 0; it < 40; ++it) {
+    x = solver.solve(x);
+    if (!x.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
+    std::fill(norm2.begin(), norm2.end(), 0.0);
+    for (int k = 0; k < nfree; ++k) norm2[root(k)] += std::norm(x[k]);
+    for (int k = 0; k < nfree; ++k) x[k] /= std::sqrt(norm2[root(k)]);
+  }
+  for (int t = 0; t < nf; ++t) if (fidx[t] >= 0) z[t] = x[fidx[t]];
+}
+
+}  // namespace
+
 FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C) {
   // Dirichlet data: z = e^{4ia} of the first fixed direction.
   std::vector<std::complex<double>> z(nf, 0.0);
@@ -45,13 +92,52 @@ FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, 
   for (const auto& p : pairs) parent[root(p.i)] = root(p.j);
   std::vector<char> has_fixed(nf, 0);
   for (int t = 0; t < nf; ++t) has_fixed[root(t)] |= fixed[t];
+  bool transport = false;
+  for (const auto& p : pairs) transport = transport || p.angle != 0;
+  if (transport) {
+    // Curved surfaces: a component without constraints takes the smoothest unit-norm
+    // field, the eigenvector of the smallest eigenvalue of its connection Laplacian
+    // (Knoeppel et al. 2013), by inverse iteration; its facets are then held.
+    std::vector<int> fidx(nf, -1);
+    int nfree = 0;
+    for (int t = 0; t < nf; ++t) if (!has_fixed[root(t)]) fidx[t] = nfree++;
+    if (nfree > 0) free_component_cross_field(nf, pairs, fidx, nfree, z);
+    for (int t = 0; t < nf; ++t) if (fidx[t] >= 0) { has_fixed[root(t)] = 1; fixed[t] = 1; }
+  }
   for (int t = 0; t < nf; ++t) {
     if (!has_fixed[root(t)]) { has_fixed[root(t)] = 1; fixed[t] = 1; z[t] = 1.0; }
   }
   std::vector<int> idx(nf, -1);
   int nfree = 0;
   for (int t = 0; t < nf; ++t) if (!fixed[t]) idx[t] = nfree++;
-  if (nfree > 0) {
+  if (nfree > 0 && transport) {
+    // sum w |z_i - r z_j|^2, r = e^{-4it}: rows of z_a get w z_a - w r z_b, of z_b
+    // w z_b - w conj(r) z_a.
+    using Cx = std::complex<double>;
+    std::vector<Eigen::Triplet<Cx>> trip;
+    Eigen::VectorXcd rhs = Eigen::VectorXcd::Zero(nfree);
+    for (const auto& p : pairs) {
+      const int a = idx[p.i], b = idx[p.j];
+      const Cx r = std::polar(1.0, -4 * p.angle);
+      if (a >= 0) trip.emplace_back(a, a, p.w);
+      if (b >= 0) trip.emplace_back(b, b, p.w);
+      if (a >= 0 && b >= 0) {
+        trip.emplace_back(a, b, -p.w * r);
+        trip.emplace_back(b, a, -p.w * std::conj(r));
+      } else if (a >= 0) {
+        rhs[a] += p.w * r * z[p.j];
+      } else if (b >= 0) {
+        rhs[b] += p.w * std::conj(r) * z[p.i];
+      }
+    }
+    Eigen::SparseMatrix<Cx> L(nfree, nfree);
+    L.setFromTriplets(trip.begin(), trip.end());
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(L);
+    if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
+    const Eigen::VectorXcd sol = solver.solve(rhs);
+    if (!sol.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
+    for (int t = 0; t < nf; ++t) if (idx[t] >= 0) z[t] = sol[idx[t]];
+  } else if (nfree > 0) {
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(nfree, 2);
     for (const auto& p : pairs) {

@@ -1,5 +1,6 @@
 // The 2D pipeline (Desobry et al. Sec. 2): constraints (Sec. 2.4), smooth cross-field
-// start, MBO (Eq. 6), then singularities and frame statistics (MATH.md sec. 6).
+// start, MBO (Eq. 6), then singularities and frame statistics (MATH.md sec. 6); on a
+// curved surface the same steps with transport (MATH.md sec. 9).
 #include "skewframe/field/pipeline_2d.h"
 
 #include <chrono>
@@ -86,7 +87,7 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& options) {
   Stopwatch sw;
   R.mesh = std::move(mesh);
   R.topo = build_tri_topology(R.mesh);
-  if (R.topo.boundary_edges.empty()) throw InputError(R.mesh.source + ": the domain has no boundary");
+  if (R.topo.boundary_edges.empty() && !R.mesh.is_surface()) throw InputError(R.mesh.source + ": the domain has no boundary");
   R.constraints = boundary_constraints_2d(R.mesh, R.topo, opt.constraints);
   if (!opt.constraints_file.empty()) apply_user_constraints_2d(opt.constraints_file, R.mesh, R.constraints);
   R.timings_s["constraints"] = sw.lap();
@@ -114,7 +115,7 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& options) {
   R.energy_density = energy.facet_density(X);
   R.singularities = singularities_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices);
   for (int c : R.constraints.corner_vertices) {
-    R.corner_terms += boundary_vertex_index_quarters_2d(R.mesh, R.topo, R.field, c) / 4.0;
+    R.corner_terms += corner_term_quarters_2d(R.mesh, R.topo, R.field, c) / 4.0;
   }
   R.stats = frame_stats_2d(R.field, R.constraints);
   R.timings_s["analysis"] = sw.lap();

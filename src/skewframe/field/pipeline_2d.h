@@ -1,5 +1,6 @@
 // The 2D pipeline as one library call: topology, constraints, initialization, MBO
-// optimization and analysis of a planar triangle mesh. The CLI only fills the options,
+// optimization and analysis of a triangle mesh: a planar domain or a curved surface
+// (TriMesh2D::is_surface; one code path, the surface's pairs carry connection angles). The CLI only fills the options,
 // reads, calls this, and writes.
 #pragma once
 #include <map>
@@ -37,9 +38,15 @@ struct FieldResult2D {
   EnergyBands initial_bands, final_bands;
   std::vector<double> energy_density;  // #F
   std::vector<Singularity2D> singularities;
-  // Sum of the terms (2 - n) / 4 the field gives the sharp corners (n quads at each):
-  // Poincare-Hopf is sum(singularities) + corner_terms = chi.
+  // Sum of the terms (2 - n) / 4 the field gives the sharp corners (n quads at each;
+  // a surface's feature corners: their index): Poincare-Hopf is
+  // index_sum() + corner_terms = chi (topo.euler_characteristic()).
   double corner_terms = 0;
+  double index_sum() const {
+    double s = 0;
+    for (const auto& x : singularities) s += x.index;
+    return s;
+  }
   FrameStats2D stats;
   std::map<std::string, double> timings_s;  // constraints, init, optimize, analysis
   int threads = 0;      // OpenMP threads the computation ran with (read back)

@@ -1,6 +1,8 @@
 // The PolyVector start (MATH.md sec. 8, first bullet): smoothest PolyVector
 // coefficients (s1, s2) = (ub + vb, ub vb) under linear constraint conditions, one
-// Hermitian sparse solve, then the roots of z^2 - s1 z + s2 per facet.
+// Hermitian sparse solve, then the roots of z^2 - s1 z + s2 per facet. On a curved
+// surface the pair terms compare s1_i with e^{-2it} s1_j and s2_i with e^{-4it} s2_j
+// (MATH.md sec. 9, t the pair's connection angle).
 #include "skewframe/field/polyvector_init_2d.h"
 
 #include <Eigen/Sparse>
@@ -47,6 +49,13 @@ PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pair
   for (int i = 0; i < nf; ++i) parent[i] = i;
   auto root = [&](int x) { while (parent[x] != x) x = parent[x] = parent[parent[x]]; return x; };
   for (const auto& p : pairs) parent[root(p.i)] = root(p.j);
+  // On a curved surface the fixed lines of different facets are in different tangent
+  // bases and cannot be compared, and a parallel shift exists only where the holonomy is
+  // trivial: no facet is pinned there; a tiny diagonal shift keeps the system definite
+  // (and picks the least-norm solution where a parallel shift is free). A component
+  // without any constraint takes the cross field (the smoothest one, init_2d.h).
+  bool transport = false;
+  for (const auto& p : pairs) transport = transport || p.angle != 0;
   std::vector<char> determined(nf, 0);
   std::vector<int> first_single(nf, -1);  // per component root: a facet with one fixed direction
   for (int t = 0; t < nf; ++t) {
@@ -60,10 +69,11 @@ PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pair
       determined[r] = 1;
     }
   }
-  std::vector<char> pinned(nf, 0);
+  std::vector<char> pinned(nf, 0), constrained(nf, 0);
+  for (int t = 0; t < nf; ++t) constrained[root(t)] |= C.facets[t].count > 0;
   for (int t = 0; t < nf; ++t) {
     const int r = root(t);
-    if (determined[r]) continue;
+    if (determined[r] || (transport && constrained[r])) continue;
     // The component's first single-constraint facet, else its first facet.
     const int f = first_single[r] >= 0 ? first_single[r] : t;
     pinned[f] = 1;
@@ -119,9 +129,27 @@ PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pair
         trip.emplace_back(b.var, a.var, -w * std::conj(b.coef) * a.coef);
       }
     };
+    // The neighbour's coefficient in i's tangent basis: times e^{-i k t}.
+    auto turned = [](Affine a, double angle) {
+      const Cx r = std::polar(1.0, -angle);
+      a.coef *= r;
+      a.offset *= r;
+      return a;
+    };
     for (const auto& p : pairs) {
-      add_term(s1[p.i], s1[p.j], p.w);
-      add_term(s2[p.i], s2[p.j], p.w);
+      if (p.angle == 0) {
+        add_term(s1[p.i], s1[p.j], p.w);
+        add_term(s2[p.i], s2[p.j], p.w);
+      } else {
+        add_term(s1[p.i], turned(s1[p.j], 2 * p.angle), p.w);
+        add_term(s2[p.i], turned(s2[p.j], 4 * p.angle), p.w);
+      }
+    }
+    if (transport) {
+      double diag = 0;
+      for (const auto& p : pairs) diag += 2 * p.w;
+      const double shift = 1e-12 * diag / std::max(1, n);
+      for (int k = 0; k < n; ++k) trip.emplace_back(k, k, shift);
     }
     Eigen::SparseMatrix<Cx> H(n, n);
     H.setFromTriplets(trip.begin(), trip.end());
@@ -139,6 +167,10 @@ PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pair
   std::vector<char> fallback(nf, 0);
   for (int t = 0; t < nf; ++t) {
     const auto& c = C.facets[t];
+    if (transport && !constrained[root(t)]) {
+      fallback[t] = 1;
+      continue;
+    }
     const Cx p1 = eval(s1[t]), p2 = eval(s2[t]);
     Cx big, small;
     if (c.count == 2) {

@@ -25,7 +25,7 @@ struct FieldView2D {
 };
 
 // VTK XML unstructured grid (binary by default, see VtkEncoding): triangles in 3D
-// (mesh.plane.to3d) with cell data u, v (3D unit vectors), angle_deg (acute angle
+// (TriMesh2D::point3d) with cell data u, v (3D unit vectors, tangent to the surface), angle_deg (acute angle
 // between them), energy_density, fixed (number of fixed directions), and point data
 // angle_deg, energy_density (area-weighted means of the triangles around each vertex)
 // and singularity_index (the index at singular vertices, 0 elsewhere).
@@ -34,7 +34,8 @@ void write_field_vtu_2d(const std::string& path, const FieldView2D& view,
 // Singularities as VTK vertices with point data `index`, `vertex`, `boundary`.
 void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view,
                                 VtkEncoding encoding = VtkEncoding::Binary);
-// Boundary edges as VTK lines (cell data kind = 1) and sharp corners as vertices (kind 2).
+// Boundary edges as VTK lines (cell data kind = 1), sharp corners as vertices (kind 2)
+// and a surface's feature edges as lines (kind 3).
 void write_features_vtu_2d(const std::string& path, const FieldView2D& view,
                            VtkEncoding encoding = VtkEncoding::Binary);
 // The frames as VTK polydata lines (frames.vtp), shown as they are with no filter: line
@@ -65,5 +66,15 @@ void render_field_png_2d(const std::string& path, const FieldView2D& view,
 // `spacing` receives the grid spacing (the crosses are 0.8 * spacing long).
 std::vector<int> render_cross_facets_2d(const TriMesh2D& mesh, int max_crosses,
                                         double* spacing = nullptr);
+
+// A curved surface's picture (render_png_surface.cpp): from a fixed oblique 3D view, the
+// surface shaded, short frame crosses on a subsample of facets, the feature curves and
+// boundary, the singularities as dots coloured by index. long_side_px as above.
+// render_field_png_2d draws this for a surface.
+void render_field_png_surface(const std::string& path, const FieldView2D& view,
+                              const RenderOptions2D& opt = {});
+// The facets that carry a cross there (sorted): per cell of a cubic grid over the
+// surface, the facet whose centroid is nearest to the cell's centre; at most max_crosses.
+std::vector<int> render_cross_facets_surface(const TriMesh2D& mesh, int max_crosses);
 
 }  // namespace skewframe

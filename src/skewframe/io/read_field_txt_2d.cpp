@@ -38,9 +38,9 @@ FrameField2D read_field_txt_2d(const std::string& path, const TriMesh2D& mesh) {
       if (!std::isfinite(x)) throw InputError(path + ": line " + std::to_string(line_no) + ": non-finite value");
     }
     const Vec3 u(c[0], c[1], c[2]), v(c[3], c[4], c[5]);
-    const Vec2 u2(u.dot(mesh.plane.e1), u.dot(mesh.plane.e2)), v2(v.dot(mesh.plane.e1), v.dot(mesh.plane.e2));
+    const Vec2 u2 = mesh.local(count, u), v2 = mesh.local(count, v);
     if (!(u2.norm() > 1e-6) || !(v2.norm() > 1e-6)) {
-      throw InputError(path + ": line " + std::to_string(line_no) + ": a direction is zero or not in the mesh's plane");
+      throw InputError(path + ": line " + std::to_string(line_no) + ": a direction is zero or not in the facet's plane");
     }
     field.ub[count] = double_angle(u2);
     field.vb[count] = double_angle(v2);

@@ -91,9 +91,11 @@ RawMesh read_mesh(const std::string& path, const ReadOptions& opt) {
     mesh = parse_off(read_file_contents(path), path);
   } else if (ext == ".vtk") {
     mesh = parse_vtk(read_file_contents(path), path);
+  } else if (ext == ".stl") {
+    mesh = parse_stl(read_file_contents(path), path);
   } else {
     throw InputError(path + ": unknown mesh format '" + ext +
-                     "' (expected a mesh: .msh, .mesh, .obj, .off, .vtk; or a model gmsh meshes: .geo, "
+                     "' (expected a mesh: .msh, .mesh, .obj, .off, .vtk, .stl; or a model gmsh meshes: .geo, "
                      "CAD .step, .stp, .brep, .iges, .igs)");
   }
   mesh.source = path;

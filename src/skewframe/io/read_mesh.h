@@ -1,8 +1,8 @@
 // Mesh readers. Every reader returns a RawMesh and throws InputError with a one-line
 // message "FILE: [line N: ]problem" on bad input; none of them modifies its input.
 //  - .msh (gmsh 2.2 / 4.x, ASCII and binary) and .geo (meshed) go through the gmsh SDK;
-//  - .mesh (MEDIT), .obj, .off and .vtk (legacy unstructured grid / polydata, ASCII and
-//    binary) are parsed here: the formats are small and these parsers report the line
+//  - .mesh (MEDIT), .obj, .off, .vtk (legacy unstructured grid / polydata, ASCII and
+//    binary) and .stl (ASCII and binary, vertices welded by position) are parsed here: the formats are small and these parsers report the line
 //    of an error, which the SDK readers do not (hand-written on purpose).
 #pragma once
 #include <string>
@@ -51,6 +51,7 @@ RawMesh parse_obj(std::string_view data, const std::string& name);
 RawMesh parse_off(std::string_view data, const std::string& name);
 RawMesh parse_medit(std::string_view data, const std::string& name);
 RawMesh parse_vtk(std::string_view data, const std::string& name);
+RawMesh parse_stl(std::string_view data, const std::string& name);  // read_stl.cpp
 
 // gmsh SDK based.
 RawMesh read_msh(const std::string& path);

@@ -228,6 +228,7 @@ std::vector<int> render_cross_facets_2d(const TriMesh2D& mesh, int max_crosses,
 
 void render_field_png_2d(const std::string& path, const FieldView2D& view,
                          const RenderOptions2D& opt) {
+  if (view.mesh.is_surface()) return render_field_png_surface(path, view, opt);
   const int long_side = std::clamp(opt.long_side_px, 1000, 16384);
   const PixelMap px(view.mesh, long_side);
   const PngCanvas canvas(path, px.width, px.height);

@@ -86,6 +86,7 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   j["components"] = R.topo.num_components;
   j["component_solves"] = component_solves_json(R.component_solves);
   j["boundary_loops"] = R.topo.boundary_loops.size();
+  j["surface"] = R.mesh.is_surface();  // a curved surface (false: a planar domain)
   j["parameters"] = parameters;
   j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
   add_run(j, R.mbo, R.component_solves, R.threads, R.timings_s);
@@ -97,6 +98,7 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   j["constraints"] = {{"fixed_directions", R.stats.fixed_directions},
                       {"constrained_facets", R.constraints.constrained_facets()},
                       {"sharp_corners", R.constraints.corner_vertices.size()},
+                      {"feature_edges", R.constraints.feature_edges.size()},
                       {"features_from", R.constraints.from_cad ? "cad" : "angle"},
                       {"max_residual", R.stats.max_residual},
                       {"dropped", dropped_json(R.constraints.dropped)}};
@@ -105,7 +107,7 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
   int pos = 0, neg = 0, boundary = 0;
   for (const auto& s : R.singularities) {
     boundary += s.boundary;
-    const Vec3 p = R.mesh.plane.to3d(s.position);
+    const Vec3 p = singularity_point_3d(R.mesh, s);
     sing.push_back({{"index", s.index}, {"position", {p.x(), p.y(), p.z()}},
                     {"vertex", R.mesh.raw_vertex[s.vertex]}, {"boundary", s.boundary}});
     sum += s.index;
@@ -116,6 +118,9 @@ nlohmann::json report_2d(const FieldResult2D& R, const nlohmann::json& parameter
                               {"negative", neg}, {"boundary", boundary}, {"index_sum", sum},
                               {"corner_terms", R.corner_terms},
                               {"euler_characteristic", R.topo.euler_characteristic()}};
+  // Poincare-Hopf: index_sum + corner_terms = euler_characteristic.
+  j["euler_characteristic"] = R.topo.euler_characteristic();
+  j["index_sum"] = sum;
   return j;
 }
 

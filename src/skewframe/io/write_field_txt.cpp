@@ -27,8 +27,8 @@ void write_field_txt_2d(const std::string& path, const FieldView2D& view) {
       << "# facet ux uy uz vx vy vz angle_deg fixed\n";
   out.precision(17);
   for (int t = 0; t < nf; ++t) {
-    const Vec3 u = mesh.plane.dir3d(line_direction(view.field.ub[t]));
-    const Vec3 v = mesh.plane.dir3d(line_direction(view.field.vb[t]));
+    const Vec3 u = mesh.dir3d(t, line_direction(view.field.ub[t]));
+    const Vec3 v = mesh.dir3d(t, line_direction(view.field.vb[t]));
     const double angle = rad2deg(frame_acute_angle(view.field.ub[t], view.field.vb[t]));
     const int fixed = view.constraints.facets.empty() ? 0 : view.constraints.facets[t].count;
     out << t << ' ' << u.x() << ' ' << u.y() << ' ' << u.z() << ' ' << v.x() << ' ' << v.y()

@@ -141,20 +141,20 @@ void write_field_msh_2d(const std::string& path, const FieldView2D& view) {
   msh.dim = 2;
   msh.element_type = 2;  // 3-node triangle
   msh.coords.reserve(3 * std::size_t(nv));
-  for (const Vec2& q : mesh.vertices) {
-    const Vec3 p = mesh.plane.to3d(q);
+  for (int v = 0; v < nv; ++v) {
+    const Vec3 p = mesh.point3d(v);
     msh.coords.insert(msh.coords.end(), {p.x(), p.y(), p.z()});
   }
   msh.num_elements = nf;
   msh.element_nodes.reserve(3 * std::size_t(nf));
   for (const Tri& t : mesh.triangles)
     for (int v : t) msh.element_nodes.push_back(v + 1);
-  auto direction = [&](const Vec2& xb) {
-    const Vec3 d = mesh.plane.dir3d(line_direction(xb));
+  auto direction = [&](int t, const Vec2& xb) {
+    const Vec3 d = mesh.dir3d(t, line_direction(xb));
     return std::vector<double>{d.x(), d.y(), d.z()};
   };
-  msh.views.push_back({"u", 3, [&](int t) { return direction(view.field.ub[t]); }});
-  msh.views.push_back({"v", 3, [&](int t) { return direction(view.field.vb[t]); }});
+  msh.views.push_back({"u", 3, [&](int t) { return direction(t, view.field.ub[t]); }});
+  msh.views.push_back({"v", 3, [&](int t) { return direction(t, view.field.vb[t]); }});
   msh.views.push_back({"angle_deg", 1, [&](int t) {
     return std::vector<double>{rad2deg(frame_acute_angle(view.field.ub[t], view.field.vb[t]))};
   }});

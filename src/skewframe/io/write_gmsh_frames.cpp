@@ -53,7 +53,7 @@ void write_frames_pos_2d(const std::string& path, const FieldView2D& view) {
     const double h = frame_segment_half_length_2d(mesh, t);
     for (int i = 0; i < 2; ++i) {
       const Vec2 d = line_direction(i == 0 ? view.field.ub[t] : view.field.vb[t]);
-      const Vec3 a = mesh.plane.to3d(mesh.centroid(t) - h * d), b = mesh.plane.to3d(mesh.centroid(t) + h * d);
+      const Vec3 a = mesh.at3d(t, -h * d), b = mesh.at3d(t, h * d);
       segments.push_back({{a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}, i});
     }
   }

@@ -9,8 +9,8 @@ void write_mesh_msh_2d(const std::string& path, const TriMesh2D& mesh) {
   detail::MshField msh;
   msh.dim = 2;
   msh.element_type = 2;
-  for (const Vec2& p : mesh.vertices) {
-    const Vec3 q = mesh.plane.to3d(p);
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    const Vec3 q = mesh.point3d(v);
     msh.coords.insert(msh.coords.end(), {q.x(), q.y(), q.z()});
   }
   for (const Tri& t : mesh.triangles) {

@@ -54,7 +54,10 @@ std::vector<double> vertex_means(const TriMesh2D& mesh, ValueOf value_of) {
 double frame_segment_half_length_2d(const TriMesh2D& mesh, int t) {
   const Tri& f = mesh.triangles[t];
   double sum = 0;
-  for (int k = 0; k < 3; ++k) sum += (mesh.vertices[f[k]] - mesh.vertices[f[(k + 1) % 3]]).norm();
+  for (int k = 0; k < 3; ++k) {
+    sum += mesh.is_surface() ? (mesh.points[f[k]] - mesh.points[f[(k + 1) % 3]]).norm()
+                             : (mesh.vertices[f[k]] - mesh.vertices[f[(k + 1) % 3]]).norm();
+  }
   return 0.3 * sum / 3;
 }
 
@@ -63,12 +66,12 @@ void write_field_vtu_2d(const std::string& path, const FieldView2D& view, VtkEnc
   const TriMesh2D& mesh = view.mesh;
   const int nv = mesh.num_vertices(), nf = mesh.num_facets();
   Document doc("UnstructuredGrid", {{"NumberOfPoints", nv}, {"NumberOfCells", nf}});
-  add_points(doc, nv, [&](int v) { return mesh.plane.to3d(mesh.vertices[v]); });
+  add_points(doc, nv, [&](int v) { return mesh.point3d(v); });
   add_cells(doc, nf, 3, kTriangle, [&](int t, int k) { return mesh.triangles[t][k]; });
 
   doc.section("CellData", "Vectors=\"u\" Scalars=\"angle_deg\"");
-  doc.add(vectors("u", nf, [&](int t) { return mesh.plane.dir3d(line_direction(view.field.ub[t])); }));
-  doc.add(vectors("v", nf, [&](int t) { return mesh.plane.dir3d(line_direction(view.field.vb[t])); }));
+  doc.add(vectors("u", nf, [&](int t) { return mesh.dir3d(t, line_direction(view.field.ub[t])); }));
+  doc.add(vectors("v", nf, [&](int t) { return mesh.dir3d(t, line_direction(view.field.vb[t])); }));
   doc.add(scalars(Type::Float64, "angle_deg", nf, [&](int t) { return angle_of(view, t); }));
   doc.add(scalars(Type::Float64, "energy_density", nf, [&](int t) { return energy_of(view, t); }));
   doc.add(scalars(Type::Int32, "fixed", nf, [&](int t) { return fixed_of(view, t); }));
@@ -87,11 +90,10 @@ void write_field_vtu_2d(const std::string& path, const FieldView2D& view, VtkEnc
 }
 
 void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view, VtkEncoding encoding) {
-  const TriMesh2D& mesh = view.mesh;
   const auto& sings = view.singularities;
   const int n = static_cast<int>(sings.size());
   Document doc("UnstructuredGrid", {{"NumberOfPoints", n}, {"NumberOfCells", n}});
-  add_points(doc, n, [&](int i) { return mesh.plane.to3d(sings[i].position); });
+  add_points(doc, n, [&](int i) { return singularity_point_3d(view.mesh, sings[i]); });
   add_cells(doc, n, 1, kVertex, [](int c, int) { return c; });
   doc.section("PointData", "Scalars=\"index\"");
   doc.add(scalars(Type::Float64, "index", n, [&](int i) { return sings[i].index; }));
@@ -102,18 +104,24 @@ void write_singularities_vtu_2d(const std::string& path, const FieldView2D& view
 
 void write_features_vtu_2d(const std::string& path, const FieldView2D& view, VtkEncoding encoding) {
   // Points: the mesh vertices (simple, and ids stay the mesh's); cells: the boundary
-  // edges as lines (kind 1), then the sharp corners as vertices (kind 2).
+  // edges as lines (kind 1), the sharp corners as vertices (kind 2), then a surface's
+  // feature edges as lines (kind 3).
   const TriMesh2D& mesh = view.mesh;
   const auto& bnd = view.topo.boundary_edges;
   const auto& corners = view.constraints.corner_vertices;
+  const auto& feat = view.constraints.feature_edges;
   const int nl = static_cast<int>(bnd.size()), nc = static_cast<int>(corners.size());
-  Document doc("UnstructuredGrid", {{"NumberOfPoints", mesh.num_vertices()}, {"NumberOfCells", nl + nc}});
-  add_points(doc, mesh.num_vertices(), [&](int v) { return mesh.plane.to3d(mesh.vertices[v]); });
+  const int nfe = static_cast<int>(feat.size()), n = nl + nc + nfe;
+  auto kind = [&](int c) { return c < nl ? 1 : c < nl + nc ? 2 : 3; };
+  Document doc("UnstructuredGrid", {{"NumberOfPoints", mesh.num_vertices()}, {"NumberOfCells", n}});
+  add_points(doc, mesh.num_vertices(), [&](int v) { return mesh.point3d(v); });
   add_cells(
-      doc, nl + nc, [&](int c) { return c < nl ? 2 : 1; }, [&](int c) { return c < nl ? kLine : kVertex; },
-      [&](int c, int k) { return c < nl ? view.topo.edges[bnd[c]][k] : corners[c - nl]; });
+      doc, n, [&](int c) { return kind(c) == 2 ? 1 : 2; }, [&](int c) { return kind(c) == 2 ? kVertex : kLine; },
+      [&](int c, int k) {
+        return c < nl ? view.topo.edges[bnd[c]][k] : c < nl + nc ? corners[c - nl] : view.topo.edges[feat[c - nl - nc]][k];
+      });
   doc.section("CellData", "Scalars=\"kind\"");
-  doc.add(scalars(Type::Int32, "kind", nl + nc, [&](int c) { return c < nl ? 1 : 2; }));
+  doc.add(scalars(Type::Int32, "kind", n, kind));
   doc.write(path, encoding);
 }
 
@@ -131,8 +139,7 @@ void write_frames_vtp_2d(const std::string& path, const FieldView2D& view, VtkEn
   add_points(doc, 2 * nl, [&](int p) {
     const int l = p / 2, t = l / 2;
     const double h = frame_segment_half_length_2d(mesh, t);
-    const Vec2 end = mesh.centroid(t) + (p % 2 == 0 ? -h : h) * dir_of(l);
-    return mesh.plane.to3d(end);
+    return mesh.at3d(t, (p % 2 == 0 ? -h : h) * dir_of(l));
   });
   doc.section("Lines");
   add_connectivity(doc, nl, [](int) { return 2; }, [](int l, int k) { return 2 * l + k; });
@@ -141,7 +148,7 @@ void write_frames_vtp_2d(const std::string& path, const FieldView2D& view, VtkEn
   doc.add(scalars(Type::Int64, "facet", nl, [](int l) { return l / 2; }));
   doc.add(scalars(Type::Float64, "angle_deg", nl, [&](int l) { return angle_of(view, l / 2); }));
   doc.add(scalars(Type::Int32, "fixed", nl, [&](int l) { return fixed_of(view, l / 2); }));
-  doc.add(vectors("vector", nl, [&](int l) { return mesh.plane.dir3d(dir_of(l)); }));
+  doc.add(vectors("vector", nl, [&](int l) { return mesh.dir3d(l / 2, dir_of(l)); }));
   doc.section("PointData", "Scalars=\"direction\"");
   doc.add(scalars(Type::Int32, "direction", 2 * nl, [](int p) { return (p / 2) % 2; }));
   doc.write(path, encoding);

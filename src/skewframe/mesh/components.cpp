@@ -40,10 +40,14 @@ std::vector<Component2D> split_components_2d(const TriMesh2D& mesh, const TriTop
     Component2D c;
     c.mesh.source = mesh.source;
     c.mesh.plane = mesh.plane;
-    for (int f : facets) c.mesh.triangles.push_back(mesh.triangles[f]);
+    for (int f : facets) {
+      c.mesh.triangles.push_back(mesh.triangles[f]);
+      if (mesh.is_surface()) c.mesh.basis.push_back(mesh.basis[f]);
+    }
     c.vertices = localize(c.mesh.triangles, mesh.num_vertices());
     for (int v : c.vertices) {
       c.mesh.vertices.push_back(mesh.vertices[v]);
+      if (mesh.is_surface()) c.mesh.points.push_back(mesh.points[v]);
       c.mesh.raw_vertex.push_back(mesh.raw_vertex.empty() ? v : mesh.raw_vertex[v]);
     }
     c.facets = std::move(facets);

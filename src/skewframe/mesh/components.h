@@ -4,7 +4,7 @@
 // codes": the stop rule and the explore phase's best iterate then hold per component,
 // not for a sum in which a small component's energy is lost).
 //  - Component2D/3D::mesh: the component's facets in increasing global order, its
-//    vertices in order of first use; plane frame, source and raw_vertex carried over
+//    vertices in order of first use; plane frame, source, raw_vertex and a surface's points and tangent bases carried over
 //    (raw_vertex still indexes the RawMesh). Feature hints are not carried over.
 //  - facets[i]: the global facet of local facet i; vertices[j]: the global vertex of
 //    local vertex j.

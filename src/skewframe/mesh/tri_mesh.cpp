@@ -1,11 +1,14 @@
-// Planar triangle mesh construction: validation, plane fitting and orientation.
+// Triangle mesh construction: validation, plane fitting and orientation of planar
+// domains; consistent orientation and tangent bases of curved surfaces (MATH.md sec. 9).
 #include "skewframe/mesh/tri_mesh.h"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <queue>
 #include <sstream>
+#include <unordered_map>
 
 #include "skewframe/core/errors.h"
 
@@ -13,6 +16,7 @@ namespace skewframe {
 
 double TriMesh2D::area(int t) const {
   const auto& f = triangles[t];
+  if (is_surface()) return 0.5 * (points[f[1]] - points[f[0]]).cross(points[f[2]] - points[f[0]]).norm();
   const Vec2 a = vertices[f[1]] - vertices[f[0]], b = vertices[f[2]] - vertices[f[0]];
   return 0.5 * (a.x() * b.y() - a.y() * b.x());
 }
@@ -20,6 +24,32 @@ double TriMesh2D::area(int t) const {
 Vec2 TriMesh2D::centroid(int t) const {
   const auto& f = triangles[t];
   return (vertices[f[0]] + vertices[f[1]] + vertices[f[2]]) / 3.0;
+}
+
+Vec3 TriMesh2D::centroid3d(int t) const {
+  const auto& f = triangles[t];
+  if (!is_surface()) return plane.to3d(centroid(t));
+  return (points[f[0]] + points[f[1]] + points[f[2]]) / 3.0;
+}
+
+double TriMesh2D::corner_angle(int t, int k) const {
+  const auto& f = triangles[t];
+  const int v = f[k], p = f[(k + 1) % 3], q = f[(k + 2) % 3];
+  if (!is_surface()) {
+    const Vec2 a = vertices[p] - vertices[v], b = vertices[q] - vertices[v];
+    return std::atan2(std::abs(a.x() * b.y() - a.y() * b.x()), a.dot(b));
+  }
+  const Vec3 a = points[p] - points[v], b = points[q] - points[v];
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+double TriMesh2D::connection_angle(int i, int j, int a, int b) const {
+  if (!is_surface()) return 0;
+  const Vec2 ei = tangent(i, a, b), ej = tangent(j, a, b);
+  double t = std::atan2(ej.y(), ej.x()) - std::atan2(ei.y(), ei.x());
+  if (t > kPi) t -= 2 * kPi;
+  if (t <= -kPi) t += 2 * kPi;
+  return t;
 }
 
 double TriMesh2D::total_area() const {
@@ -30,6 +60,11 @@ double TriMesh2D::total_area() const {
 
 double TriMesh2D::bbox_diagonal() const {
   if (vertices.empty()) return 0;
+  if (is_surface()) {
+    Vec3 lo = points[0], hi = points[0];
+    for (const auto& p : points) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
+    return (hi - lo).norm();
+  }
   Vec2 lo = vertices[0], hi = vertices[0];
   for (const auto& p : vertices) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
   return (hi - lo).norm();
@@ -121,7 +156,18 @@ void check_duplicate_points(const std::string& source, const std::vector<Vec3>& 
 
 }  // namespace detail
 
-TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
+namespace {
+
+// The checks and the vertex renumbering shared by planar domains and surfaces: the mesh
+// with source, triangles (new ids) and raw_vertex set, and the referenced points.
+struct Validated {
+  TriMesh2D mesh;
+  std::vector<Vec3> pts;
+  std::vector<int> newid;
+  double diag = 0;
+};
+
+Validated validate(const RawMesh& raw) {
   if (raw.triangles.empty()) {
     std::ostringstream os;
     os << "no triangles to work on (" << raw.tets.size() << " tetrahedra, " << raw.lines.size()
@@ -129,10 +175,11 @@ TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
     fail(raw, os.str());
   }
   const int np = static_cast<int>(raw.points.size());
-  std::vector<int> newid(np, -1);
-  TriMesh2D m;
+  Validated V;
+  V.newid.assign(np, -1);
+  TriMesh2D& m = V.mesh;
   m.source = raw.source;
-  std::vector<Vec3> pts;
+  std::vector<Vec3>& pts = V.pts;
   for (std::size_t t = 0; t < raw.triangles.size(); ++t) {
     for (int k = 0; k < 3; ++k) {
       const int v = raw.triangles[t][k];
@@ -140,10 +187,10 @@ TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
         fail(raw, "triangle " + std::to_string(t) + ": vertex index " + std::to_string(v) +
                       " out of range (" + std::to_string(np) + " points)");
       }
-      if (newid[v] < 0) {
+      if (V.newid[v] < 0) {
         const Vec3& p = raw.points[v];
         if (!p.allFinite()) fail(raw, "point " + std::to_string(v) + " has a non-finite coordinate");
-        newid[v] = static_cast<int>(pts.size());
+        V.newid[v] = static_cast<int>(pts.size());
         pts.push_back(p);
         m.raw_vertex.push_back(v);
       }
@@ -155,14 +202,154 @@ TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
   }
   detail::check_coordinate_range(raw.source, pts, m.raw_vertex);
   detail::check_duplicate_points(raw.source, pts, m.raw_vertex);
-  m.plane = fit_plane(pts);
   Vec3 lo = pts[0], hi = pts[0];
   for (const auto& p : pts) { lo = lo.cwiseMin(p); hi = hi.cwiseMax(p); }
-  const double diag = (hi - lo).norm();
-  if (!(diag > 0)) fail(raw, "all points coincide");
+  V.diag = (hi - lo).norm();
+  if (!(V.diag > 0)) fail(raw, "all points coincide");
+  m.triangles.reserve(raw.triangles.size());
+  for (const auto& f : raw.triangles) m.triangles.push_back({V.newid[f[0]], V.newid[f[1]], V.newid[f[2]]});
+  return V;
+}
+
+// Largest distance of a point from the plane.
+double plane_deviation(const std::vector<Vec3>& pts, const PlaneFrame& pf) {
   double worst = 0;
-  for (const auto& p : pts) worst = std::max(worst, std::abs((p - m.plane.origin).dot(m.plane.normal)));
-  if (worst > opt.planarity_tolerance * diag) {
+  for (const auto& p : pts) worst = std::max(worst, std::abs((p - pf.origin).dot(pf.normal)));
+  return worst;
+}
+
+// Corner and line hints of the file in the mesh's vertex ids.
+void carry_hints(const RawMesh& raw, const std::vector<int>& newid, TriMesh2D& m) {
+  const int np = static_cast<int>(raw.points.size());
+  for (int v : raw.corners) {
+    if (v >= 0 && v < np && newid[v] >= 0) m.corner_hints.push_back(newid[v]);
+  }
+  for (const auto& l : raw.lines) {
+    if (l[0] >= 0 && l[0] < np && l[1] >= 0 && l[1] < np && newid[l[0]] >= 0 && newid[l[1]] >= 0) {
+      m.line_hints.push_back({newid[l[0]], newid[l[1]]});
+    }
+  }
+}
+
+TriMesh2D finish_planar(const RawMesh& raw, Validated V) {
+  TriMesh2D& m = V.mesh;
+  m.vertices.reserve(V.pts.size());
+  for (const auto& p : V.pts) m.vertices.push_back(m.plane.to2d(p));
+  const double min_area = 1e-14 * V.diag * V.diag;
+  for (int t = 0; t < m.num_facets(); ++t) {
+    double a = m.area(t);
+    if (a < 0) { std::swap(m.triangles[t][1], m.triangles[t][2]); a = -a; }
+    if (!(a > min_area)) fail(raw, "triangle " + std::to_string(t) + " has zero area");
+  }
+  carry_hints(raw, V.newid, m);
+  return std::move(m);
+}
+
+// A vertex as the input numbers it, for messages.
+std::string raw_point(const TriMesh2D& m, int v) { return std::to_string(m.raw_vertex[v]); }
+
+// Orients the triangles of a surface consistently (breadth-first over shared edges, per
+// component), outward on closed components (positive enclosed volume). Throws on
+// non-manifold edges and non-orientable components.
+void orient_surface(const RawMesh& raw, TriMesh2D& m) {
+  const int nf = m.num_facets(), nv = m.num_vertices();
+  std::unordered_map<long long, std::array<int, 3>> uses;  // edge -> up to two triangles, count
+  uses.reserve(std::size_t(nf) * 2);
+  auto key = [nv](int a, int b) { return (long long)std::min(a, b) * nv + std::max(a, b); };
+  for (int t = 0; t < nf; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const int a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
+      auto [it, inserted] = uses.try_emplace(key(a, b), std::array<int, 3>{t, -1, 1});
+      if (inserted) continue;
+      auto& u = it->second;
+      if (u[2] == 2) {
+        fail(raw, "non-manifold edge between points " + raw_point(m, std::min(a, b)) + " and " +
+                      raw_point(m, std::max(a, b)) + " (triangles " + std::to_string(u[0]) + ", " +
+                      std::to_string(u[1]) + " and " + std::to_string(t) + " share it); only manifold surfaces are supported");
+      }
+      u[1] = t;
+      u[2] = 2;
+    }
+  }
+  // Does triangle t run the directed edge a -> b?
+  auto runs = [&](int t, int a, int b) {
+    const auto& f = m.triangles[t];
+    for (int k = 0; k < 3; ++k)
+      if (f[k] == a && f[(k + 1) % 3] == b) return true;
+    return false;
+  };
+  std::vector<int> comp(nf, -1);
+  int ncomp = 0;
+  for (int s = 0; s < nf; ++s) {
+    if (comp[s] >= 0) continue;
+    std::vector<int> members{s};
+    comp[s] = ncomp;
+    bool closed = true;
+    std::queue<int> q;
+    q.push(s);
+    while (!q.empty()) {
+      const int t = q.front();
+      q.pop();
+      for (int k = 0; k < 3; ++k) {
+        const int a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
+        const auto& u = uses.at(key(a, b));
+        if (u[2] < 2) { closed = false; continue; }
+        const int n = u[0] == t ? u[1] : u[0];
+        // Consistent: the neighbour runs the shared edge b -> a.
+        const bool consistent = !runs(n, a, b);
+        if (comp[n] < 0) {
+          comp[n] = ncomp;
+          if (!consistent) std::swap(m.triangles[n][1], m.triangles[n][2]);
+          members.push_back(n);
+          q.push(n);
+        } else if (!consistent) {
+          fail(raw, "the surface is not orientable (a Moebius strip or the like: triangles " +
+                        std::to_string(t) + " and " + std::to_string(n) + " cannot be oriented alike)");
+        }
+      }
+    }
+    if (closed) {
+      double vol = 0;
+      for (int t : members) {
+        const auto& f = m.triangles[t];
+        vol += m.points[f[0]].dot(m.points[f[1]].cross(m.points[f[2]]));
+      }
+      if (vol < 0)
+        for (int t : members) std::swap(m.triangles[t][1], m.triangles[t][2]);
+    }
+    ++ncomp;
+  }
+}
+
+TriMesh2D finish_surface(const RawMesh& raw, Validated V) {
+  TriMesh2D& m = V.mesh;
+  m.points = V.pts;
+  m.vertices.reserve(V.pts.size());
+  for (const auto& p : V.pts) m.vertices.push_back(m.plane.to2d(p));
+  orient_surface(raw, m);
+  const double min_area = 1e-14 * V.diag * V.diag;
+  m.basis.resize(m.num_facets());
+  for (int t = 0; t < m.num_facets(); ++t) {
+    const auto& f = m.triangles[t];
+    const Vec3 a = m.points[f[1]] - m.points[f[0]], b = m.points[f[2]] - m.points[f[0]];
+    const Vec3 c = a.cross(b);
+    if (!(0.5 * c.norm() > min_area)) fail(raw, "triangle " + std::to_string(t) + " has zero area");
+    TangentBasis& B = m.basis[t];
+    B.n = c.normalized();
+    B.e1 = a.normalized();
+    B.e2 = B.n.cross(B.e1);
+  }
+  carry_hints(raw, V.newid, m);
+  return std::move(m);
+}
+
+}  // namespace
+
+TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
+  Validated V = validate(raw);
+  V.mesh.plane = fit_plane(V.pts);
+  const double worst = plane_deviation(V.pts, V.mesh.plane);
+  if (worst > opt.planarity_tolerance * V.diag) {
     std::ostringstream os;
     // Every edge shared by exactly two triangles: a closed surface, no boundary at all.
     std::map<std::pair<int, int>, int> uses;
@@ -172,29 +359,18 @@ TriMesh2D planar_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
     for (const auto& [e, n] : uses) closed = closed && n == 2;
     os << (closed ? "the triangles form a closed surface with no boundary, not a planar domain"
                   : "the triangles are not in one plane")
-       << " (a vertex lies " << worst << " from the best-fit plane, bounding box diagonal " << diag
-       << "); only planar 2D domains are supported (curved surfaces are not)";
+       << " (a vertex lies " << worst << " from the best-fit plane, bounding box diagonal " << V.diag
+       << "); a planar domain is needed here";
     fail(raw, os.str());
   }
-  m.vertices.reserve(pts.size());
-  for (const auto& p : pts) m.vertices.push_back(m.plane.to2d(p));
-  m.triangles.reserve(raw.triangles.size());
-  for (const auto& f : raw.triangles) m.triangles.push_back({newid[f[0]], newid[f[1]], newid[f[2]]});
-  const double min_area = 1e-14 * diag * diag;
-  for (int t = 0; t < m.num_facets(); ++t) {
-    double a = m.area(t);
-    if (a < 0) { std::swap(m.triangles[t][1], m.triangles[t][2]); a = -a; }
-    if (!(a > min_area)) fail(raw, "triangle " + std::to_string(t) + " has zero area");
-  }
-  for (int v : raw.corners) {
-    if (v >= 0 && v < np && newid[v] >= 0) m.corner_hints.push_back(newid[v]);
-  }
-  for (const auto& l : raw.lines) {
-    if (l[0] >= 0 && l[0] < np && l[1] >= 0 && l[1] < np && newid[l[0]] >= 0 && newid[l[1]] >= 0) {
-      m.line_hints.push_back({newid[l[0]], newid[l[1]]});
-    }
-  }
-  return m;
+  return finish_planar(raw, std::move(V));
+}
+
+TriMesh2D build_tri_mesh(const RawMesh& raw, const PlanarMeshOptions& opt) {
+  Validated V = validate(raw);
+  V.mesh.plane = fit_plane(V.pts);
+  if (plane_deviation(V.pts, V.mesh.plane) <= opt.planarity_tolerance * V.diag) return finish_planar(raw, std::move(V));
+  return finish_surface(raw, std::move(V));
 }
 
 }  // namespace skewframe

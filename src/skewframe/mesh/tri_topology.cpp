@@ -1,6 +1,7 @@
-// Edge connectivity, boundary loops and components of a planar triangle mesh.
+// Edge connectivity, boundary loops and components of a triangle mesh (planar or a surface).
 #include "skewframe/mesh/tri_topology.h"
 
+#include <algorithm>
 #include <numeric>
 #include <string>
 #include <unordered_map>
@@ -81,6 +82,32 @@ TriTopology build_tri_topology(const TriMesh2D& mesh) {
     }
     next[a] = b;
     T.boundary_vertex[a] = T.boundary_vertex[b] = 1;
+  }
+  // Every vertex's triangles form one fan (two cones touching at a vertex do not).
+  for (int v = 0; v < nv; ++v) {
+    const auto& ring = T.vertex_tris[v];
+    const int n = static_cast<int>(ring.size());
+    if (n < 2) continue;
+    std::vector<int> group(n);
+    std::iota(group.begin(), group.end(), 0);
+    auto pos = [&](int t) { return static_cast<int>(std::find(ring.begin(), ring.end(), t) - ring.begin()); };
+    for (int r = 0; r < n; ++r) {
+      const int t = ring[r];
+      for (int k = 0; k < 3; ++k) {
+        const int e = T.tri_edges[t][k];
+        if (T.edges[e][0] != v && T.edges[e][1] != v) continue;
+        const int o = T.edge_tris[e][0] == t ? T.edge_tris[e][1] : T.edge_tris[e][0];
+        if (o < 0) continue;
+        const int a = find_root(group, r), b = find_root(group, pos(o));
+        if (a != b) group[std::max(a, b)] = std::min(a, b);
+      }
+    }
+    for (int r = 0; r < n; ++r) {
+      if (find_root(group, r) != 0) {
+        throw InputError(mesh.source + ": non-manifold vertex " + raw_id(mesh, v) +
+                         " (its triangles form more than one fan: parts of the surface touch there)");
+      }
+    }
   }
   std::vector<char> seen(nv, 0);
   for (int e : T.boundary_edges) {

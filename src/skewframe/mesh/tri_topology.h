@@ -30,7 +30,8 @@ struct TriTopology {
 };
 
 // Throws InputError on non-manifold edges (shared by more than two triangles),
-// non-manifold vertices and inconsistently oriented neighbours.
+// non-manifold vertices (a boundary touching itself, or triangles around a vertex that
+// form more than one fan) and inconsistently oriented neighbours.
 TriTopology build_tri_topology(const TriMesh2D& mesh);
 
 }  // namespace skewframe

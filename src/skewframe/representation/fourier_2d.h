@@ -12,9 +12,13 @@
 // (equal for unit ub, vb; only the equivariant one commutes with rotations when
 // |ub| != 1). The PolyVector variant (Eqs. 7-8) uses
 //     ct2 = 2 (ub + vb),   ct4 = 2 ub * vb (complex product).
+// On a curved surface (MATH.md sec. 9) the coefficients of a facet j are seen from an
+// adjacent facet i after transport: band k (c2 and ct2: k = 2; c4 and ct4: k = 4) turns
+// by e^{-i k t_ij}, t_ij the connection angle of the pair (energy_2d.h, facet_pairs_2d).
 // This module is the only place these formulas live; energies and analysis call it.
 #pragma once
 #include <Eigen/Core>
+#include <cmath>
 
 #include "skewframe/core/types.h"
 
@@ -40,6 +44,20 @@ Mat4 frame_coefficients_jacobian_2d(const Vec2& ub, const Vec2& vb, const Fourie
 
 // Eq. 4 directly from the direction angles (reference for tests).
 Vec4 frame_coefficients_from_angles_2d(double a, double b);
+
+// The rotations of the two bands for a connection angle t: (cos 2t, sin 2t, cos 4t, sin 4t).
+inline Vec4 band_rotation_2d(double t) {
+  return {std::cos(2 * t), std::sin(2 * t), std::cos(4 * t), std::sin(4 * t)};
+}
+// The coefficients c of a neighbour seen across a pair with band rotation r
+// (band_rotation_2d(t)): c2 times e^{-2it}, c4 times e^{-4it}.
+inline Vec4 transport_coefficients_2d(const Vec4& c, const Vec4& r) {
+  return {c[0] * r[0] + c[1] * r[1], c[1] * r[0] - c[0] * r[1], c[2] * r[2] + c[3] * r[3], c[3] * r[2] - c[2] * r[3]};
+}
+// The inverse (transpose) rotation: c2 times e^{2it}, c4 times e^{4it}.
+inline Vec4 transport_coefficients_back_2d(const Vec4& c, const Vec4& r) {
+  return {c[0] * r[0] - c[1] * r[1], c[1] * r[0] + c[0] * r[1], c[2] * r[2] - c[3] * r[3], c[3] * r[2] + c[2] * r[3]};
+}
 
 // Band-weighted squared distance lambda |c2_i - c2_j|^2 + |c4_i - c4_j|^2.
 inline double band_distance2(const Vec4& ci, const Vec4& cj, double lambda) {
