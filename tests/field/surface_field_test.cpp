@@ -243,9 +243,9 @@ TEST(SurfaceField, PlanarDomainAsASurfaceGivesThePlanarResult) {
   const FieldResult2D P = compute_field_2d(planar, {});
   const FieldResult2D S = compute_field_2d(surface, {});
   EXPECT_NEAR(S.mbo.initial_energy, P.mbo.initial_energy, 1e-9 * P.mbo.initial_energy);
-  // The optimizer's path differs slightly (its L-BFGS preconditioner, a graph Laplacian,
-  // does not see the bases' turning), so the minima it stops at agree to 1%.
-  EXPECT_NEAR(S.mbo.final_energy, P.mbo.final_energy, 1e-2 * P.mbo.final_energy);
+  // The optimizer's path differs by round-off (and the PolyVector start by its 1e-12
+  // shift): the minima it stops at agree to 1e-6.
+  EXPECT_NEAR(S.mbo.final_energy, P.mbo.final_energy, 1e-6 * P.mbo.final_energy);
   EXPECT_EQ(S.singularities.size(), P.singularities.size());
   EXPECT_EQ(S.index_sum(), P.index_sum());
   EXPECT_EQ(S.constraints.corner_vertices.size(), P.constraints.corner_vertices.size());

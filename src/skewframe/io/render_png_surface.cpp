@@ -3,7 +3,7 @@
 // then a tilt about x by -62 deg): the triangles shaded (Lambert, both sides lit, back
 // faces darker) and painted back to front; on a subsample of facets (render_cross_facets
 // _surface) a short frame cross, u blue and v red, drawn right after its triangle so that
-// nearer triangles hide it; then the feature curves and boundary edges, and the
+// nearer triangles hide it (none on triangles seen from behind or at a grazing angle); then the feature curves and boundary edges, and the
 // singularities as dots coloured by index (+1/4 red, -1/4 blue, others green), both
 // only where the surface in front of them does not hide them (tested against the
 // depth of the nearest triangle under the point). Output is deterministic.
@@ -163,7 +163,7 @@ void render_field_png_surface(const std::string& path, const FieldView2D& view, 
     cairo_fill_preserve(cr);
     cairo_set_line_width(cr, 0.5);
     cairo_stroke(cr);  // hides the seams between triangles
-    if (!cross[t] || !front) continue;
+    if (!cross[t] || n.z() < 0.2) continue;  // back faces and grazing views: no cross
     cairo_set_line_width(cr, 1.4 * lw);
     for (int i = 0; i < 2; ++i) {
       const Vec2 d = line_direction(i == 0 ? view.field.ub[t] : view.field.vb[t]);
