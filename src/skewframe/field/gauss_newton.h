@@ -10,7 +10,8 @@
 // preconditioner (one V x V block per facet), then a backtracking (Armijo) line search
 // on the true objective. A few such steps replace the L-BFGS run of each MBO iteration.
 //
-// Per-facet work (coefficients, Jacobians, the operator) runs on all threads (OpenMP);
+// Per-facet work (coefficients, Jacobians, the operator) runs on all threads (OpenMP)
+// when the problem is large enough to gain from it (gauss_newton.cpp, kParallelWork);
 // every sum is taken over fixed chunks in a fixed order, so results do not depend on
 // the number of threads.
 #pragma once
@@ -46,15 +47,18 @@ class GaussNewtonDiffusion {
   template <int K, int V>
   friend struct GnKernels;
   // f at X; with grad: also the gradient (masked to the free entries), the
-  // coefficients' Jacobians into J_ and the preconditioner blocks into Pinv_.
+  // coefficients' Jacobians into J_ and, relaxed, their float copies into Jf_ and the
+  // preconditioner blocks into Pf_.
   double evaluate(const Eigen::VectorXd& X, const Eigen::VectorXd& Xn, double tau,
                   Eigen::VectorXd* grad) const;
-  void apply(const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& v, Eigen::VectorXd& y) const;
-  void precondition(const Eigen::VectorXd& in, Eigen::VectorXd& out) const;
+  // d = the preconditioned-CG solution of H d = -g at the last linearization.
+  int cg(const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& g, const GaussNewtonOptions& opt,
+         Eigen::VectorXd& d) const;
 
   SmoothnessModel m_;
   int nf_, dim_, K_, V_;
   double b_;
+  bool parallel_;                         // the per-facet loops run on the OpenMP team
   Eigen::VectorXd free_;                  // 1 on free entries, 0 on fixed ones
   std::vector<char> bnd_;                 // per slot: in the E_b term
   std::vector<int> nbr_start_;            // CSR of facet neighbours
@@ -64,7 +68,9 @@ class GaussNewtonDiffusion {
   // each coefficient pair, t the entry's connection angle seen from its facet; empty
   // when every angle is 0 (planar domains, 3D).
   std::vector<double> nbr_rot_;
-  mutable std::vector<double> c_, J_, Pinv_, u_;
+  mutable std::vector<double> c_, J_, u_;
+  mutable std::vector<float> Jf_, Pf_;      // float copies of J_ and the preconditioner blocks (CG)
+  mutable std::vector<double> r_, z_, p_, q_;  // CG vectors
 };
 
 }  // namespace skewframe
