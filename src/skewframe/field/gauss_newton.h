@@ -64,6 +64,10 @@ class GaussNewtonDiffusion {
   std::vector<int> nbr_start_;            // CSR of facet neighbours
   std::vector<WeightedPair> nbr_;         // (facet, neighbour, w) per entry
   std::vector<double> wsum_;              // sum of pair weights per facet
+  // Transport on curved surfaces (smoothness_model.h): per entry, (cos k t, sin k t) of
+  // each coefficient pair, t the entry's connection angle seen from its facet; empty
+  // when every angle is 0 (planar domains, 3D).
+  std::vector<double> nbr_rot_;
   mutable std::vector<double> c_, J_, u_;
   mutable std::vector<float> Jf_, Pf_;      // float copies of J_ and the preconditioner blocks (CG)
   mutable std::vector<double> r_, z_, p_, q_;  // CG vectors
