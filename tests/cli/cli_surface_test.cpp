@@ -85,17 +85,7 @@ TEST(CliSurface, StlSurfaceAndQuadRefusal) {
   TempDir dir;
   // The torus as ASCII STL.
   const RawMesh t = torus(2.0, 0.7, 30, 10);
-  std::string stl = "solid torus\n";
-  for (const Tri& f : t.triangles) {
-    stl += "facet normal 0 0 0\nouter loop\n";
-    for (int k : f) {
-      char line[128];
-      std::snprintf(line, sizeof line, "vertex %.17g %.17g %.17g\n", t.points[k].x(), t.points[k].y(), t.points[k].z());
-      stl += line;
-    }
-    stl += "endloop\nendfacet\n";
-  }
-  stl += "endsolid torus\n";
+  const std::string stl = ascii_stl(t);
   const std::string path = write_temp_file(dir, "torus.stl", stl);
   const std::string out = dir.file("out");
   const CliRun r = run_cli(SKEWFRAME_CLI, "field " + path + " -o " + out + " -q --threads 1", dir);

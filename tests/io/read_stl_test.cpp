@@ -18,20 +18,6 @@ using namespace skewframe::test;
 
 namespace {
 
-std::string ascii_stl(const RawMesh& m) {
-  std::string s = "solid test\n";
-  for (const Tri& t : m.triangles) {
-    s += "  facet normal 0 0 0\n    outer loop\n";
-    for (int v : t) {
-      char line[160];
-      std::snprintf(line, sizeof line, "      vertex %.17g %.17g %.17g\n", m.points[v].x(), m.points[v].y(), m.points[v].z());
-      s += line;
-    }
-    s += "    endloop\n  endfacet\n";
-  }
-  return s + "endsolid test\n";
-}
-
 std::string binary_stl(const RawMesh& m, const std::string& header = "binary stl") {
   std::string s(80, ' ');
   s.replace(0, header.size(), header);

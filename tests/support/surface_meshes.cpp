@@ -2,6 +2,7 @@
 #include "support/surface_meshes.h"
 
 #include <cmath>
+#include <cstdio>
 #include <map>
 
 namespace skewframe::test {
@@ -133,6 +134,20 @@ TriMesh2D as_surface(const TriMesh2D& planar) {
     m.basis[t].e2 = m.basis[t].n.cross(m.basis[t].e1);
   }
   return m;
+}
+
+std::string ascii_stl(const RawMesh& m) {
+  std::string s = "solid test\n";
+  for (const Tri& t : m.triangles) {
+    s += "  facet normal 0 0 0\n    outer loop\n";
+    for (int v : t) {
+      char line[160];
+      std::snprintf(line, sizeof line, "      vertex %.17g %.17g %.17g\n", m.points[v].x(), m.points[v].y(), m.points[v].z());
+      s += line;
+    }
+    s += "    endloop\n  endfacet\n";
+  }
+  return s + "endsolid test\n";
 }
 
 }  // namespace skewframe::test

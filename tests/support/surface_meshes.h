@@ -1,6 +1,7 @@
 // Curved triangle surfaces built by the tests themselves (no gmsh), as RawMesh input for
 // build_tri_mesh: closed and open, genus 0 and 1, developable and not.
 #pragma once
+#include <string>
 #include <functional>
 
 #include "skewframe/mesh/raw_mesh.h"
@@ -16,6 +17,8 @@ RawMesh cube_sphere(int n);
 RawMesh cube_surface(int n);
 // A torus of radii R (tube centre) and r, nu x nv quads split in two (chi = 0).
 RawMesh torus(double R, double r, int nu, int nv);
+// The triangles of m as an ASCII STL file's text (normals written as 0 0 0).
+std::string ascii_stl(const RawMesh& m);
 // An open cylinder of radius 1 and height h, n segments around, m rows (chi = 0). Its
 // triangles lie on the planar strips of an n-sided prism: exactly developable.
 RawMesh open_cylinder(int n, int m, double h);

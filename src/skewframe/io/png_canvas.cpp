@@ -1,9 +1,11 @@
 #include "skewframe/io/png_canvas.h"
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
+#include "skewframe/core/types.h"
 #include "skewframe/io/output_error.h"
 
 namespace skewframe {
@@ -16,6 +18,14 @@ cairo_status_t write_to_file(void* file, const unsigned char* data, unsigned int
 }
 
 }  // namespace
+
+Eigen::Matrix3d fixed_view_rotation() {
+  const double az = deg2rad(-35.0), tilt = deg2rad(-62.0);
+  Eigen::Matrix3d rz, rx;
+  rz << std::cos(az), -std::sin(az), 0, std::sin(az), std::cos(az), 0, 0, 0, 1;
+  rx << 1, 0, 0, 0, std::cos(tilt), -std::sin(tilt), 0, std::sin(tilt), std::cos(tilt);
+  return rx * rz;
+}
 
 PngCanvas::PngCanvas(const std::string& path, int width, int height)
     : path_(path),

@@ -4,10 +4,16 @@
 #pragma once
 #include <cairo.h>
 
+#include <Eigen/Core>
 #include <memory>
 #include <string>
 
 namespace skewframe {
+
+// The fixed view of the 3D pictures (tet meshes and surfaces): world -> view
+// coordinates (x right, y up, z towards the viewer), an azimuth of -35 deg about z
+// then a tilt of -62 deg about x.
+Eigen::Matrix3d fixed_view_rotation();
 
 class PngCanvas {
  public:

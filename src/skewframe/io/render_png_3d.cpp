@@ -63,15 +63,6 @@ Rgb ramp(double deg) {
   return {c[0], c[1], c[2]};
 }
 
-// The fixed view: world -> view coordinates (x right, y up, z towards the viewer).
-Eigen::Matrix3d view_rotation() {
-  const double az = deg2rad(-35.0), tilt = deg2rad(-62.0);
-  Eigen::Matrix3d rz, rx;
-  rz << std::cos(az), -std::sin(az), 0, std::sin(az), std::cos(az), 0, 0, 0, 1;
-  rx << 1, 0, 0, 0, std::cos(tilt), -std::sin(tilt), 0, std::sin(tilt), std::cos(tilt);
-  return rx * rz;
-}
-
 // One boundary triangle as seen from the view.
 struct ViewTri {
   std::array<Vec2, 3> p;  // pixel coordinates inside a panel
@@ -95,7 +86,7 @@ struct Scene {
   double scale = 1;
   Vec2 lo{0, 0};           // view bbox corner (x min, y max) mapped to (ox, oy)
   double ox = 0, oy = 0;   // pixel offset of the drawing inside a panel
-  Eigen::Matrix3d rot = view_rotation();
+  Eigen::Matrix3d rot = fixed_view_rotation();
 
   Vec2 pixel(const Vec3& world) const {
     const Vec3 q = rot * world;

@@ -21,14 +21,6 @@
 namespace skewframe {
 namespace {
 
-Eigen::Matrix3d view_rotation() {
-  const double az = deg2rad(-35.0), tilt = deg2rad(-62.0);
-  Eigen::Matrix3d rz, rx;
-  rz << std::cos(az), -std::sin(az), 0, std::sin(az), std::cos(az), 0, 0, 0, 1;
-  rx << 1, 0, 0, 0, std::cos(tilt), -std::sin(tilt), 0, std::sin(tilt), std::cos(tilt);
-  return rx * rz;
-}
-
 // World -> pixel (x right, y down) and view depth (larger is nearer).
 struct Projection {
   Eigen::Matrix3d R;
@@ -114,7 +106,7 @@ void render_field_png_surface(const std::string& path, const FieldView2D& view, 
   SKEWFRAME_CHECK(mesh.is_surface() && view.field.size() == mesh.num_facets());
   const int nf = mesh.num_facets();
   Projection P;
-  P.R = view_rotation();
+  P.R = fixed_view_rotation();
   Vec3 lo = P.R * mesh.points[0], hi = lo;
   for (const Vec3& p : mesh.points) { lo = lo.cwiseMin(P.R * p); hi = hi.cwiseMax(P.R * p); }
   const int side = std::clamp(opt.long_side_px, 1000, 16384);
