@@ -23,18 +23,23 @@ namespace {
 // 19k tets 68 / 70 ms, 55k 232 / 151 ms. Results do not depend on it.
 constexpr long long kParallelWork = 2500000;
 
-// Sum of f(k) for k in [0, n), over 64 fixed chunks added in order: the result does not
-// depend on the number of threads.
+// Loops and sums run over kChunks fixed blocks of [0, n), statically scheduled, and
+// partial sums are added in block order, so results do not depend on the number of
+// threads. The conjugate-gradient passes use the same blocks of facets: every pass gives
+// a thread the same facets, so each thread's slice of every vector stays in its own
+// core's cache (serial vector updates between parallel kernels moved the data between
+// cores and made two threads slower than one).
+constexpr int kChunks = 64;
+inline int chunk_begin(int n, int c) { return static_cast<int>(static_cast<long long>(n) * c / kChunks); }
+
+// Sum of f(k) for k in [0, n), over the kChunks blocks added in order.
 template <class F>
 double chunked_sum(int n, bool parallel, F&& f) {
-  constexpr int kChunks = 64;
   double part[kChunks] = {};
 #pragma omp parallel for schedule(static) if (parallel)
   for (int c = 0; c < kChunks; ++c) {
-    const int lo = static_cast<int>(static_cast<long long>(n) * c / kChunks);
-    const int hi = static_cast<int>(static_cast<long long>(n) * (c + 1) / kChunks);
     double s = 0;
-    for (int k = lo; k < hi; ++k) s += f(k);
+    for (int k = chunk_begin(n, c); k < chunk_begin(n, c + 1); ++k) s += f(k);
     part[c] = s;
   }
   double s = 0;
@@ -46,13 +51,6 @@ double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, bool parallel) {
   return chunked_sum(static_cast<int>(a.size()), parallel, [&](int k) { return a[k] * b[k]; });
 }
 
-// The conjugate-gradient passes run over kCgChunks fixed blocks of facets, statically
-// scheduled: every pass gives a thread the same facets, so each thread's slice of every
-// vector stays in its own core's cache (serial vector updates between parallel kernels
-// moved the data between cores and made two threads slower than one). Partial sums are
-// added in block order, so results do not depend on the number of threads.
-constexpr int kCgChunks = 64;
-inline int chunk_begin(int n, int c) { return static_cast<int>(static_cast<long long>(n) * c / kCgChunks); }
 
 }  // namespace
 
@@ -224,19 +222,19 @@ struct GnKernels {
     const double* const fr = S.free_.data();
     const VecK bw = S.m_.band_weight;
     const bool par = S.parallel_;
-    double part_a[kCgChunks], part_b[kCgChunks];
+    double part_a[kChunks], part_b[kChunks];
     auto Jf = [&](int t) { return Eigen::Map<const MatKVf>(S.Jf_.data() + static_cast<std::size_t>(t) * K * V); };
     auto Pf = [&](int t) { return Eigen::Map<const MatVVf>(S.Pf_.data() + static_cast<std::size_t>(t) * V * V); };
     auto vec = [](double* a, int t) { return Eigen::Map<VecV>(a + static_cast<std::size_t>(t) * V); };
     auto umap = [&](int t) { return Eigen::Map<VecK>(S.u_.data() + static_cast<std::size_t>(t) * K); };
     auto sum_parts = [](const double* parts) {
       double s = 0;
-      for (int c = 0; c < kCgChunks; ++c) s += parts[c];
+      for (int c = 0; c < kChunks; ++c) s += parts[c];
       return s;
     };
     // r = -g, z = P r, r.z and g.g.
 #pragma omp parallel for schedule(static) if (par)
-    for (int c = 0; c < kCgChunks; ++c) {
+    for (int c = 0; c < kChunks; ++c) {
       double rz = 0, gg = 0;
       for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
         const VecV rt = -g.segment<V>(static_cast<Eigen::Index>(t) * V);
@@ -256,7 +254,7 @@ struct GnKernels {
     while (it < opt.cg_max_iterations) {
       // Pass 1: p = z + beta p, u = J p on the free entries.
 #pragma omp parallel for schedule(static) if (par)
-      for (int c = 0; c < kCgChunks; ++c) {
+      for (int c = 0; c < kChunks; ++c) {
         for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
           VecV pt = vec(z, t);
           if (it > 0) pt += beta * vec(p, t);
@@ -266,7 +264,7 @@ struct GnKernels {
       }
       // Pass 2: q = H p, p.q.
 #pragma omp parallel for schedule(static) if (par)
-      for (int c = 0; c < kCgChunks; ++c) {
+      for (int c = 0; c < kChunks; ++c) {
         double pq = 0;
         for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
           const VecK ut = umap(t);
@@ -294,7 +292,7 @@ struct GnKernels {
       const double alpha = rz / pq;
       // Pass 3: d += alpha p, r -= alpha q, z = P r, r.r and r.z.
 #pragma omp parallel for schedule(static) if (par)
-      for (int c = 0; c < kCgChunks; ++c) {
+      for (int c = 0; c < kChunks; ++c) {
         double rr = 0, rzc = 0;
         for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
           d.segment<V>(static_cast<Eigen::Index>(t) * V) += alpha * vec(p, t);
