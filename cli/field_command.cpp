@@ -43,7 +43,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
                                double feature_angle) {
   nlohmann::json p = {
       {"input", a.input}, {"dim", dim}, {"size", a.size.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.size)}, {"lambda", lambda},
-      {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init.empty() ? (dim == 2 ? "polyvector" : "smooth") : a.init},
+      {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init.empty() ? (dim == 3 && mbo.solver == MboSolver::Paper ? "smooth" : "polyvector") : a.init},
       {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
       {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
       {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"inner_iterations", mbo.inner_max_iterations},
@@ -121,10 +121,12 @@ int run_field_3d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::stea
   o.constraints.feature_angle_deg = a.opt.constraints.feature_angle_deg;
   o.constraints_file = a.constraints;
   o.init = a.opt.init;
-  if (a.init.empty()) o.init.kind = InitKind::Smooth;  // the 3D default start
   const MboOptions defaults = default_mbo_options_3d();
   o.mbo = a.opt.mbo;  // iteration controls from the command line
   if (a.solver.empty()) o.mbo.solver = defaults.solver;  // the 3D default
+  // The 3D default start: the PolyVector one where it is lower (pipeline_3d.h); the
+  // paper's scheme starts from the smooth orthogonal field.
+  if (a.init.empty()) o.init.kind = o.mbo.solver == MboSolver::Paper ? InitKind::Smooth : InitKind::PolyVector;
   o.mbo.tau = a.tau ? *a.tau : defaults.tau;
   o.mbo.b = a.b ? *a.b : defaults.b;
   if (a.lambda) o.lambda = *a.lambda;
@@ -255,7 +257,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
   cmd->add_option("--energy", a.energy, quad ? "Coefficients: ours | polyvector (Eqs. 7-8)" : "2D: coefficients: ours | polyvector (Eqs. 7-8)")->capture_default_str();
   cmd->add_option("--weights", a.weights, "Pair weights: uniform (Eq. 2) | geometric (edge length / centroid distance)")->capture_default_str();
   cmd->add_option("--init", a.init, quad ? "Initial field: polyvector (default: the smoothest PolyVector field holding the boundary tangents) | smooth (the smoothest orthogonal cross field) | random-orthogonal | random"
-                                         : "Initial field: polyvector (2D default: the smoothest PolyVector field holding the boundary tangents) | smooth (the smoothest orthogonal cross field; the 3D default, Ray et al. 2016) | random-orthogonal | random");
+                                         : "Initial field: polyvector (default: the smoothest PolyVector field holding the boundary directions; in 3D kept only where its energy is clearly below the smooth start's, see report.json start) | smooth (the smoothest orthogonal cross field, Ray et al. 2016 in 3D; the start of --solver paper in 3D) | random-orthogonal | random");
   cmd->add_option("--seed", a.seed, "Seed of the random initial fields")->capture_default_str();
   cmd->add_option("--feature-angle", a.opt.constraints.feature_angle_deg, "Boundary turning angle (deg) from which a vertex is a sharp corner")->capture_default_str();
   cmd->add_option("--constraints", a.constraints, quad ? "User constraints file: lines 'facet_id angle_deg [angle_deg]'"

@@ -133,10 +133,12 @@ FieldOptions3D options_3d(const Options& a) {
   o.constraints.feature_angle_deg = c.constraints.feature_angle_deg;
   o.constraints_file = c.constraints_file;
   o.init = c.init;
-  if (a.init.empty()) o.init.kind = InitKind::Smooth;  // the 3D default start
   const MboOptions defaults = default_mbo_options_3d();
   o.mbo = c.mbo;
   if (a.solver.empty()) o.mbo.solver = defaults.solver;
+  // The 3D default start: the PolyVector one where it is lower (pipeline_3d.h); the
+  // paper's scheme starts from the smooth orthogonal field.
+  if (a.init.empty()) o.init.kind = o.mbo.solver == MboSolver::Paper ? InitKind::Smooth : InitKind::PolyVector;
   o.mbo.tau = a.tau ? *a.tau : defaults.tau;
   o.mbo.b = a.b ? *a.b : defaults.b;
   if (a.lambda) o.lambda = *a.lambda;
@@ -325,7 +327,7 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
       R.timings_s["read"] = t_read;
     }, raised, input);
     R.timings_s["total"] = seconds_since(t_start);
-    nlohmann::json params = parameters_json(a, input, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg, "smooth");
+    nlohmann::json params = parameters_json(a, input, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg, o.init.kind == InitKind::Smooth ? "smooth" : "polyvector");
     add_mesh_size(params, raw.mesh_size, raw.mesh_size_rule);
     F->report = report_3d(R, params);
     warnings = size_warnings(3, R.mesh.num_facets());

@@ -59,7 +59,9 @@ TEST(CliField3D, GeoVolumeWritesEveryOutput) {
   EXPECT_EQ(j["singular_edges"]["valence3"], 0);
   EXPECT_EQ(j["singular_edges"]["valence5"], 0);
   EXPECT_EQ(j["singular_edges"]["other"], 0);
-  EXPECT_LT(j["energy"]["final"].get<double>(), 1e-6 * j["energy"]["initial"].get<double>());
+  // Against the orthogonal start's energy: the default PolyVector start is already it.
+  EXPECT_EQ(j["start"]["used"], "polyvector");
+  EXPECT_LT(j["energy"]["final"].get<double>(), 1e-8 * j["start"]["orthogonal_energy"].get<double>());
   EXPECT_NEAR(j["frames"]["min_angle_deg"].get<double>(), 63.435, 0.05);
   EXPECT_EQ(j["constraints"]["target_residual"], 0.0);  // fixed directions held exactly
   // Every boundary face's own normal is a frame direction of its tet (to round-off).

@@ -1,15 +1,17 @@
-// The 3D optimizer at its defaults (lambda 1, continuation at 0.3 lambda, smooth start,
+// The 3D optimizer at its defaults (lambda 1, continuation at 0.3 lambda, PolyVector start,
 // manifold solver):
-//  - where a constant skewed frame fits every constraint (a parallelepiped, a rhombus
-//    prism) it finds it: final energy at most 1e-6 of the initial one, the exact skew
-//    (mean smallest pairwise frame angle within 0.5 deg of the domain's), no singular
-//    edge; at two mesh sizes each;
+//  - where a constant skewed frame fits every constraint (a parallelepiped, rhombus
+//    prisms of 15 to 60 deg) it finds it: final energy at most 1e-8 of the orthogonal
+//    start's, the exact skew (smallest pairwise frame angle within 0.5 deg of the
+//    domain's), no singular edge; at several mesh sizes, one rotated and scaled;
 //  - on round parts (a cylinder, a tube, a ball), where the continuation's lower lambda
 //    lets frames collapse (MATH.md sec. 8), the result has no degenerate frame and no
 //    singular edge of a kind a hex mesh cannot have ("other").
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -29,9 +31,9 @@ FieldOptions3D defaults() {
   return o;
 }
 
-FieldResult3D run(const RawMesh& raw, const std::string& what) {
+FieldResult3D run(const RawMesh& raw, const std::string& what, const FieldOptions3D& o = defaults()) {
   const auto t0 = std::chrono::steady_clock::now();
-  FieldResult3D R = compute_field_3d(build_tet_mesh(raw), defaults());
+  FieldResult3D R = compute_field_3d(build_tet_mesh(raw), o);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("[ %s ] %d tets: E %.6g -> %.6g (ratio %.3g), stop %s, continuation %s (E %.6g at lambda %.2g), "
               "%zu + %zu iterations; frames: min %.2f mean-min %.3f deg, %d degenerate; singular edges: %d val3, "
@@ -45,11 +47,15 @@ FieldResult3D run(const RawMesh& raw, const std::string& what) {
   return R;
 }
 
+// The reference energy is the smooth orthogonal start's (as in 2D against the cross
+// field): the default PolyVector start may already be the answer.
 void expect_constant_skewed_field(const FieldResult3D& R, double expected_deg, const std::string& what) {
-  EXPECT_GT(R.mbo.initial_energy, 0.0) << what;
-  EXPECT_LE(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy)
-      << what << ": E " << R.mbo.initial_energy << " -> " << R.mbo.final_energy;
+  ASSERT_TRUE(std::isfinite(R.start.orthogonal_energy)) << what;
+  EXPECT_GT(R.start.orthogonal_energy, 0.0) << what;
+  EXPECT_LE(R.mbo.final_energy, 1e-8 * R.start.orthogonal_energy)
+      << what << ": E " << R.start.orthogonal_energy << " (orthogonal start) -> " << R.mbo.final_energy;
   EXPECT_NEAR(R.stats.mean_min_angle_deg, expected_deg, 0.5) << what;
+  EXPECT_NEAR(R.stats.min_angle_deg, expected_deg, 0.5) << what;
   EXPECT_EQ(R.singular.edges.size(), 0u) << what;
   EXPECT_EQ(R.stats.degenerate, 0) << what;
   EXPECT_LT(R.stats.max_residual, 1e-12) << what;
@@ -72,23 +78,26 @@ TEST(Optimizer3D, ShearedBoxReachesItsConstantFrameAtTwoMeshSizes) {
   }
 }
 
-TEST(Optimizer3D, RhombusPrismReachesItsConstantFrame) {
-  // A 30 deg rhombus extruded by 0.5: the side normals are 30 deg apart, the third
-  // direction is the axis; smallest angle 30.
-  const double h = 0.065;
-  const std::string what = "rhombus prism 30 deg, h " + std::to_string(h);
-  expect_constant_skewed_field(run(test::extruded_rhombus(30, h, 0.5), what), 30.0, what);
-}
-
-TEST(Optimizer3D, RhombusPrismReachesItsConstantFrameAtEveryMeshSize) {
-  // The requirement at a second size. Known open: at h = 0.09 (2,308 tets) neither the
-  // continued nor the direct final stage finds the constant field (E 2530 -> 473, 10
-  // singular edges, measured with the Gauss-Newton MBO and with the Riemannian descent);
-  // 3D needs a start that is already skewed where the constraints say so.
-  GTEST_SKIP() << "known open: the 30 deg rhombus prism at h = 0.09 ends at E = 473 with 10 singular edges";
-  const double h = 0.09;
-  const std::string what = "rhombus prism 30 deg, h " + std::to_string(h);
-  expect_constant_skewed_field(run(test::extruded_rhombus(30, h, 0.5), what), 30.0, what);
+TEST(Optimizer3D, RhombusPrismsReachTheirConstantFrameAtEveryMeshSize) {
+  // A rhombus extruded by 0.5: the side normals are A deg apart, the third direction is
+  // the axis; smallest angle A. Every vertical edge is sharp: the obtuse ones turn by A,
+  // so the feature angle is set below it (10 deg for A = 15). Sizes from 800 to 7,000
+  // tets; the 30 deg one also rotated and scaled. Before the PolyVector start, the
+  // 30 deg prism at h = 0.09 (2,308 tets) ended at E 473 with 10 singular edges.
+  struct Case {
+    double angle, h;
+    bool turned;
+  };
+  for (const Case& c : {Case{30, 0.12, false}, Case{30, 0.09, false}, Case{30, 0.065, false}, Case{30, 0.09, true},
+                        Case{15, 0.09, false}, Case{45, 0.09, false}, Case{60, 0.12, false}, Case{60, 0.08, false}}) {
+    const std::string what = "rhombus prism " + std::to_string(c.angle) + " deg, h " + std::to_string(c.h) +
+                             (c.turned ? ", rotated and scaled by 3" : "");
+    RawMesh raw = test::extruded_rhombus(c.angle, c.h, 0.5);
+    if (c.turned) raw = test::affine(raw, 3.0 * Eigen::AngleAxisd(1.1, Vec3(2, -1, 1).normalized()).toRotationMatrix());
+    FieldOptions3D o = defaults();
+    if (c.angle < 30) o.constraints.feature_angle_deg = 10;
+    expect_constant_skewed_field(run(raw, what, o), c.angle, what);
+  }
 }
 
 TEST(Optimizer3D, CylinderHasNoDegenerateFrameNorInvalidSingularEdge) {

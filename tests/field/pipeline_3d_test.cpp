@@ -66,19 +66,19 @@ TEST(Pipeline3D, ParallelepipedGivesTheConstantSkewedFrameOfItsFaceNormals) {
   const auto R = run(test::sheared_box(66.7, 0.25));
   expect_common_facts(R);
   EXPECT_EQ(R.singular.edges.size(), 0u);
-  EXPECT_LT(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy);
+  EXPECT_LT(R.mbo.final_energy, 1e-8 * R.start.orthogonal_energy);  // the orthogonal start's
   const Eigen::Matrix3d N = test::parallelepiped_normals(66.7);
   expect_frame_everywhere(R, {N.row(0).transpose(), N.row(1).transpose(), N.row(2).transpose()}, 0.05);
   EXPECT_NEAR(R.stats.mean_min_angle_deg, 66.7, 0.05);
 }
 
 TEST(Pipeline3D, ExtrudedRhombusGivesTheConstantThirtyDegreeFrame) {
-  // The direct run stalls in a local minimum with singular edges; the lambda
-  // continuation finds the constant field.
+  // From the orthogonal start the direct run stalls in a local minimum with singular
+  // edges; the PolyVector start is the constant field (optimizer_3d_test sweeps sizes).
   const auto R = run(test::extruded_rhombus(30, 0.15, 0.5));
   expect_common_facts(R);
   EXPECT_EQ(R.singular.edges.size(), 0u);
-  EXPECT_LT(R.mbo.final_energy, 1e-6 * R.mbo.initial_energy);
+  EXPECT_LT(R.mbo.final_energy, 1e-8 * R.start.orthogonal_energy);
   EXPECT_NEAR(R.stats.min_angle_deg, 30.0, 0.05);
   EXPECT_NEAR(R.stats.mean_min_angle_deg, 30.0, 0.05);
 }

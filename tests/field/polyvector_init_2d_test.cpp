@@ -257,6 +257,7 @@ TEST(PolyVectorStart2D, SeveralComponentsEachGetTheirConstantField) {
   }
 }
 
-TEST(PolyVectorStart2D, IsATwoDimensionalStart) {
-  EXPECT_THROW(init_field_3d(TetMesh{}, TetTopology{}, {}, Constraints3D{}, {InitKind::PolyVector, 1}), UsageError);
+TEST(PolyVectorStart2D, AnEmptyTetMeshGivesAnEmptyStart) {
+  // init_field_3d with InitKind::PolyVector is the 3D start (polyvector_init_3d_test).
+  EXPECT_EQ(init_field_3d(TetMesh{}, TetTopology{}, {}, Constraints3D{}, {InitKind::PolyVector, 1}).size(), 0);
 }

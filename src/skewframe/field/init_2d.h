@@ -9,7 +9,7 @@
 //    (Fig. 13, the degenerate start).
 //  - PolyVector: the smoothest PolyVector field under the constraints, already skewed
 //    where one-direction constraints ask for it (MATH.md sec. 8; polyvector_init_2d.h),
-//    with the Smooth cross field where its roots degenerate. 2D only.
+//    with the Smooth cross field where its roots degenerate (3D: polyvector_init_3d.h).
 // Fixed directions are then imposed exactly (apply_constraints_2d).
 #pragma once
 #include <cstdint>

@@ -32,6 +32,7 @@
 #include <random>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/field/polyvector_init_3d.h"
 
 namespace skewframe {
 
@@ -566,10 +567,13 @@ FrameField3D init_field_3d(const TetMesh& mesh, const TetTopology& /*topo*/,
                            const InitOptions2D& opt) {
   const int nk = mesh.num_facets();
   SKEWFRAME_CHECK(static_cast<int>(C.facets.size()) == nk);
-  if (opt.kind == InitKind::PolyVector) throw UsageError("the PolyVector start is for 2D fields only");
   FrameField3D F;
-  if (opt.kind == InitKind::Smooth) {
+  if (opt.kind == InitKind::Smooth || opt.kind == InitKind::PolyVector) {
     F = smooth_octahedral_field(nk, pairs, C);
+    if (opt.kind == InitKind::PolyVector) {
+      apply_constraints_3d(F, C);
+      return polyvector_start_3d(nk, pairs, C, F).field;
+    }
   } else {
     F.dirs.resize(nk);
     std::mt19937_64 rng(opt.seed);

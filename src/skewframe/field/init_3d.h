@@ -24,7 +24,8 @@
 //  - Random: three independent random unit directions per tet, possibly nearly flat
 //    (Fig. 13, the degenerate start).
 // Fixed directions are then imposed exactly (apply_constraints_3d). Deterministic for a
-// given seed. InitKind::PolyVector is a 2D start: UsageError here.
+// given seed. InitKind::PolyVector: the 3D PolyVector start (polyvector_init_3d.h) from
+// the smooth one; the pipeline keeps it only where its energy is lower (pipeline_3d.h).
 #pragma once
 #include <Eigen/Core>
 #include <array>

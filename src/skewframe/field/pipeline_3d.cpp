@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/field/polyvector_init_3d.h"
 #include "skewframe/core/threads.h"
 #include "skewframe/mesh/components.h"
 
@@ -157,7 +158,28 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
 
   const auto pairs = facet_pairs_3d(R.mesh, R.topo, opt.weights);
   SmoothnessEnergy3D energy(pairs, R.mesh.num_facets(), opt.lambda);
-  R.initial = init_field_3d(R.mesh, R.topo, pairs, R.constraints, opt.init);
+  R.start.requested = opt.init.kind;
+  if (opt.init.kind == InitKind::PolyVector) {
+    InitOptions2D smooth = opt.init;
+    smooth.kind = InitKind::Smooth;
+    FrameField3D orthogonal = init_field_3d(R.mesh, R.topo, pairs, R.constraints, smooth);
+    PolyVectorStart3D pv = polyvector_start_3d(R.mesh.num_facets(), pairs, R.constraints, orthogonal);
+    R.start.fallback_tets = pv.fallback_facets;
+    R.start.orthogonal_energy = energy.evaluate(pack_field_3d(orthogonal), nullptr);
+    R.start.polyvector_energy = energy.evaluate(pack_field_3d(pv.field), nullptr);
+    // Clearly lower only: by 0.1%, and not where the orthogonal start is already a zero
+    // of E_s (a box: both are exact, to round-off).
+    const double zero = 1e-12 * static_cast<double>(pairs.size());
+    const bool keep = R.start.orthogonal_energy > zero &&
+                      R.start.polyvector_energy < (1 - 1e-3) * R.start.orthogonal_energy;
+    R.start.used = keep ? InitKind::PolyVector : InitKind::Smooth;
+    R.initial = keep ? std::move(pv.field) : std::move(orthogonal);
+  } else {
+    R.initial = init_field_3d(R.mesh, R.topo, pairs, R.constraints, opt.init);
+    R.start.used = opt.init.kind;
+    if (opt.init.kind == InitKind::Smooth) R.start.orthogonal_energy = energy.evaluate(pack_field_3d(R.initial), nullptr);
+  }
+  R.start.energy = energy.evaluate(pack_field_3d(R.initial), nullptr);
   R.initial_bands = energy.bands(pack_field_3d(R.initial));
   R.timings_s["init"] = lap(t);
 

@@ -1,6 +1,7 @@
 // The 3D pipeline as one library call: topology, constraints, octahedral start, MBO
 // optimization and analysis of a tetrahedral mesh (Desobry et al. Sec. 3).
 #pragma once
+#include <limits>
 #include <map>
 #include <string>
 #include <vector>
@@ -37,7 +38,7 @@ struct FieldOptions3D {
   PairWeighting weights = PairWeighting::Uniform;
   ConstraintOptions3D constraints;
   std::string constraints_file;
-  InitOptions2D init{InitKind::Smooth, 1};  // Smooth: Ray et al. 2016 (PolyVector is 2D only)
+  InitOptions2D init{InitKind::PolyVector, 1};  // PolyVector where lower, else Smooth (Ray et al. 2016): StartInfo3D
   MboOptions mbo = default_mbo_options_3d();
   // Continuation in lambda (MATH.md sec. 7: the 3D energy has real local minima). The
   // MBO first runs at continuation * lambda, where skewing the frames costs less, then
@@ -47,11 +48,24 @@ struct FieldOptions3D {
   double continuation = 0.3;
 };
 
+// Which start the MBO ran from. A requested PolyVector start (polyvector_init_3d.h) is
+// kept only when its energy at lambda is clearly below the smooth orthogonal start's
+// (by 0.1%, and that one not already ~0): on round parts its fits fail and it is the
+// orthogonal field with seams. `used` says which.
+struct StartInfo3D {
+  InitKind requested = InitKind::Smooth, used = InitKind::Smooth;
+  int fallback_tets = 0;                                       // PolyVector tets holding the orthogonal frame
+  double energy = 0;                                           // E_s of the start used, at lambda
+  double orthogonal_energy = std::numeric_limits<double>::quiet_NaN();  // E_s of the orthogonal start (when computed)
+  double polyvector_energy = std::numeric_limits<double>::quiet_NaN();  // E_s of the PolyVector start (when computed)
+};
+
 struct FieldResult3D {
   TetMesh mesh;
   TetTopology topo;
   Constraints3D constraints;
   FrameField3D initial, field;
+  StartInfo3D start;
   MboResult mbo;  // the final stage at lambda; mbo.X is cleared (the field is in `field`)
   MboResult continuation_mbo;  // the stage at continuation * lambda (empty when disabled)
   double continuation_lambda = 0;

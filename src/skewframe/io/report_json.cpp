@@ -1,6 +1,8 @@
 // Builds the JSON report of a 2D field run.
 #include "skewframe/io/report_json.h"
 
+#include <cmath>
+
 #include <map>
 #include <string>
 #include <vector>
@@ -138,6 +140,19 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
   j["parameters"] = parameters;
   j["energy"] = energy_json(R.mbo.initial_energy, R.mbo.final_energy, R.initial_bands, R.final_bands);
   add_run(j, R.mbo, R.component_solves, R.threads, R.timings_s);
+  {
+    auto kind = [](InitKind k) {
+      return k == InitKind::PolyVector ? "polyvector" : k == InitKind::Smooth ? "smooth"
+             : k == InitKind::RandomOrthogonal ? "random-orthogonal" : "random";
+    };
+    auto num = [](double v) { return std::isfinite(v) ? json(v) : json(nullptr); };
+    j["start"] = {{"requested", kind(R.start.requested)},
+                  {"used", kind(R.start.used)},
+                  {"energy", R.start.energy},
+                  {"orthogonal_energy", num(R.start.orthogonal_energy)},
+                  {"polyvector_energy", num(R.start.polyvector_energy)},
+                  {"polyvector_fallback_tets", R.start.fallback_tets}};
+  }
   j["continuation"] = {{"lambda", R.continuation_lambda},
                        {"accepted", R.continuation_accepted},
                        {"final_stage_from_continuation_run", R.continued_stage_run},
