@@ -5,8 +5,8 @@
 //    norm is rotation-invariant), and its energy is ~0 where the orthogonal start's is not;
 //  - on a round part the fixed directions are held exactly and no frame is degenerate
 //    except where the orthogonal start's frame was kept (counted);
-//  - the pipeline keeps it only where its energy is below the orthogonal start's, and
-//    report fields say which start ran.
+//  - the pipeline computes it only where fixed directions are skewed, keeps it only
+//    where its energy is clearly below the orthogonal start's, and says which ran.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -16,6 +16,7 @@
 #include "skewframe/field/energy_3d.h"
 #include "skewframe/field/pipeline_3d.h"
 #include "skewframe/field/polyvector_init_3d.h"
+#include "skewframe/io/read_mesh.h"
 #include "support/tet_domains.h"
 
 using namespace skewframe;
@@ -120,15 +121,29 @@ TEST(PolyVectorStart3D, PipelineKeepsTheLowerStartAndSaysWhich) {
   o.mbo.threads = 1;
   o.mbo.max_iterations = 2;  // only the start is under test
   o.continuation = 0;
+  // A rhombus prism (skewed sharp edges: computed, and kept), a 10 deg cylinder sector
+  // (skewed: computed, kept or not by the rule) and a cylinder (every sharp edge at
+  // 90 deg: not computed).
+  const RawMesh sector = mesh_geo_source("SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 1, 0, 0, 1, 10 * Pi / 180};\n",
+                                        ReadOptions{0.15, 3}, "sector");
   for (const auto& [raw, what] : {std::pair{test::extruded_rhombus(30, 0.12, 0.5), "rhombus prism"},
-                                  std::pair{test::cylinder(0.5, 1.0, 0.15), "cylinder"}}) {
+                                  std::pair{sector, "sector"}, std::pair{test::cylinder(0.5, 1.0, 0.15), "cylinder"}}) {
     const FieldResult3D R = compute_field_3d(build_tet_mesh(raw), o);
     EXPECT_EQ(R.start.requested, InitKind::PolyVector) << what;
-    ASSERT_TRUE(std::isfinite(R.start.orthogonal_energy) && std::isfinite(R.start.polyvector_energy)) << what;
+    ASSERT_TRUE(std::isfinite(R.start.orthogonal_energy)) << what;
+    EXPECT_NEAR(R.mbo.initial_energy, R.start.energy, 1e-9 * (1 + R.start.energy)) << what;
+    if (std::string(what) == "cylinder") {
+      EXPECT_TRUE(R.start.polyvector_skipped);
+      EXPECT_TRUE(std::isnan(R.start.polyvector_energy));
+      EXPECT_EQ(R.start.used, InitKind::Smooth);
+      EXPECT_DOUBLE_EQ(R.start.energy, R.start.orthogonal_energy);
+      continue;
+    }
+    EXPECT_FALSE(R.start.polyvector_skipped) << what;
+    ASSERT_TRUE(std::isfinite(R.start.polyvector_energy)) << what;
     const bool pv = R.start.polyvector_energy < (1 - 1e-3) * R.start.orthogonal_energy;
     EXPECT_EQ(R.start.used, pv ? InitKind::PolyVector : InitKind::Smooth) << what;
-    EXPECT_DOUBLE_EQ(R.start.energy, std::min(R.start.polyvector_energy, R.start.orthogonal_energy)) << what;
-    EXPECT_NEAR(R.mbo.initial_energy, R.start.energy, 1e-9 * (1 + R.start.energy)) << what;
+    EXPECT_DOUBLE_EQ(R.start.energy, pv ? R.start.polyvector_energy : R.start.orthogonal_energy) << what;
     if (std::string(what) == "rhombus prism") EXPECT_EQ(R.start.used, InitKind::PolyVector);
   }
 }

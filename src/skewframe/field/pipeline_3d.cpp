@@ -159,7 +159,22 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   const auto pairs = facet_pairs_3d(R.mesh, R.topo, opt.weights);
   SmoothnessEnergy3D energy(pairs, R.mesh.num_facets(), opt.lambda);
   R.start.requested = opt.init.kind;
-  if (opt.init.kind == InitKind::PolyVector) {
+  // The PolyVector start can only win where the fixed directions ask for skew: some tet
+  // holds two of them further than 5 deg from perpendicular (sharp edges of a wedge or a
+  // rhombus prism, skewed user constraints). Elsewhere it is not computed.
+  bool skewed = false;
+  for (const FacetConstraint3D& c : R.constraints.facets)
+    for (int i = 0; i < c.count && !skewed; ++i)
+      for (int j = i + 1; j < c.count && !skewed; ++j)
+        skewed = std::abs(c.dir[i].normalized().dot(c.dir[j].normalized())) > std::sin(deg2rad(5.0));
+  if (opt.init.kind == InitKind::PolyVector && !skewed) {
+    R.start.polyvector_skipped = true;
+    InitOptions2D smooth = opt.init;
+    smooth.kind = InitKind::Smooth;
+    R.initial = init_field_3d(R.mesh, R.topo, pairs, R.constraints, smooth);
+    R.start.used = InitKind::Smooth;
+    R.start.orthogonal_energy = energy.evaluate(pack_field_3d(R.initial), nullptr);
+  } else if (opt.init.kind == InitKind::PolyVector) {
     InitOptions2D smooth = opt.init;
     smooth.kind = InitKind::Smooth;
     FrameField3D orthogonal = init_field_3d(R.mesh, R.topo, pairs, R.constraints, smooth);

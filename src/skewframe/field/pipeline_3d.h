@@ -51,9 +51,12 @@ struct FieldOptions3D {
 // Which start the MBO ran from. A requested PolyVector start (polyvector_init_3d.h) is
 // kept only when its energy at lambda is clearly below the smooth orthogonal start's
 // (by 0.1%, and that one not already ~0): on round parts its fits fail and it is the
-// orthogonal field with seams. `used` says which.
+// orthogonal field with seams. `used` says which. It is not computed at all
+// (polyvector_skipped) when no tet holds two fixed directions more than 5 deg from
+// perpendicular: then nothing asks for skew and the orthogonal start fits.
 struct StartInfo3D {
   InitKind requested = InitKind::Smooth, used = InitKind::Smooth;
+  bool polyvector_skipped = false;
   int fallback_tets = 0;                                       // PolyVector tets holding the orthogonal frame
   double energy = 0;                                           // E_s of the start used, at lambda
   double orthogonal_energy = std::numeric_limits<double>::quiet_NaN();  // E_s of the orthogonal start (when computed)

@@ -151,7 +151,10 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
                   {"energy", R.start.energy},
                   {"orthogonal_energy", num(R.start.orthogonal_energy)},
                   {"polyvector_energy", num(R.start.polyvector_energy)},
-                  {"polyvector_fallback_tets", R.start.fallback_tets}};
+                  {"polyvector_fallback_tets", R.start.fallback_tets},
+                  {"polyvector_skipped", R.start.polyvector_skipped
+                                             ? json("no tet holds two fixed directions more than 5 deg from perpendicular")
+                                             : json(nullptr)}};
   }
   j["continuation"] = {{"lambda", R.continuation_lambda},
                        {"accepted", R.continuation_accepted},
