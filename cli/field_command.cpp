@@ -235,7 +235,7 @@ void add_trace(nlohmann::json& report, const FieldArgs& a, const Warnings& w) {
 void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
   const bool quad = set == OptionSet::Quad;
   if (set != OptionSet::Batch) {
-    cmd->add_option("input", a.input, quad ? "Planar triangle mesh (.msh .mesh .obj .off .vtk) or a 2D model gmsh meshes (.geo; .step .stp .brep .iges)"
+    cmd->add_option("input", a.input, quad ? "Triangle mesh, planar or a curved surface (.msh .mesh .obj .off .vtk .stl), or a model gmsh meshes (.geo; .step .stp .brep .iges; with volumes: --surface)"
                                            : "Triangle or tet mesh (.msh .mesh .obj .off .vtk) or a model gmsh meshes (.geo; .step .stp .brep .iges)")->required();
     cmd->add_option("-o,--output", a.output, "Output folder, replaced whole by the results (a non-empty folder without report.json needs --force)")->capture_default_str();
     cmd->add_flag("--force", a.force, "Replace the output folder even when it does not look like a skewframe result (no report.json)");
@@ -244,6 +244,9 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
   if (!quad) {
     cmd->add_flag("--surface", a.surface,
                   "The 2D field on the boundary surface of a model (.geo, STEP, ...: gmsh meshes its surfaces, the CAD curves are feature curves), or on the triangles of a mesh with tets");
+  } else {
+    cmd->add_flag("--surface", a.surface,
+                  "Quad-mesh the boundary surface of a model (.geo, STEP, ...: gmsh meshes its surfaces, the CAD curves are feature curves), or the triangles of a mesh with tets");
   }
   cmd->add_option("--size", a.size, "Target edge length when meshing a model: a length, or P% of the bounding box diagonal (default: the .geo file's own sizes; for STEP/BREP/IGES 2.5% of the diagonal, refined to two edges on the shortest curve, within 5000 to 60000 elements)");
   cmd->add_option("--lambda", a.lambda, quad ? "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5)"

@@ -64,18 +64,18 @@ int run_quad(QuadArgs q) {
   set_save_on_interrupt(a.save_on_interrupt);
   announce_read(a.input, a.quiet);
   RawMesh raw = read_mesh(a.input, ro);
-  const char* volume = "quad meshes planar 2D domains, and this is a volume: for a volume use `skewframe field` (its 3D frame field)";
-  if (!raw.tets.empty()) throw InputError(a.input + ": the mesh has tetrahedra: " + volume);
+  const char* volume = "quad meshes triangle surfaces, and this is a volume: --surface quad-meshes its boundary surface";
+  if (!raw.tets.empty() && !a.surface) throw InputError(a.input + ": the mesh has tetrahedra: " + volume);
+  raw.tets.clear();
   TriMesh2D mesh = build_tri_mesh(raw);
-  if (mesh.is_surface()) {
-    // A model with volumes meshes to its closed boundary surface: it is a volume.
+  if (mesh.is_surface() && !a.surface) {
+    // A model with volumes meshes to its closed boundary surface: without --surface it
+    // is taken for what it is, a volume.
     std::string ext = fs::path(a.input).extension().string();
     for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     const bool model = ext == ".geo" || ext == ".step" || ext == ".stp" || ext == ".brep" || ext == ".iges" || ext == ".igs";
     if (model && build_tri_topology(mesh).boundary_edges.empty())
       throw InputError(a.input + ": its triangles form a closed surface (the boundary of a solid?): " + volume);
-    throw UsageError(a.input + ": the triangles form a curved surface; quad meshing of curved surfaces is not "
-                     "supported yet (`skewframe field` computes the surface's frame field)");
   }
   raw = RawMesh();
   const double t_read = seconds_since(t_start);
@@ -108,6 +108,7 @@ int run_quad(QuadArgs q) {
 
   QuadOptions2D qo;
   qo.edge_length = q.edge_length;
+  qo.feature_edges = R.constraints.feature_edges;
   const QuadResult2D Q = quad_mesh_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo);
   const auto& qq = Q.quality;
   if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) {
@@ -145,13 +146,14 @@ int run_quad(QuadArgs q) {
     nlohmann::json p = {{"input", a.input}, {"lambda", o.lambda}, {"tau", o.mbo.tau}, {"boundary_weight", o.mbo.b},
                         {"feature_angle_deg", o.constraints.feature_angle_deg}, {"c4", a.c4}, {"energy", a.energy},
                         {"weights", a.weights}, {"init", a.init.empty() ? "polyvector" : a.init}, {"seed", a.seed},
-                        {"solver", solver_name(o.mbo.solver)}};
+                        {"solver", solver_name(o.mbo.solver)}, {"surface", a.surface}};
     report = report_2d(R, p);
   } else {
     report["timings_s"] = R.timings_s;
   }
   report["parameters"]["edge_length"] = q.edge_length > 0 ? nlohmann::json(q.edge_length) : nlohmann::json(nullptr);
   report["quad"] = quad_report_json(Q, R.mesh.total_area());
+  report["quad"]["surface"] = R.mesh.is_surface();
   add_trace(report, a, w);
   {
     std::ofstream js = open_output_file(out.path("report.json"));

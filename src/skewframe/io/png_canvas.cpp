@@ -1,5 +1,6 @@
 #include "skewframe/io/png_canvas.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +26,32 @@ Eigen::Matrix3d fixed_view_rotation() {
   rz << std::cos(az), -std::sin(az), 0, std::sin(az), std::cos(az), 0, 0, 0, 1;
   rx << 1, 0, 0, 0, std::cos(tilt), -std::sin(tilt), 0, std::sin(tilt), std::cos(tilt);
   return rx * rz;
+}
+
+DepthGrid::DepthGrid(int w, int h, int cell)
+    : w_((w + cell - 1) / cell), h_((h + cell - 1) / cell), cell_(cell), z_(static_cast<std::size_t>(w_) * h_, -1e300) {}
+
+void DepthGrid::add(const std::array<Vec2, 3>& p, const std::array<double, 3>& z) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Vec2& q : p) { x0 = std::min(x0, q.x()); x1 = std::max(x1, q.x()); y0 = std::min(y0, q.y()); y1 = std::max(y1, q.y()); }
+  const double det = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
+  if (std::abs(det) < 1e-12) return;
+  for (int cy = std::max(0, int(y0 / cell_)); cy <= std::min(h_ - 1, int(y1 / cell_)); ++cy)
+    for (int cx = std::max(0, int(x0 / cell_)); cx <= std::min(w_ - 1, int(x1 / cell_)); ++cx) {
+      const Vec2 c((cx + 0.5) * cell_, (cy + 0.5) * cell_);
+      const Vec2 d = c - p[0];
+      const double b1 = (d.x() * (p[2] - p[0]).y() - d.y() * (p[2] - p[0]).x()) / det;
+      const double b2 = ((p[1] - p[0]).x() * d.y() - (p[1] - p[0]).y() * d.x()) / det;
+      if (b1 < -0.05 || b2 < -0.05 || b1 + b2 > 1.05) continue;
+      double& zz = z_[static_cast<std::size_t>(cy) * w_ + cx];
+      zz = std::max(zz, (1 - b1 - b2) * z[0] + b1 * z[1] + b2 * z[2]);
+    }
+}
+
+bool DepthGrid::visible(const Vec2& p, double z, double tol) const {
+  const int cx = int(p.x() / cell_), cy = int(p.y() / cell_);
+  if (cx < 0 || cy < 0 || cx >= w_ || cy >= h_) return false;
+  return z >= z_[static_cast<std::size_t>(cy) * w_ + cx] - tol;
 }
 
 PngCanvas::PngCanvas(const std::string& path, int width, int height)

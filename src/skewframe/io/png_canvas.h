@@ -5,8 +5,10 @@
 #include <cairo.h>
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace skewframe {
 
@@ -14,6 +16,30 @@ namespace skewframe {
 // coordinates (x right, y up, z towards the viewer), an azimuth of -35 deg about z
 // then a tilt of -62 deg about x.
 Eigen::Matrix3d fixed_view_rotation();
+
+// World -> pixel (x right, y down) and view depth (larger is nearer) of the fixed view.
+struct ViewProjection {
+  Eigen::Matrix3d R;
+  double scale = 1, ox = 0, oy = 0;
+  Eigen::Vector2d px(const Eigen::Vector3d& p) const {
+    const Eigen::Vector3d q = R * p;
+    return {ox + scale * q.x(), oy - scale * q.y()};
+  }
+  double depth(const Eigen::Vector3d& p) const { return (R * p).z(); }
+};
+
+// A coarse depth buffer: per pixel cell, the nearest depth of the triangles covering it.
+class DepthGrid {
+ public:
+  DepthGrid(int w, int h, int cell);
+  void add(const std::array<Eigen::Vector2d, 3>& p, const std::array<double, 3>& z);
+  // True when a point at pixel p and depth z is not behind the surface by more than tol.
+  bool visible(const Eigen::Vector2d& p, double z, double tol) const;
+
+ private:
+  int w_, h_, cell_;
+  std::vector<double> z_;
+};
 
 class PngCanvas {
  public:

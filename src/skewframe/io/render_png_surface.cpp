@@ -19,53 +19,6 @@
 #include "skewframe/io/png_canvas.h"
 
 namespace skewframe {
-namespace {
-
-// World -> pixel (x right, y down) and view depth (larger is nearer).
-struct Projection {
-  Eigen::Matrix3d R;
-  double scale = 1, ox = 0, oy = 0;
-  Vec2 px(const Vec3& p) const {
-    const Vec3 q = R * p;
-    return {ox + scale * q.x(), oy - scale * q.y()};
-  }
-  double depth(const Vec3& p) const { return (R * p).z(); }
-};
-
-// A coarse depth buffer: per pixel cell, the nearest depth of the triangles covering it.
-class DepthGrid {
- public:
-  DepthGrid(int w, int h, int cell) : w_((w + cell - 1) / cell), h_((h + cell - 1) / cell), cell_(cell),
-                                      z_(static_cast<std::size_t>(w_) * h_, -1e300) {}
-  void add(const std::array<Vec2, 3>& p, const std::array<double, 3>& z) {
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-    for (const Vec2& q : p) { x0 = std::min(x0, q.x()); x1 = std::max(x1, q.x()); y0 = std::min(y0, q.y()); y1 = std::max(y1, q.y()); }
-    const double det = (p[1] - p[0]).x() * (p[2] - p[0]).y() - (p[1] - p[0]).y() * (p[2] - p[0]).x();
-    if (std::abs(det) < 1e-12) return;
-    for (int cy = std::max(0, int(y0 / cell_)); cy <= std::min(h_ - 1, int(y1 / cell_)); ++cy)
-      for (int cx = std::max(0, int(x0 / cell_)); cx <= std::min(w_ - 1, int(x1 / cell_)); ++cx) {
-        const Vec2 c((cx + 0.5) * cell_, (cy + 0.5) * cell_);
-        const Vec2 d = c - p[0];
-        const double b1 = (d.x() * (p[2] - p[0]).y() - d.y() * (p[2] - p[0]).x()) / det;
-        const double b2 = ((p[1] - p[0]).x() * d.y() - (p[1] - p[0]).y() * d.x()) / det;
-        if (b1 < -0.05 || b2 < -0.05 || b1 + b2 > 1.05) continue;
-        double& zz = z_[static_cast<std::size_t>(cy) * w_ + cx];
-        zz = std::max(zz, (1 - b1 - b2) * z[0] + b1 * z[1] + b2 * z[2]);
-      }
-  }
-  // True when a point at pixel p and depth z is not behind the surface by more than tol.
-  bool visible(const Vec2& p, double z, double tol) const {
-    const int cx = int(p.x() / cell_), cy = int(p.y() / cell_);
-    if (cx < 0 || cy < 0 || cx >= w_ || cy >= h_) return false;
-    return z >= z_[static_cast<std::size_t>(cy) * w_ + cx] - tol;
-  }
-
- private:
-  int w_, h_, cell_;
-  std::vector<double> z_;
-};
-
-}  // namespace
 
 std::vector<int> render_cross_facets_surface(const TriMesh2D& mesh, int max_crosses) {
   // On a cubic grid over the bounding box, sized so that about max_crosses cells hold
@@ -105,7 +58,7 @@ void render_field_png_surface(const std::string& path, const FieldView2D& view, 
   const TriMesh2D& mesh = view.mesh;
   SKEWFRAME_CHECK(mesh.is_surface() && view.field.size() == mesh.num_facets());
   const int nf = mesh.num_facets();
-  Projection P;
+  ViewProjection P;
   P.R = fixed_view_rotation();
   Vec3 lo = P.R * mesh.points[0], hi = lo;
   for (const Vec3& p : mesh.points) { lo = lo.cwiseMin(P.R * p); hi = hi.cwiseMax(P.R * p); }

@@ -29,18 +29,15 @@ std::vector<char> quad_boundary_vertices(const QuadMesh2D& Q) {
 }
 
 namespace {
-double quad_sj(const QuadMesh2D& Q, int i) {
-  const auto& q = Q.quads[i];
-  return scaled_jacobian(Q.vertices[q[0]], Q.vertices[q[1]], Q.vertices[q[2]], Q.vertices[q[3]]);
-}
+double quad_sj(const QuadMesh2D& Q, int i) { return quad_scaled_jacobian(Q, i); }
 }  // namespace
 
 void write_quad_obj(const std::string& path, const QuadMesh2D& Q) {
   std::ofstream out = open_output_file(path);
   out.precision(17);
   out << "# skewframe quad mesh: " << Q.num_vertices() << " vertices, " << Q.num_quads() << " quads\n";
-  for (const Vec2& p : Q.vertices) {
-    const Vec3 x = Q.plane.to3d(p);
+  for (int i = 0; i < Q.num_vertices(); ++i) {
+    const Vec3 x = Q.point3d(i);
     out << "v " << x.x() << ' ' << x.y() << ' ' << x.z() << '\n';
   }
   for (const auto& q : Q.quads) out << "f " << q[0] + 1 << ' ' << q[1] + 1 << ' ' << q[2] + 1 << ' ' << q[3] + 1 << '\n';
@@ -51,8 +48,8 @@ void write_quad_msh(const std::string& path, const QuadMesh2D& Q) {
   detail::MshField msh;
   msh.dim = 2;
   msh.element_type = 3;  // 4-node quadrangle
-  for (const Vec2& p : Q.vertices) {
-    const Vec3 x = Q.plane.to3d(p);
+  for (int i = 0; i < Q.num_vertices(); ++i) {
+    const Vec3 x = Q.point3d(i);
     msh.coords.insert(msh.coords.end(), {x.x(), x.y(), x.z()});
   }
   for (const auto& q : Q.quads)
@@ -73,7 +70,7 @@ void write_quad_vtu(const std::string& path, const QuadMesh2D& Q, VtkEncoding en
   doc.add(scalars(Type::UInt8, "boundary", nv, [&](int i) { return int(bnd[i]); }));
   doc.section("CellData");
   doc.add(scalars(Type::Float64, "scaled_jacobian", nq, [&](int i) { return quad_sj(Q, i); }));
-  add_points(doc, nv, [&](int i) { return Q.plane.to3d(Q.vertices[i]); });
+  add_points(doc, nv, [&](int i) { return Q.point3d(i); });
   add_cells(doc, nq, 4, kQuad, [&](int c, int k) { return Q.quads[c][k]; });
   doc.write(path, encoding);
 }

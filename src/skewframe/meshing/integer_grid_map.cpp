@@ -72,6 +72,14 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
       throw NumericalError("triangle " + std::to_string(t) + " has a degenerate frame (parallel directions): no quad mesh can follow it");
     }
   }
+  // On a curved surface each frame is in its own triangle's tangent basis: the frame of
+  // the neighbour o is compared with t's after transport across their shared edge by the
+  // connection angle (a direction at angle x in o's basis is at x - theta in t's).
+  auto transported = [&](int t, int o, int e) -> Mat2 {
+    if (!mesh.is_surface()) return F[o];
+    const double th = mesh.connection_angle(t, o, topo.edges[e][0], topo.edges[e][1]);
+    return Eigen::Rotation2Dd(-th).toRotationMatrix() * F[o];
+  };
   std::vector<char> tree_edge(ne, 0), visited(nf, 0);
   for (int root = 0; root < nf; ++root) {
     if (visited[root]) continue;
@@ -87,7 +95,7 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
         if (o < 0 || visited[o]) continue;
         visited[o] = 1;
         tree_edge[e] = 1;
-        F[o] = F[o] * quarter_turn(best_rotation(F[t], F[o]));
+        F[o] = F[o] * quarter_turn(best_rotation(F[t], transported(t, o, e)));
         q.push(o);
       }
     }
@@ -97,7 +105,7 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   G.edge_rotation.assign(ne, 0);
   for (int e : topo.pairs) {
     const int t0 = topo.edge_tris[e][0], t1 = topo.edge_tris[e][1];
-    G.edge_rotation[e] = tree_edge[e] ? 0 : best_rotation(F[t0], F[t1]);
+    G.edge_rotation[e] = tree_edge[e] ? 0 : best_rotation(F[t0], transported(t0, t1, e));
   }
 
   // 2. Holonomy around interior vertices: walk the ring, sum the signed rotations.
@@ -183,9 +191,9 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   Eigen::VectorXd b = Eigen::VectorXd::Zero(4 * nf);
   for (int t = 0; t < nf; ++t) {
     const auto& f = mesh.triangles[t];
-    Mat2 E;
-    E.col(0) = mesh.vertices[f[1]] - mesh.vertices[f[0]];
-    E.col(1) = mesh.vertices[f[2]] - mesh.vertices[f[0]];
+    Mat2 E;  // the triangle's edges in its tangent basis
+    E.col(0) = mesh.tangent(t, f[0], f[1]);
+    E.col(1) = mesh.tangent(t, f[0], f[2]);
     Eigen::Matrix<double, 3, 2> S;
     S << -1, -1, 1, 0, 0, 1;
     const Eigen::Matrix<double, 3, 2> B = S * E.inverse();
@@ -235,12 +243,28 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     int k = 0;
     while (topo.tri_edges[t][k] != e) ++k;
     const int pa = f[k], pb = f[(k + 1) % 3];
-    const Vec2 Jd = F[t].inverse() * (mesh.vertices[pb] - mesh.vertices[pa]);
+    const Vec2 Jd = F[t].inverse() * mesh.tangent(t, pa, pb);
     const int c = std::abs(Jd[0]) < std::abs(Jd[1]) ? 0 : 1;
     G.boundary_coordinate[e] = c;
     rows.push_back({{{var(t, pb, c), 1.0}, {var(t, pa, c), -1.0}}, 0.0});
     candidates.push_back(var(t, pa, c));
     group[var(t, pa, c)] = std::min(group[var(t, pa, c)], 2);
+  }
+  // Feature curves constrain like boundaries, on both sides (the two sides are different
+  // wedges where the curve is a cut): the coordinate that does not run along the edge is
+  // constant on it and integer.
+  for (int e : opt.feature_edges) {
+    if (e < 0 || e >= ne || topo.is_boundary_edge(e)) continue;
+    for (int side = 0; side < 2; ++side) {
+      const int t = topo.edge_tris[e][side];
+      const int pa = topo.edges[e][0], pb = topo.edges[e][1];
+      const Vec2 Jd = F[t].inverse() * mesh.tangent(t, pa, pb);
+      const int c = std::abs(Jd[0]) < std::abs(Jd[1]) ? 0 : 1;
+      if (side == 0) G.boundary_coordinate[e] = c;
+      rows.push_back({{{var(t, pb, c), 1.0}, {var(t, pa, c), -1.0}}, 0.0});
+      candidates.push_back(var(t, pa, c));
+      group[var(t, pa, c)] = std::min(group[var(t, pa, c)], 2);
+    }
   }
   auto add_vertex_candidates = [&](int p, int g) {
     if (p < 0 || p >= nv || topo.vertex_tris[p].empty()) return;

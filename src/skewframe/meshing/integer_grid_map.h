@@ -1,4 +1,5 @@
-// Integer-grid map of a planar triangle mesh guided by a non-orthogonal frame field:
+// Integer-grid map of a planar triangle mesh or a curved triangle surface guided by a
+// non-orthogonal frame field:
 // a seamless parametrization g = (s, t) whose integer iso-lines are the edges of a quad
 // mesh aligned with the frames. The method is mixed-integer quadrangulation (Bommes,
 // Zimmer, Kobbelt, "Mixed-Integer Quadrangulation", SIGGRAPH 2009, Sec. 3-4) and the
@@ -7,14 +8,22 @@
 //  - per triangle the frame (u, v) are the quad EDGE directions, so the target Jacobian
 //    is J_t = [u v]^{-1} / H: its rows, the parametric gradients grad s and grad t, are
 //    the dual basis of (u, v) scaled by 1/H (MATH.md sec. 1, Desobry et al. Sec. 1);
+//  - on a curved surface every triangle works in its own tangent basis (TriMesh2D): its
+//    edges, frame and target Jacobian are 2D in that basis, and frames are matched across
+//    an edge after transport by the connection angle (MATH.md sec. 9), which is exactly
+//    the comparison after unfolding the two triangles into a common plane;
 //  - frames are combed along a dual spanning tree; across the remaining edges the
 //    transition is g_1 = R^k g_0 + T, R the quarter turn of the grid, k from the frame
 //    matching (Eq. 2 of MIQ), T an integer translation;
 //  - the cut graph is the primal edges not crossed by the tree, pruned of dangling
-//    branches (MIQ Sec. 4.1); singular vertices are those whose holonomy is not zero;
+//    branches (MIQ Sec. 4.1): it runs through the singularities and, on a surface of
+//    genus g, around its 2g handle loops; singular vertices are those whose holonomy
+//    (sum of the k around them) is not 0 mod 4, which on a surface includes the cones
+//    of large angle defect (the corners of a cube);
 //  - energy: sum_t area_t |grad g_t - J_t|_F^2 (MIQ Eq. 3 with the skewed target);
 //  - constraints: seamless transitions on cut edges, boundary edges on iso-lines of the
-//    coordinate that does not run along them, integer translations, singular vertices
+//    coordinate that does not run along them (feature curves of a surface likewise, on
+//    both sides), integer translations, singular vertices
 //    (interior ones by holonomy, boundary ones by the field's boundary term,
 //    analysis/singularities_2d.h) and sharp corners integer in both coordinates;
 //  - greedy rounding (MIQ Sec. 3.2): solve, fix the integer variable closest to an
@@ -37,6 +46,7 @@ namespace skewframe {
 struct GridMapOptions2D {
   double edge_length = 0;           // H > 0: the quad edge length (parametric unit)
   std::vector<int> corner_vertices; // sharp corners: integer in both coordinates
+  std::vector<int> feature_edges;   // interior feature edges (surfaces): on integer iso-lines
   double penalty = 1e8;             // W relative to the mean diagonal of H
   int multiplier_iterations = 6;    // augmented-Lagrangian updates per solve
 };
@@ -49,7 +59,7 @@ struct GridMap2D {
   std::vector<int> singular_vertices;    // holonomy != 0
   std::vector<int> boundary_singular_vertices;  // non-corner boundary vertices with a non-zero
                                                // boundary term (analysis/singularities_2d.h)
-  std::vector<int> boundary_coordinate;  // #E: coordinate constant along a boundary edge, -1 interior
+  std::vector<int> boundary_coordinate;  // #E: coordinate constant along a boundary or feature edge, -1 else
   int integer_variables = 0;             // rounded by the greedy loop
   int rounding_steps = 0;
   int flipped_triangles = 0;             // det of the parametric triangle <= 0

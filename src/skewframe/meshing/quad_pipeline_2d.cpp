@@ -17,7 +17,8 @@ double seconds_since(std::chrono::steady_clock::time_point t) {
 
 double mean_edge_length_2d(const TriMesh2D& mesh, const TriTopology& topo) {
   double s = 0;
-  for (const auto& e : topo.edges) s += (mesh.vertices[e[0]] - mesh.vertices[e[1]]).norm();
+  for (const auto& e : topo.edges)
+    s += mesh.is_surface() ? (mesh.points[e[0]] - mesh.points[e[1]]).norm() : (mesh.vertices[e[0]] - mesh.vertices[e[1]]).norm();
   return topo.edges.empty() ? 0 : s / topo.edges.size();
 }
 
@@ -31,16 +32,20 @@ QuadResult2D attempt(const TriMesh2D& mesh, const TriTopology& topo, const Frame
   GridMapOptions2D go;
   go.edge_length = H;
   go.corner_vertices = corners;
+  go.feature_edges = opt.feature_edges;
   R.map = integer_grid_map_2d(mesh, topo, field, go);
   R.timings_s["parametrization"] = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   R.extraction = extract_quads_2d(mesh, topo, R.map, H);
-  if (opt.smooth) R.smoothing_moves = smooth_quads_2d(R.extraction.mesh);
+  // Smoothing moves vertices in the plane: on a surface they stay on the iso-lines.
+  if (opt.smooth && !mesh.is_surface()) R.smoothing_moves = smooth_quads_2d(R.extraction.mesh);
   R.timings_s["extraction"] = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   R.quality = measure_quads_2d(R.extraction.mesh, mesh, topo, corners, &field);
   double s = 0;
-  for (const auto& e : R.extraction.edges) s += (R.extraction.mesh.vertices[e[0]] - R.extraction.mesh.vertices[e[1]]).norm();
+  const QuadMesh2D& M = R.extraction.mesh;
+  for (const auto& e : R.extraction.edges)
+    s += M.is_surface() ? (M.points[e[0]] - M.points[e[1]]).norm() : (M.vertices[e[0]] - M.vertices[e[1]]).norm();
   R.mean_edge_length = R.extraction.edges.empty() ? 0 : s / R.extraction.edges.size();
   R.timings_s["quality"] = seconds_since(t0);
   return R;

@@ -1,4 +1,4 @@
-// The 2D quad meshing pipeline as one library call: integer-grid map of the frame field
+// The 2D quad meshing pipeline, for planar domains and curved surfaces, as one library call: integer-grid map of the frame field
 // (integer_grid_map.h), extraction of its integer iso-lines (extract_quads.h), local
 // smoothing next to poor quads (smooth_quads.h) and the
 // quality measures (quad_quality.h). The CLI (`skewframe quad`) fills the options, calls
@@ -18,7 +18,8 @@ namespace skewframe {
 struct QuadOptions2D {
   // Target quad edge length H; <= 0: 3 x the mean edge length of the triangle mesh.
   double edge_length = 0;
-  bool smooth = true;  // smart Laplacian smoothing next to poor quads (smooth_quads.h)
+  bool smooth = true;  // smart Laplacian smoothing next to poor quads (smooth_quads.h; planar only)
+  std::vector<int> feature_edges;  // surfaces: interior feature edges, on integer iso-lines
   // When a mesh is not all-quad or has a quad of scaled Jacobian below
   // min_scaled_jacobian, retry with H scaled by 0.95, 1.05, 0.9, 1.1, ... (at most
   // `attempts` runs in all) and keep the best.

@@ -1,6 +1,10 @@
-// Quality of a planar quad mesh, measured the same way for our meshes and for gmsh's
-// (bench/quad): element validity, vertex irregularity, conformity to the domain and
-// alignment with a frame field.
+// Quality of a quad mesh of a planar domain or a curved surface, measured the same way
+// for our meshes and for gmsh's (bench/quad): element validity, vertex irregularity,
+// conformity to the domain and alignment with a frame field. On a surface every measure
+// is taken in 3D: corners' cross products along the quad's normal (quad_normal: its
+// vector area's direction, signed by the surface normals under it), distances in space,
+// the area as the sum of the quads' vector area magnitudes (negative when flipped), and the field's frame of the triangle under the vertex nearer an edge's
+// midpoint, the edge projected onto it.
 //  - scaled Jacobian of a quad: the smallest, over its four corners, of
 //    cross(e_next, e_prev) / (|e_next| |e_prev|) (Knupp, "Achieving finite element mesh
 //    quality via optimization of the Jacobian matrix norm", 2000): 1 for a rectangle,
@@ -41,6 +45,16 @@ struct QuadQuality2D {
 
 // Scaled Jacobian of one quad (see above).
 double scaled_jacobian(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d);
+// The same for a quad in 3D, cross products measured along the unit normal n (its
+// direction is what counts: n need not be unit).
+double scaled_jacobian(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d, const Vec3& n);
+// The unit normal of quad i: the plane's; on a surface the direction of its vector area
+// (c - a) x (d - b), turned to the side of the surface normals under its corners. A quad
+// flipped against the surface has corners turning clockwise about it.
+Vec3 quad_normal(const QuadMesh2D& quads, int i);
+// Quad i of a mesh, its corners' cross products along quad_normal (so a quad flipped
+// against the surface normal has a negative value).
+double quad_scaled_jacobian(const QuadMesh2D& quads, int i);
 
 // `corners`: vertex ids of the domain's sharp corners; `field` may be null.
 QuadQuality2D measure_quads_2d(const QuadMesh2D& quads, const TriMesh2D& domain,

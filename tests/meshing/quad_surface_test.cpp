@@ -1,0 +1,110 @@
+// Quad meshes of curved surfaces (integer-grid map in the triangles' tangent bases,
+// extraction ordered in the tangent planes): a torus and a parallelogram bent onto a
+// cylinder are regular grids, the sphere's field with eight +1/4 singularities gives
+// eight valence-3 vertices, the cube's surface has its corners as valence-3 vertices and
+// its edges as quad edges. Every mesh is checked for validity (no quad flipped against
+// the surface normal, scaled Jacobian > 0), its area (within 1% of the triangulated
+// surface's) and its topology (V - E + F of the quad mesh is the surface's chi).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <set>
+
+#include "skewframe/field/pipeline_2d.h"
+#include "skewframe/meshing/quad_pipeline_2d.h"
+#include "support/surface_meshes.h"
+
+using namespace skewframe;
+using namespace skewframe::test;
+
+namespace {
+
+struct SurfaceQuadRun {
+  FieldResult2D field;
+  QuadResult2D quad;
+};
+
+SurfaceQuadRun run(const RawMesh& raw, const FieldOptions2D& fo, double H = 0) {
+  SurfaceQuadRun r{compute_field_2d(build_tri_mesh(raw), fo), {}};
+  EXPECT_TRUE(r.field.mesh.is_surface());
+  QuadOptions2D qo;
+  qo.edge_length = H;
+  qo.feature_edges = r.field.constraints.feature_edges;
+  r.quad = quad_mesh_2d(r.field.mesh, r.field.topo, r.field.field, r.field.constraints.corner_vertices, qo);
+  const auto& q = r.quad.quality;
+  std::printf("quads %d vertices %d irregular interior %d boundary %d sj min %.3f mean %.3f flipped %d non-quad %d "
+              "singular %zu field singularities %zu area %.6f of %.6f H %.3f attempts %d\n",
+              q.quads, q.vertices, q.irregular_interior, q.irregular_boundary, q.sj_min, q.sj_mean,
+              r.quad.map.flipped_triangles, r.quad.extraction.non_quad_faces, r.quad.map.singular_vertices.size(),
+              r.field.singularities.size(), q.area, r.field.mesh.total_area(), r.quad.edge_length, r.quad.attempts);
+  return r;
+}
+
+// Valid, area within 1%, every vertex on the surface's side (normals unit), and the quad
+// mesh's Euler characteristic is the surface's.
+void expect_valid(const SurfaceQuadRun& r) {
+  const auto& q = r.quad.quality;
+  const QuadMesh2D& M = r.quad.extraction.mesh;
+  ASSERT_TRUE(M.is_surface());
+  EXPECT_GT(q.quads, 0);
+  EXPECT_EQ(r.quad.extraction.non_quad_faces, 0);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_GT(q.sj_min, 0.0);
+  EXPECT_TRUE(quad_mesh_is_valid(r.quad, 0.05));
+  const double A = r.field.mesh.total_area();
+  EXPECT_NEAR(q.area, A, 0.01 * A);
+  EXPECT_EQ(q.corners_kept, q.corners);
+  std::set<std::pair<int, int>> edges;
+  for (const auto& f : M.quads)
+    for (int i = 0; i < 4; ++i) edges.insert({std::min(f[i], f[(i + 1) % 4]), std::max(f[i], f[(i + 1) % 4])});
+  EXPECT_EQ(q.vertices - static_cast<int>(edges.size()) + q.quads, r.field.topo.euler_characteristic());
+}
+
+}  // namespace
+
+TEST(QuadSurface, TorusIsARegularGrid) {
+  // Quads well below the tube's radius: their chords keep the area within 1%.
+  const SurfaceQuadRun r = run(torus(2.0, 0.7, 96, 32), {}, 0.2);
+  ASSERT_TRUE(r.field.singularities.empty());
+  expect_valid(r);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 0);
+  EXPECT_EQ(r.quad.quality.boundary_vertices, 0);
+  EXPECT_TRUE(r.quad.map.singular_vertices.empty());
+}
+
+TEST(QuadSurface, BentParallelogramIsASkewedRegularGrid) {
+  const SurfaceQuadRun r = run(bent_parallelogram(32, 24, 1.0), {});
+  ASSERT_TRUE(r.field.singularities.empty());
+  expect_valid(r);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 0);
+  EXPECT_EQ(r.quad.quality.irregular_boundary, 0);
+  EXPECT_LT(r.quad.quality.boundary_distance, 1e-9);
+  // The 60 deg field: every quad a 60 deg parallelogram (scaled Jacobian sin 60 deg),
+  // up to the bending of the quads across the prism's faces.
+  EXPECT_NEAR(r.quad.quality.sj_mean, std::sin(kPi / 3), 0.01);
+  EXPECT_GT(r.quad.quality.sj_min, std::sin(kPi / 3) - 0.02);
+}
+
+TEST(QuadSurface, SphereHasEightValenceThreeVertices) {
+  FieldOptions2D fo;
+  fo.lambda = 10;
+  const SurfaceQuadRun r = run(cube_sphere(20), fo, 0.15);
+  ASSERT_EQ(r.field.singularities.size(), 8u);
+  expect_valid(r);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 8);
+  EXPECT_EQ(r.quad.quality.interior_irregular.count(3) ? r.quad.quality.interior_irregular.at(3) : 0, 8);
+  EXPECT_EQ(r.quad.map.singular_vertices.size(), 8u);
+}
+
+TEST(QuadSurface, CubeSurfaceFollowsItsEdgesWithValenceThreeCorners) {
+  const SurfaceQuadRun r = run(cube_surface(8), {});
+  expect_valid(r);
+  EXPECT_EQ(r.quad.quality.corners, 8);
+  EXPECT_EQ(r.quad.quality.irregular_interior, 8);
+  EXPECT_EQ(r.quad.quality.interior_irregular.count(3) ? r.quad.quality.interior_irregular.at(3) : 0, 8);
+  // Quads do not cross the cube's edges: every quad is flat (scaled Jacobian 1 for a
+  // square, within rounding) and lies in one face.
+  EXPECT_NEAR(r.quad.quality.sj_min, 1.0, 1e-6);
+}
