@@ -1,11 +1,13 @@
 // Curved surfaces through the command: the boundary surface of a CAD part (`--surface`
 // on a .geo the test writes: OpenCASCADE meshed by gmsh, its curves as features) end to
-// end, an STL surface, and `skewframe quad` refusing a curved surface clearly.
+// end, field and quads; an STL surface, field and quads.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <sstream>
 #include <nlohmann/json.hpp>
 
 #include "support/cli_run.h"
@@ -30,6 +32,25 @@ Mesh.MeshSizeMax = 0.1;
 
 nlohmann::json report_of(const std::string& out) {
   return nlohmann::json::parse(read_bytes(out + "/report.json"));
+}
+
+// The vertices and quads of a quad.obj.
+void read_quad_obj(const std::string& path, std::vector<Vec3>& v, std::vector<std::array<int, 4>>& q) {
+  std::istringstream in(read_bytes(path));
+  std::string tag;
+  for (std::string line; std::getline(in, line);) {
+    std::istringstream ls(line);
+    ls >> tag;
+    if (tag == "v") {
+      Vec3 p;
+      ls >> p.x() >> p.y() >> p.z();
+      v.push_back(p);
+    } else if (tag == "f") {
+      std::array<int, 4> f;
+      for (int& i : f) { ls >> i; --i; }
+      q.push_back(f);
+    }
+  }
 }
 
 }  // namespace
@@ -81,7 +102,7 @@ TEST(CliSurface, CadPartSurfaceEndToEnd) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 
-TEST(CliSurface, StlSurfaceAndQuadRefusal) {
+TEST(CliSurface, StlSurfaceFieldAndQuads) {
   TempDir dir;
   // The torus as ASCII STL.
   const RawMesh t = torus(2.0, 0.7, 30, 10);
@@ -96,14 +117,14 @@ TEST(CliSurface, StlSurfaceAndQuadRefusal) {
   EXPECT_EQ(j["vertices"], 300);  // welded
   EXPECT_EQ(j["euler_characteristic"], 0);
   EXPECT_EQ(j["index_sum"], 0.0);
-  // quad on a curved surface: refused as bad usage, one line naming the file.
+  // quad on the STL torus: a regular grid (no singularity, no irregular vertex).
   const std::string qout = dir.file("quad");
-  const CliRun q = run_cli(SKEWFRAME_CLI, "quad " + path + " -o " + qout, dir);
-  EXPECT_EQ(q.code, 2) << q.err;
-  EXPECT_NE(q.err.find(path + ": the triangles form a curved surface; quad meshing of curved surfaces is not supported yet"),
-            std::string::npos)
-      << q.err;
-  EXPECT_FALSE(fs::exists(qout));
+  const CliRun q = run_cli(SKEWFRAME_CLI, "quad " + path + " --edge-length 0.3 -o " + qout + " -q --threads 1", dir);
+  ASSERT_EQ(q.code, 0) << q.err;
+  const nlohmann::json qj = report_of(qout);
+  EXPECT_EQ(qj["quad"]["surface"], true);
+  EXPECT_EQ(qj["quad"]["irregular_vertices"]["interior"], 0);
+  EXPECT_EQ(qj["quad"]["scaled_jacobian"]["inverted"], 0);
   // A non-manifold STL: exit 3, one line naming the file.
   const std::string fin = write_temp_file(dir, "fin.stl",
       "solid f\n"
@@ -115,4 +136,55 @@ TEST(CliSurface, StlSurfaceAndQuadRefusal) {
   EXPECT_EQ(bad.code, 3);
   EXPECT_EQ(bad.err.rfind("skewframe: " + fin + ": non-manifold edge", 0), 0u) << bad.err;
   EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+}
+
+TEST(CliSurface, CadPartSurfaceQuadMesh) {
+  TempDir dir;
+  const std::string geo = write_temp_file(dir, "part.geo", kPartGeo);
+  const std::string out = dir.file("quad");
+  const CliRun r = run_cli(SKEWFRAME_CLI, "quad " + geo + " --surface --edge-length 0.15 -o " + out + " -q --threads 1", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = report_of(out);
+  const nlohmann::json& q = j["quad"];
+  EXPECT_EQ(q["surface"], true);
+  EXPECT_EQ(j["parameters"]["surface"], true);
+  EXPECT_EQ(q["extraction"]["non_quad_faces"], 0);
+  EXPECT_EQ(q["scaled_jacobian"]["inverted"], 0);
+  EXPECT_GT(q["scaled_jacobian"]["min"].get<double>(), 0.05);
+  EXPECT_EQ(q["boundary_vertices"], 0);  // a closed surface
+  EXPECT_NEAR(q["area"].get<double>(), q["domain_area"].get<double>(), 0.01 * q["domain_area"].get<double>());
+  EXPECT_EQ(q["sharp_corners"]["kept"], q["sharp_corners"]["count"]);
+  // Poincare-Hopf on the quad mesh: sum over vertices of (4 - valence) = 4 chi = 0 here,
+  // and every irregular vertex is the field's: the box corners (valence 3) and the
+  // field's singularities (one each, -1/4: valence 5).
+  const int sing = j["singularity_summary"]["count"];
+  const int v3 = q["irregular_vertices"]["interior_by_valence"].value("3", 0);
+  const int v5 = q["irregular_vertices"]["interior_by_valence"].value("5", 0);
+  EXPECT_EQ(v3, 8);
+  EXPECT_EQ(v5, sing);
+  EXPECT_EQ(q["irregular_vertices"]["interior"].get<int>(), v3 + v5);
+  for (const char* f : {"quad.obj", "quad.msh", "quad.vtu", "quad.png", "report.json", "field.txt", "mesh.msh"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+  // quad.obj: a closed, consistently oriented quad mesh (every edge in two quads, once in
+  // each direction) whose quads face outward (the block's centre is inside; no quad of
+  // the hole's wall faces away from the hole's axis).
+  std::vector<Vec3> v;
+  std::vector<std::array<int, 4>> quads;
+  read_quad_obj(out + "/quad.obj", v, quads);
+  ASSERT_EQ(static_cast<int>(quads.size()), q["quads"].get<int>());
+  std::set<std::pair<int, int>> directed;
+  int outward = 0;
+  for (const auto& f : quads) {
+    for (int i = 0; i < 4; ++i) EXPECT_TRUE(directed.insert({f[i], f[(i + 1) % 4]}).second);
+    const Vec3 c = 0.25 * (v[f[0]] + v[f[1]] + v[f[2]] + v[f[3]]);
+    const Vec3 n = (v[f[2]] - v[f[0]]).cross(v[f[3]] - v[f[1]]);
+    const Vec3 axis_off(c.x() - 1, c.y() - 0.5, 0);
+    const bool on_wall = std::abs(axis_off.norm() - 0.25) < 0.02 && c.z() > 0.01 && c.z() < 0.59;
+    outward += on_wall ? n.dot(axis_off) < 0 : n.dot(c - Vec3(1, 0.5, 0.3)) > 0;
+  }
+  for (const auto& [a, b] : directed) EXPECT_TRUE(directed.count({b, a})) << a << " " << b;
+  EXPECT_EQ(outward, static_cast<int>(quads.size()));
+  const std::string png = read_bytes(out + "/quad.png");
+  ASSERT_GT(png.size(), 1000u);
+  EXPECT_EQ(png.substr(1, 3), "PNG");
 }
