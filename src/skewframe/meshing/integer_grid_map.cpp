@@ -109,9 +109,7 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   }
 
   // 2. Holonomy around interior vertices: walk the ring, sum the signed rotations.
-  std::vector<char> singular(nv, 0);
-  for (int v = 0; v < nv; ++v) {
-    if (topo.boundary_vertex[v] || topo.vertex_tris[v].empty()) continue;
+  auto holonomy = [&](int v) {
     const int t0 = topo.vertex_tris[v][0];
     int t = t0, came = -1, sum = 0, guard = 0;
     do {
@@ -124,11 +122,94 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
       came = e;
       t = o;
     } while (t != t0 && ++guard < 10000);
-    if (((sum % 4) + 4) % 4 != 0) {
-      singular[v] = 1;
-      G.singular_vertices.push_back(v);
+    return ((sum % 4) + 4) % 4;
+  };
+  std::vector<char> singular(nv, 0);
+  for (int v = 0; v < nv; ++v) {
+    if (topo.boundary_vertex[v] || topo.vertex_tris[v].empty()) continue;
+    if (holonomy(v) != 0) singular[v] = 1;
+  }
+
+  // 2b. Singularities too close to the boundary to round apart from it: a singular
+  // vertex within `singularity_boundary_distance` H of the boundary is moved, before any
+  // rounding, to the nearest interior vertex (shortest path along mesh edges) at least
+  // that far from the boundary and from every other singular vertex. Moving the cone
+  // from a to b across the edge (a, b) is a change of that edge's rotation k (the period
+  // jump of MIQ Sec. 4.2): the k that makes a's holonomy 0 puts it on b. The edges of
+  // the path then leave the spanning tree (they carry a transition) and join the cut.
+  if (opt.singularity_boundary_distance > 0 && !topo.boundary_edges.empty()) {
+    const double dmin = opt.singularity_boundary_distance * H;
+    auto P3 = [&](int v) { return mesh.point3d(v); };
+    std::vector<double> bdist(nv, 1e300);
+    for (int v = 0; v < nv; ++v) {
+      const Vec3 x = P3(v);
+      for (int e : topo.boundary_edges) {
+        const Vec3 a = P3(topo.edges[e][0]), d = P3(topo.edges[e][1]) - a;
+        const double s = std::clamp((x - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+        bdist[v] = std::min(bdist[v], (a + s * d - x).norm());
+      }
+    }
+    std::vector<std::vector<std::pair<int, int>>> nbr(nv);  // (vertex, edge)
+    for (int e : topo.pairs) {
+      nbr[topo.edges[e][0]].push_back({topo.edges[e][1], e});
+      nbr[topo.edges[e][1]].push_back({topo.edges[e][0], e});
+    }
+    for (int p = 0; p < nv; ++p) {
+      if (!singular[p] || bdist[p] >= dmin) continue;
+      auto far_from_singular = [&](int q) {
+        for (int r = 0; r < nv; ++r)
+          if (singular[r] && r != p && (P3(r) - P3(q)).norm() < dmin) return false;
+        return true;
+      };
+      // Dijkstra over interior vertices from p.
+      std::vector<double> dist(nv, 1e300);
+      std::vector<int> via(nv, -1);
+      using Item = std::pair<double, int>;
+      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
+      dist[p] = 0;
+      pq.push({0, p});
+      int target = -1;
+      while (!pq.empty()) {
+        const auto [d, v] = pq.top();
+        pq.pop();
+        if (d > dist[v]) continue;
+        if (d > 3 * H) break;  // no room within three quads: leave it
+        if (v != p && !singular[v] && bdist[v] >= dmin && far_from_singular(v)) { target = v; break; }
+        for (const auto& [w, e] : nbr[v]) {
+          if (topo.boundary_vertex[w]) continue;
+          const double nd = d + (P3(w) - P3(v)).norm();
+          if (nd < dist[w]) { dist[w] = nd; via[w] = e; pq.push({nd, w}); }
+        }
+      }
+      if (target < 0) continue;
+      std::vector<int> path;  // edges from p to target
+      for (int v = target; v != p;) {
+        const int e = via[v];
+        path.push_back(e);
+        v = topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0];
+      }
+      std::reverse(path.begin(), path.end());
+      int a = p;
+      bool ok = true;
+      for (int e : path) {
+        const int b = topo.edges[e][0] == a ? topo.edges[e][1] : topo.edges[e][0];
+        const int k0 = G.edge_rotation[e];
+        int dk = 1;
+        for (; dk < 4; ++dk) {
+          G.edge_rotation[e] = (k0 + dk) % 4;
+          if (holonomy(a) == 0) break;
+        }
+        if (dk == 4) { G.edge_rotation[e] = k0; ok = false; break; }
+        tree_edge[e] = 0;
+        singular[a] = 0;
+        singular[b] = holonomy(b) != 0;
+        a = b;
+      }
+      SKEWFRAME_CHECK(ok && a == target && singular[target]);
+      ++G.moved_singularities;
     }
   }
+  for (int v = 0; v < nv; ++v) if (singular[v]) G.singular_vertices.push_back(v);
 
   // 3. Cut graph: non-tree interior edges, pruned of branches that end at a regular
   // interior vertex (their rotation is then 0 by the holonomy argument).

@@ -26,6 +26,9 @@
 //    both sides), integer translations, singular vertices
 //    (interior ones by holonomy, boundary ones by the field's boundary term,
 //    analysis/singularities_2d.h) and sharp corners integer in both coordinates;
+//  - singular vertices nearer the boundary than about a quad are moved inward first, by
+//    changing the rotations k along a path (the period jumps of MIQ Sec. 4.2): rounded
+//    where they are, they fold the map between them and the boundary;
 //  - greedy rounding (MIQ Sec. 3.2): solve, fix the integer variable closest to an
 //    integer, re-solve, until all are integer.
 // The linear constraints are imposed by an augmented Lagrangian on the penalty system
@@ -47,6 +50,12 @@ struct GridMapOptions2D {
   double edge_length = 0;           // H > 0: the quad edge length (parametric unit)
   std::vector<int> corner_vertices; // sharp corners: integer in both coordinates
   std::vector<int> feature_edges;   // interior feature edges (surfaces): on integer iso-lines
+  // Interior singular vertices nearer the boundary than this (x H) are moved inward
+  // before rounding (GridMap2D::moved_singularities); 0: never.
+  // One quad edge: measured on the demo plate (H 0.435, its six -1/4 singularities 0.12
+  // to 0.36 from the hole and the chamfer) 6 valence-5 vertices and no other irregular
+  // one, against 0.5 H: 12 and 0.7 H: 11 (none moved: 10, three of them on the boundary).
+  double singularity_boundary_distance = 1.0;
   double penalty = 1e8;             // W relative to the mean diagonal of H
   int multiplier_iterations = 6;    // augmented-Lagrangian updates per solve
 };
@@ -60,6 +69,7 @@ struct GridMap2D {
   std::vector<int> boundary_singular_vertices;  // non-corner boundary vertices with a non-zero
                                                // boundary term (analysis/singularities_2d.h)
   std::vector<int> boundary_coordinate;  // #E: coordinate constant along a boundary or feature edge, -1 else
+  int moved_singularities = 0;           // moved away from the boundary before rounding
   int integer_variables = 0;             // rounded by the greedy loop
   int rounding_steps = 0;
   int flipped_triangles = 0;             // det of the parametric triangle <= 0
