@@ -246,7 +246,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
                   "The 2D field on the boundary surface of a model (.geo, STEP, ...: gmsh meshes its surfaces, the CAD curves are feature curves), or on the triangles of a mesh with tets");
   } else {
     cmd->add_flag("--surface", a.surface,
-                  "Quad-mesh the boundary surface of a model (.geo, STEP, ...: gmsh meshes its surfaces, the CAD curves are feature curves), or the triangles of a mesh with tets");
+                  "Quad-mesh the boundary surface of a model (.geo, STEP, ...: gmsh meshes its surfaces, the CAD curves are feature curves), or the triangles of a volume mesh");
   }
   cmd->add_option("--size", a.size, "Target edge length when meshing a model: a length, or P% of the bounding box diagonal (default: the .geo file's own sizes; for STEP/BREP/IGES 2.5% of the diagonal, refined to two edges on the shortest curve, within 5000 to 60000 elements)");
   cmd->add_option("--lambda", a.lambda, quad ? "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5)"

@@ -64,7 +64,8 @@ int run_quad(QuadArgs q) {
   set_save_on_interrupt(a.save_on_interrupt);
   announce_read(a.input, a.quiet);
   RawMesh raw = read_mesh(a.input, ro);
-  const char* volume = "quad meshes triangle surfaces, and this is a volume: --surface quad-meshes its boundary surface";
+  const char* volume = "quad meshes triangle surfaces, and this is a volume: --surface quad-meshes its boundary surface; "
+                       "for a volume use `skewframe field` (its 3D frame field)";
   if (!raw.tets.empty() && !a.surface) throw InputError(a.input + ": the mesh has tetrahedra: " + volume);
   raw.tets.clear();
   TriMesh2D mesh = build_tri_mesh(raw);

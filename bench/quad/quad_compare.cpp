@@ -1,4 +1,4 @@
-// quad_compare OUTDIR FILE.geo=H=GMSH.msh=LABEL [...]
+// quad_compare OUTDIR FILE=H=GMSH.msh=LABEL[=LAMBDA] [...]
 // For each domain: the triangle mesh gmsh makes of the .geo (its own sizes), our field
 // (default options) and quad mesh with edge length H (skewframe quad), and gmsh's own quad
 // mesh of the same .geo with target size H: Mesh.Algorithm = 8 (Frontal-Delaunay for
@@ -12,6 +12,11 @@
 // FILE.geo=H=GMSH.msh=LABEL. Both are measured by measure_quads_2d (quad_quality.h) against
 // the same triangulated domain, its sharp corners and its field. Writes OUTDIR/comparison.md
 // (one table), OUTDIR/<name>_side_by_side.png (ours left, gmsh right) and both meshes.
+// FILE may be a curved surface (a mesh, or a model whose surfaces gmsh meshes, as
+// `skewframe quad --surface`): gmsh's quads are then measured in 3D against our
+// triangulation (each gmsh vertex takes the normal of the nearest triangle, and a quad
+// is turned to face the same side); the table adds the field's singularities and its
+// index sum against chi. LAMBDA: the field's band-2 weight (default: the default).
 #include <gmsh.h>
 
 #include <chrono>
@@ -49,7 +54,7 @@ struct GmshQuads {
 
 // Reads the quads of a .msh written by the gmsh command (compare.sh runs it in a child
 // process: Debian's gmsh 4.8.4 may crash in Frontal-Delaunay for quads).
-GmshQuads gmsh_quads(const std::string& msh, const PlaneFrame& plane) {
+GmshQuads gmsh_quads(const std::string& msh, const PlaneFrame& plane, const TriMesh2D* surface = nullptr) {
   GmshQuads R;
   GmshSession session;
   gmsh::model::add("quad_compare");
@@ -63,16 +68,35 @@ GmshQuads gmsh_quads(const std::string& msh, const PlaneFrame& plane) {
   std::vector<int> index(max_tag + 1, -1);
   for (std::size_t i = 0; i < tags.size(); ++i) {
     index[tags[i]] = static_cast<int>(i);
-    R.mesh.vertices.push_back(plane.to2d(Vec3(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2])));
+    const Vec3 x(coords[3 * i], coords[3 * i + 1], coords[3 * i + 2]);
+    R.mesh.vertices.push_back(plane.to2d(x));
+    if (surface) {
+      // The nearest triangle (by centroid; a benchmark, so by brute force).
+      int best = 0;
+      double bd = 1e300;
+      for (int t = 0; t < surface->num_facets(); ++t) {
+        const double d = (surface->centroid3d(t) - x).squaredNorm();
+        if (d < bd) { bd = d; best = t; }
+      }
+      R.mesh.points.push_back(x);
+      R.mesh.normals.push_back(surface->normal(best));
+      R.mesh.host.push_back(best);
+    }
   }
   std::vector<std::size_t> etags, enodes;
   gmsh::model::mesh::getElementsByType(3, etags, enodes, -1);
   for (std::size_t e = 0; e < etags.size(); ++e) {
     Quad q;
     for (int k = 0; k < 4; ++k) q[k] = index[enodes[4 * e + k]];
-    const Vec2 &a = R.mesh.vertices[q[0]], &b = R.mesh.vertices[q[1]], &c = R.mesh.vertices[q[2]], &d = R.mesh.vertices[q[3]];
-    const double area = (a.x() * b.y() - b.x() * a.y()) + (b.x() * c.y() - c.x() * b.y()) + (c.x() * d.y() - d.x() * c.y()) + (d.x() * a.y() - a.x() * d.y());
-    if (area < 0) std::swap(q[1], q[3]);
+    if (surface) {
+      const auto& P = R.mesh.points;
+      const Vec3 n = R.mesh.normals[q[0]] + R.mesh.normals[q[1]] + R.mesh.normals[q[2]] + R.mesh.normals[q[3]];
+      if ((P[q[2]] - P[q[0]]).cross(P[q[3]] - P[q[1]]).dot(n) < 0) std::swap(q[1], q[3]);
+    } else {
+      const Vec2 &a = R.mesh.vertices[q[0]], &b = R.mesh.vertices[q[1]], &c = R.mesh.vertices[q[2]], &d = R.mesh.vertices[q[3]];
+      const double area = (a.x() * b.y() - b.x() * a.y()) + (b.x() * c.y() - c.x() * b.y()) + (c.x() * d.y() - d.x() * c.y()) + (d.x() * a.y() - a.x() * d.y());
+      if (area < 0) std::swap(q[1], q[3]);
+    }
     R.mesh.quads.push_back(q);
   }
   etags.clear();
@@ -104,14 +128,14 @@ double mean_edge(const QuadMesh2D& M) {
   for (const auto& q : M.quads)
     for (int i = 0; i < 4; ++i) edges.insert({std::min(q[i], q[(i + 1) % 4]), std::max(q[i], q[(i + 1) % 4])});
   double s = 0;
-  for (const auto& [a, b] : edges) s += (M.vertices[a] - M.vertices[b]).norm();
+  for (const auto& [a, b] : edges) s += (M.point3d(a) - M.point3d(b)).norm();
   return edges.empty() ? 0 : s / edges.size();
 }
 
 std::string row(const std::string& name, const std::string& method, const QuadQuality2D& q, double edge,
-                int other, double time_s) {
+                int other, double time_s, const std::string& surface_cols = "") {
   std::ostringstream r;
-  r << "| " << name << " | " << method << " | " << q.quads << (other ? " (+" + std::to_string(other) + " tri)" : "")
+  r << "| " << name << " | " << method << surface_cols << " | " << q.quads << (other ? " (+" + std::to_string(other) + " tri)" : "")
     << " | " << q.vertices << " | " << q.irregular_interior << " (" << valences(q.interior_irregular) << ")"
     << " | " << q.irregular_boundary << " | " << fmt("%.3f", q.sj_min) << " | " << fmt("%.3f", q.sj_mean)
     << " | " << q.inverted << " | " << q.corners_kept << "/" << q.corners << " | " << fmt("%.1e", q.boundary_distance)
@@ -139,35 +163,44 @@ int main(int argc, char** argv) {
   const fs::path out = argv[1];
   fs::create_directories(out);
   std::ostringstream md;
-  md << "| domain | method | quads | vertices | irregular interior | irregular boundary | SJ min | SJ mean | inverted"
+  md << "| domain | method | triangles | singularities | index sum + corner terms / chi | quads | vertices | irregular interior"
+        " | irregular boundary | SJ min | SJ mean | inverted"
         " | sharp corners kept | boundary dist. | field angle dev. mean / max (deg) | mean edge | time (s) |\n"
-     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+     << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   try {
     for (int i = 2; i < argc; ++i) {
       std::vector<std::string> parts;
       std::stringstream ss(argv[i]);
       for (std::string p; std::getline(ss, p, '=');) parts.push_back(p);
-      if (parts.size() != 4) throw UsageError(std::string("expected FILE.geo=H=GMSH.msh=LABEL, not '") + argv[i] + "'");
+      if (parts.size() != 4 && parts.size() != 5)
+        throw UsageError(std::string("expected FILE=H=GMSH.msh=LABEL[=LAMBDA], not '") + argv[i] + "'");
       const std::string file = parts[0], gmsh_msh = parts[2], label = parts[3];
       const double H = std::stod(parts[1]);
       const std::string name = fs::path(file).stem().string();
       std::fprintf(stderr, "quad_compare: %s (H = %g)\n", name.c_str(), H);
       ReadOptions ro;
       ro.dim = 2;
-      TriMesh2D domain = planar_tri_mesh(read_mesh(file, ro));
+      TriMesh2D domain = build_tri_mesh(read_mesh(file, ro));
+      const bool surface = domain.is_surface();
+      FieldOptions2D fo;
+      if (parts.size() == 5) fo.lambda = std::stod(parts[4]);
       const auto t0 = std::chrono::steady_clock::now();
-      FieldResult2D F = compute_field_2d(std::move(domain), FieldOptions2D{});
+      FieldResult2D F = compute_field_2d(std::move(domain), fo);
       const double t_field = seconds_since(t0);
       QuadOptions2D qo;
       qo.edge_length = H;
+      qo.feature_edges = F.constraints.feature_edges;
       const auto t1 = std::chrono::steady_clock::now();
       QuadResult2D ours = quad_mesh_2d(F.mesh, F.topo, F.field, F.constraints.corner_vertices, qo);
       const double t_quad = seconds_since(t1);
-      GmshQuads g = gmsh_quads(gmsh_msh, F.mesh.plane);
+      GmshQuads g = gmsh_quads(gmsh_msh, F.mesh.plane, surface ? &F.mesh : nullptr);
       const auto& corners = F.constraints.corner_vertices;
       const QuadQuality2D qg = measure_quads_2d(g.mesh, F.mesh, F.topo, corners, &F.field);
-      md << row(name, "skewframe", ours.quality, ours.mean_edge_length, ours.extraction.non_quad_faces, t_field + t_quad);
-      md << row(name, "gmsh " + label, qg, mean_edge(g.mesh), g.other_elements, -1);
+      char cols[200];
+      std::snprintf(cols, sizeof cols, " | %d | %zu | %g + %g / %d", F.mesh.num_facets(), F.singularities.size(), F.index_sum(),
+                    F.corner_terms, F.topo.euler_characteristic());
+      md << row(name, "skewframe", ours.quality, ours.mean_edge_length, ours.extraction.non_quad_faces, t_field + t_quad, cols);
+      md << row(name, "gmsh " + label, qg, mean_edge(g.mesh), g.other_elements, -1, " | - | - | -");
       char t_ours[160], t_gmsh[160];
       std::snprintf(t_ours, sizeof t_ours, "skewframe: %d quads, SJ min %.2f, %d irregular", ours.quality.quads,
                     ours.quality.sj_min, ours.quality.irregular_interior);

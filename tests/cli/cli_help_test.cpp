@@ -68,7 +68,7 @@ TEST(CliHelp, QuadOnAVolumeSaysWhatToUse) {
   const std::string out = dir.file("out");
   skewframe::test::BadRun c;
   c.args = "quad " + geo + " -q -o " + out;
-  c.message = {"cube.geo", "quad meshes planar 2D domains", "for a volume use `skewframe field`"};
+  c.message = {"cube.geo", "quad meshes triangle surfaces", "--surface quad-meshes its boundary surface", "for a volume use `skewframe field`"};
   c.inputs = {geo};
   c.output = out;
   skewframe::test::expect_clean_failure(SKEWFRAME_CLI, c, dir, "quad on a volume");

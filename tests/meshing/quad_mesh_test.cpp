@@ -137,9 +137,7 @@ double boundary_distance(const FieldResult2D& f, const Vec2& p) {
 // singularities lie about half a quad (0.14-0.20 at H = 0.4) from the hole or the
 // chamfer, are rounded onto the boundary's iso-line and end as boundary vertices of
 // valence 4; with L-BFGS the same three at the hole are rounded inside and none is.
-// `exact`: the mesh's irregular interior vertices are exactly the field's interior
-// singularities, each of its valence (5 for -1/4), and the boundary has none.
-void check_plate(MboSolver solver, bool exact) {
+void check_plate(MboSolver solver) {
   const double H = 0.4;
   const RawMesh raw = test::cad_plate(0.2);
   QuadRun r = run(raw, H, solver);
@@ -175,13 +173,11 @@ void check_plate(MboSolver solver, bool exact) {
   for (const auto& s : r.field.singularities) interior_singularities += !s.boundary;
   EXPECT_LE(r.quad.map.moved_singularities, near);
   EXPECT_EQ(static_cast<int>(r.quad.map.singular_vertices.size()), interior_singularities);
-  if (exact) {
-    EXPECT_EQ(q.irregular_interior, interior_singularities);
-    EXPECT_EQ(q.interior_irregular.count(5) ? q.interior_irregular.at(5) : 0, interior_singularities);
-    EXPECT_EQ(q.irregular_boundary, 0);
-  }
-  // Otherwise rounding and the repairs next to a singularity may add an interior
-  // irregular vertex or two beside it, never more than two per singularity here.
+  // The mesh's irregular interior vertices are exactly the field's interior
+  // singularities, each of its valence (5 for -1/4), and the boundary has none.
+  EXPECT_EQ(q.irregular_interior, interior_singularities);
+  EXPECT_EQ(q.interior_irregular.count(5) ? q.interior_irregular.at(5) : 0, interior_singularities);
+  EXPECT_EQ(q.irregular_boundary, 0);
   EXPECT_LE(q.irregular_interior, 2 * static_cast<int>(r.field.singularities.size()));
   // ... and every irregular vertex, interior or boundary (other than a sharp corner), is
   // within 2.5 H of a singularity of the field or a sharp corner (rounding moves a
@@ -203,10 +199,8 @@ void check_plate(MboSolver solver, bool exact) {
   EXPECT_NEAR(r.quad.mean_edge_length, H, 0.1 * H);
 }
 
-// With the Gauss-Newton and L-BFGS fields the irregular vertices are the singularities,
-// one each; with the default (manifold) field at this size two spurious v3/v5 pairs
-// remain next to the hole.
-TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) { check_plate(MboSolver::GaussNewton, true); }
+// With each field the irregular vertices are the singularities, one each.
+TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) { check_plate(MboSolver::GaussNewton); }
 
-TEST(QuadMesh, PlateWithTheLbfgsFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Lbfgs, true); }
-TEST(QuadMesh, PlateWithTheDefaultFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Manifold, false); }
+TEST(QuadMesh, PlateWithTheLbfgsFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Lbfgs); }
+TEST(QuadMesh, PlateWithTheDefaultFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Manifold); }

@@ -290,7 +290,17 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   SpMat A(4 * nf, n);
   A.setFromTriplets(trip.begin(), trip.end());
   SpMat Hm = SpMat(A.transpose()) * A;
-  const Eigen::VectorXd Atb = A.transpose() * b;
+  Eigen::VectorXd Atb = A.transpose() * b;
+  // Per-triangle stiffness (the weights of local stiffening, step 7b): the energy's rows
+  // of triangle t scaled by sqrt(stiff[t]).
+  std::vector<double> stiff(nf, 1.0);
+  auto reweight = [&]() {
+    Eigen::VectorXd d(4 * nf);
+    for (int t = 0; t < nf; ++t) d.segment<4>(4 * t).setConstant(std::sqrt(stiff[t]));
+    const SpMat Aw = d.asDiagonal() * A;
+    Hm = SpMat(Aw.transpose()) * Aw;
+    Atb = Aw.transpose() * d.asDiagonal() * b;
+  };
   double mean_diag = 0;
   for (int i = 0; i < n; ++i) mean_diag += Hm.coeff(i, i);
   mean_diag = std::max(mean_diag / std::max(n, 1), 1e-300);
@@ -410,14 +420,15 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     G.max_constraint_residual = m ? (C * x - d).cwiseAbs().maxCoeff() : 0.0;
   };
   // Parametric triangles with det <= 0 for the current solution.
+  auto flipped = [&](int t) {
+    Vec2 g[3];
+    for (int i = 0; i < 3; ++i) g[i] = Vec2(x[2 * wedge[3 * t + i]], x[2 * wedge[3 * t + i] + 1]);
+    const Vec2 a = g[1] - g[0], c = g[2] - g[0];
+    return a.x() * c.y() - a.y() * c.x() <= 0;
+  };
   auto count_flips = [&]() {
     int flips = 0;
-    for (int t = 0; t < nf; ++t) {
-      Vec2 g[3];
-      for (int i = 0; i < 3; ++i) g[i] = Vec2(x[2 * wedge[3 * t + i]], x[2 * wedge[3 * t + i] + 1]);
-      const Vec2 a = g[1] - g[0], c = g[2] - g[0];
-      if (a.x() * c.y() - a.y() * c.x() <= 0) ++flips;
-    }
+    for (int t = 0; t < nf; ++t) flips += flipped(t);
     return flips;
   };
   auto fix = [&](int j, double value) {
@@ -472,6 +483,37 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     ++G.rounding_steps;
   }
   solve();
+
+  // 7b. Local stiffening (MIQ, "local stiffening"): with every integer fixed, triangles the map
+  // still folds get a stiffer energy (x 8, their vertex neighbours x 2) and the map is
+  // solved again, a few times; the solution with the fewest folds is kept.
+  if (opt.stiffening_iterations > 0) {
+    const int f0 = count_flips();
+    int best_f = f0;
+    Eigen::VectorXd best_x = x;
+    double best_res = G.max_constraint_residual;
+    for (int it = 0; it < opt.stiffening_iterations && best_f > 0; ++it) {
+      std::vector<char> hit(nf, 0);
+      for (int t = 0; t < nf; ++t) {
+        if (!flipped(t)) continue;
+        hit[t] = 2;
+        for (int v : mesh.triangles[t])
+          for (int o : topo.vertex_tris[v]) hit[o] = std::max<char>(hit[o], 1);
+      }
+      for (int t = 0; t < nf; ++t) stiff[t] *= hit[t] == 2 ? 8.0 : hit[t] == 1 ? 2.0 : 1.0;
+      reweight();
+      solve();
+      const int f = count_flips();
+      if (f < best_f && G.max_constraint_residual <= kConflict) {
+        best_f = f;
+        best_x = x;
+        best_res = G.max_constraint_residual;
+      }
+    }
+    x = best_x;
+    G.max_constraint_residual = best_res;
+    G.stiffened_folds = f0 - best_f;
+  }
   for (int j : candidates) if (std::abs(x[j] - std::round(x[j])) < 1e-6) x[j] = std::round(x[j]);
 
   // 8. Per-corner coordinates; values within 1e-6 of an integer are snapped so that the

@@ -30,7 +30,8 @@
 //    changing the rotations k along a path (the period jumps of MIQ Sec. 4.2): rounded
 //    where they are, they fold the map between them and the boundary;
 //  - greedy rounding (MIQ Sec. 3.2): solve, fix the integer variable closest to an
-//    integer, re-solve, until all are integer.
+//    integer, re-solve, until all are integer; then local stiffening (MIQ): triangles
+//    still folded get a stiffer energy and the map is solved again, a few times.
 // The linear constraints are imposed by an augmented Lagrangian on the penalty system
 // (H + W C^T C) g = A^T b + C^T (W d - y) with Eigen's SimplicialLDLT (one factorization
 // per rounding step, multiplier updates reuse it): written by hand because no Debian
@@ -56,6 +57,7 @@ struct GridMapOptions2D {
   // to 0.36 from the hole and the chamfer) 6 valence-5 vertices and no other irregular
   // one, against 0.5 H: 12 and 0.7 H: 11 (none moved: 10, three of them on the boundary).
   double singularity_boundary_distance = 1.0;
+  int stiffening_iterations = 8;    // local stiffening passes on folds after rounding
   double penalty = 1e8;             // W relative to the mean diagonal of H
   int multiplier_iterations = 6;    // augmented-Lagrangian updates per solve
 };
@@ -70,6 +72,7 @@ struct GridMap2D {
                                                // boundary term (analysis/singularities_2d.h)
   std::vector<int> boundary_coordinate;  // #E: coordinate constant along a boundary or feature edge, -1 else
   int moved_singularities = 0;           // moved away from the boundary before rounding
+  int stiffened_folds = 0;               // folded triangles local stiffening unfolded
   int integer_variables = 0;             // rounded by the greedy loop
   int rounding_steps = 0;
   int flipped_triangles = 0;             // det of the parametric triangle <= 0
