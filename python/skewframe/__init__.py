@@ -91,7 +91,8 @@ class QuadMesh:
 
 
 def quad(source, elements=None, *, edge_length=None, **options):
-    """The all-quad mesh of a 2D domain aligned with its field: ``skewframe quad``.
+    """The all-quad mesh of a 2D domain or a curved surface aligned with its field:
+    ``skewframe quad`` (quads counter-clockwise about the surface normal).
 
     ``source`` and ``elements`` as for field(), whose keywords apply too;
     ``edge_length`` is the target quad edge length (default: 3 x the mean triangle

@@ -80,7 +80,6 @@ struct Options {
   py::object progress;  // None or a callable(iteration, energy, decrease, seconds)
   bool reject_tets = false;  // quad() without dim: a tet mesh is an input error
   bool surface = false;      // as --surface: a model's surfaces, the 2D field on them
-  bool planar_only = false;  // quad(): a curved surface is refused before the solve
 };
 
 // --size: a positive length, or "P%" of the bounding box diagonal.
@@ -336,10 +335,6 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
     FieldResult2D R;
     run_solver([&] {
       TriMesh2D mesh = build_tri_mesh(raw);  // a planar domain or a curved surface
-      if (a.planar_only && mesh.is_surface()) {
-        throw UsageError(mesh.source + ": the triangles form a curved surface; quad meshing of curved surfaces is "
-                         "not supported yet (field() computes the surface's frame field)");
-      }
       const double t_read = seconds_since(t_start);
       R = compute_field_2d(std::move(mesh), o2);
       R.timings_s["read"] = t_read;
@@ -652,11 +647,11 @@ PYBIND11_MODULE(_core, m) {
     if (a.dim && *a.dim == 3) throw UsageError("quad meshing is 2D only (dim=3 given)");
     a.reject_tets = !a.dim;  // as `skewframe quad`: tets are an error unless dim=2 is given
     a.dim = 2;
-    a.planar_only = true;
     std::shared_ptr<Field> F = compute(source, elements, a);
     const FieldResult2D& R = F->r2();
     QuadOptions2D qo;
     qo.edge_length = h;
+    qo.feature_edges = R.constraints.feature_edges;
     QuadResult2D Q;
     {
       py::gil_scoped_release release;
@@ -672,7 +667,7 @@ PYBIND11_MODULE(_core, m) {
     }
     const QuadMesh2D& M = Q.extraction.mesh;
     std::vector<Vec3> pts;
-    for (const Vec2& p : M.vertices) pts.push_back(M.plane.to3d(p));
+    for (int i = 0; i < M.num_vertices(); ++i) pts.push_back(M.point3d(i));
     std::vector<std::array<int, 4>> quads(M.quads.begin(), M.quads.end());
     const auto val = quad_valences(M);
     py::dict out;
@@ -680,6 +675,7 @@ PYBIND11_MODULE(_core, m) {
     out["quads"] = index_rows(quads);
     out["valence"] = py::array_t<std::int32_t>(py::ssize_t(val.size()), val.data());
     nlohmann::json report = quad_report_json(Q, R.mesh.total_area());
+    report["surface"] = R.mesh.is_surface();
     out["report"] = to_python(report);
     out["field"] = F;
     return out;

@@ -374,7 +374,7 @@ def test_quad_returns_the_quad_mesh_as_arrays(tmp_path):
         skewframe.quad(cube, np.array([[0, 1, 2, 3]]))
 
 
-def test_surface_field_and_quad_refusal(tmp_path):
+def test_surface_field(tmp_path):
     # A torus (chi 0) from arrays: a curved surface, tangent directions, no singularity.
     nu, nv, R, r = 24, 8, 2.0, 0.7
     u, v = np.meshgrid(2 * np.pi * np.arange(nu) / nu, 2 * np.pi * np.arange(nv) / nv, indexing="ij")
@@ -392,5 +392,23 @@ def test_surface_field_and_quad_refusal(tmp_path):
     n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
     n /= np.linalg.norm(n, axis=1)[:, None]
     assert np.abs(np.einsum("fk,fdk->fd", n, f.directions)).max() < 1e-9
-    with pytest.raises(ValueError, match="quad meshing of curved surfaces is not supported yet"):
-        skewframe.quad(points, tris)
+
+def test_surface_quad():
+    # A torus (chi 0) from arrays: a regular quad grid on it, every vertex of valence 4.
+    nu, nv, R, r = 48, 16, 2.0, 0.7
+    u, v = np.meshgrid(2 * np.pi * np.arange(nu) / nu, 2 * np.pi * np.arange(nv) / nv, indexing="ij")
+    points = np.stack([(R + r * np.cos(v)) * np.cos(u), (R + r * np.cos(v)) * np.sin(u), r * np.sin(v)], -1).reshape(-1, 3)
+    idx = lambda i, j: (i % nu) * nv + (j % nv)
+    tris = []
+    for i in range(nu):
+        for j in range(nv):
+            tris += [[idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)], [idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)]]
+    q = skewframe.quad(points, np.array(tris), edge_length=0.4, threads=1)
+    assert q.report["surface"] is True
+    assert q.report["irregular_vertices"]["interior"] == 0
+    assert (q.valence == 4).all()
+    assert q.report["scaled_jacobian"]["inverted"] == 0
+    # The quad vertices lie on the torus (within the chords' sag of the triangles).
+    p = q.points
+    rho = np.hypot(p[:, 0], p[:, 1])
+    assert np.abs(np.hypot(rho - R, p[:, 2]) - r).max() < 0.05
