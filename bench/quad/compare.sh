@@ -84,13 +84,9 @@ for spec in "$out/cube_sphere.obj:$d/sphere.geo=0.15=10" "$d/torus.geo:$d/torus.
   }
   for alg in 8 6; do
     if gmsh_surface "$alg" "$H"; then
-      # Two passes of size scaling (blossom's mean edge is not proportional to the size).
-      size="$H"
-      for pass in 1 2; do
-        mean="$(build/bench/quad_compare --mean-edge "$msh")"
-        size="$(awk -v s="$size" -v h="$H" -v m="$mean" 'BEGIN { printf "%.6g", s * h / m }')"
-        gmsh_surface "$alg" "$size"
-      done
+      mean="$(build/bench/quad_compare --mean-edge "$msh")"
+      size="$(awk -v h="$H" -v m="$mean" 'BEGIN { printf "%.6g", h * h / m }')"
+      gmsh_surface "$alg" "$size"
       label="(alg $alg, blossom, size $size)"; break
     fi
     echo "bench/quad: gmsh Mesh.Algorithm $alg failed on $geo, see $out/${name}_gmsh.log" >&2
