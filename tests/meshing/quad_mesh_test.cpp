@@ -204,3 +204,56 @@ TEST(QuadMesh, PlateWithHoleAndChamferIsValidAndBoundaryConforming) { check_plat
 
 TEST(QuadMesh, PlateWithTheLbfgsFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Lbfgs); }
 TEST(QuadMesh, PlateWithTheDefaultFieldIsValidAndBoundaryConforming) { check_plate(MboSolver::Manifold); }
+
+// A +1/4 / -1/4 dipole much smaller than a quad: the field angle is
+// (arg(x - c1) - arg(x - c2)) / 4 with |c1 - c2| = 0.4 H, faded out before the boundary. No quad mesh has a v3 and a v5
+// that close: the map merges the pair (both vanish) and the mesh is a regular grid; with
+// merging off, the pair stays and the mesh gets irregular vertices.
+TEST(QuadMesh, DipoleSmallerThanAQuadIsMerged) {
+  const TriMesh2D mesh = planar_tri_mesh(test::unit_square(0.025));
+  const TriTopology topo = build_tri_topology(mesh);
+  const double H = 0.1;
+  const Vec2 c1(0.48, 0.51), c2(0.52, 0.51);
+  FrameField2D field;
+  field.resize(mesh.num_facets());
+  for (int t = 0; t < mesh.num_facets(); ++t) {
+    const Vec2 x = mesh.centroid(t), a = x - c1, b = x - c2;
+    // Faded out to the constant field (aligned with the square) from 0.25 to 0.4 away,
+    // where the dipole's angle is below 0.04 rad: no other singularity.
+    const double r = (x - 0.5 * (c1 + c2)).norm(), w = std::clamp((0.4 - r) / 0.15, 0.0, 1.0);
+    const double th = w * 0.25 * (std::atan2(a.y(), a.x()) - std::atan2(b.y(), b.x()));
+    field.ub[t] = double_angle(Vec2(std::cos(th), std::sin(th)));
+    field.vb[t] = double_angle(Vec2(-std::sin(th), std::cos(th)));
+  }
+  std::vector<int> corner_ids;
+  for (int v = 0; v < mesh.num_vertices(); ++v) {
+    const Vec2 p = mesh.vertices[v];
+    if ((p.x() < 1e-12 || p.x() > 1 - 1e-12) && (p.y() < 1e-12 || p.y() > 1 - 1e-12)) corner_ids.push_back(v);
+  }
+  ASSERT_EQ(corner_ids.size(), 4u);
+  GridMapOptions2D go;
+  go.edge_length = H;
+  go.corner_vertices = corner_ids;
+  go.singularity_merge_distance = 0;
+  const GridMap2D kept = integer_grid_map_2d(mesh, topo, field, go);
+  EXPECT_EQ(kept.singular_vertices.size(), 2u);  // the field's pair, seen by the map
+  EXPECT_EQ(kept.merged_singularity_pairs, 0);
+  {
+    const QuadExtraction2D ex = extract_quads_2d(mesh, topo, kept, H);
+    const QuadQuality2D kq = measure_quads_2d(ex.mesh, mesh, topo, corner_ids, &field);
+    std::printf("not merged: quads %d irregular %d sj min %.3f\n", kq.quads, kq.irregular_interior, kq.sj_min);
+    EXPECT_GT(kq.irregular_interior, 0);  // the pair rounded apart: a v3 and a v5 at least
+  }
+  QuadOptions2D qo;
+  qo.edge_length = H;
+  const QuadResult2D r = quad_mesh_2d(mesh, topo, field, corner_ids, qo);
+  std::printf("quads %d irregular %d/%d sj %.3f flipped %d attempts %d non-quad %d split %d parity %d H %.3f stiff %d\n", r.quality.quads,
+              r.quality.irregular_interior, r.quality.irregular_boundary, r.quality.sj_min, r.map.flipped_triangles, r.attempts,
+              r.extraction.non_quad_faces, r.extraction.split_faces, r.extraction.parity_fixes, r.edge_length, r.map.stiffened_folds);
+  EXPECT_EQ(r.map.merged_singularity_pairs, 1);
+  EXPECT_TRUE(r.map.singular_vertices.empty());
+  EXPECT_TRUE(quad_mesh_is_valid(r, 0.05));
+  EXPECT_EQ(r.quality.irregular_interior, 0);
+  EXPECT_EQ(r.quality.irregular_boundary, 0);
+  EXPECT_NEAR(r.quality.area, 1.0, 1e-9);
+}

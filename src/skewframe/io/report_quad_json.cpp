@@ -54,6 +54,7 @@ nlohmann::json quad_report_json(const QuadResult2D& r, double domain_area) {
       {"cut_edges", std::count(r.map.cut_edge.begin(), r.map.cut_edge.end(), 1)},
       {"singular_vertices", r.map.singular_vertices.size()},
       {"moved_singularities", r.map.moved_singularities},
+      {"merged_singularity_pairs", r.map.merged_singularity_pairs},
       {"stiffened_folds", r.map.stiffened_folds},
       {"boundary_singular_vertices", r.map.boundary_singular_vertices.size()},
       {"flipped_triangles", r.map.flipped_triangles},

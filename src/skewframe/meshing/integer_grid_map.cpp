@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <queue>
 #include <string>
@@ -130,16 +131,93 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     if (holonomy(v) != 0) singular[v] = 1;
   }
 
-  // 2b. Singularities too close to the boundary to round apart from it: a singular
-  // vertex within `singularity_boundary_distance` H of the boundary is moved, before any
-  // rounding, to the nearest interior vertex (shortest path along mesh edges) at least
-  // that far from the boundary and from every other singular vertex. Moving the cone
-  // from a to b across the edge (a, b) is a change of that edge's rotation k (the period
-  // jump of MIQ Sec. 4.2): the k that makes a's holonomy 0 puts it on b. The edges of
-  // the path then leave the spanning tree (they carry a transition) and join the cut.
-  if (opt.singularity_boundary_distance > 0 && !topo.boundary_edges.empty()) {
+  // 2b. Singularities too close to each other or to the boundary to round apart.
+  // Moving a cone from a to b across the edge (a, b) is a change of that edge's rotation
+  // k (the period jumps of MIQ Sec. 4.2): the k that makes a's holonomy 0 puts it on b.
+  // The edges of such a path leave the spanning tree (they carry a transition) and join
+  // the cut. Paths run along interior mesh edges (shortest, Dijkstra) and never through
+  // another singular vertex.
+  //  - A pair of opposite singular vertices (holonomies adding to 0 mod 4, a +1/4 and a
+  //    -1/4) closer than `singularity_merge_distance` H is merged: one moved onto the
+  //    other, both vanish (a dipole smaller than a quad has no quad mesh).
+  //  - A singular vertex within `singularity_boundary_distance` H of the boundary is
+  //    moved to the nearest interior vertex at least that far from the boundary and from
+  //    every other singular vertex (within 3 H; else it stays).
+  auto P3 = [&](int v) { return mesh.point3d(v); };
+  std::vector<std::vector<std::pair<int, int>>> nbr(nv);  // (vertex, edge)
+  for (int e : topo.pairs) {
+    nbr[topo.edges[e][0]].push_back({topo.edges[e][1], e});
+    nbr[topo.edges[e][1]].push_back({topo.edges[e][0], e});
+  }
+  // The edges of the shortest path from p to the nearest vertex `accept` takes, within
+  // max_length; empty when there is none.
+  auto path_to = [&](int p, double max_length, const std::function<bool(int)>& accept) {
+    std::vector<double> dist(nv, 1e300);
+    std::vector<int> via(nv, -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
+    dist[p] = 0;
+    pq.push({0, p});
+    int target = -1;
+    while (!pq.empty()) {
+      const auto [d, v] = pq.top();
+      pq.pop();
+      if (d > dist[v]) continue;
+      if (d > max_length) break;
+      if (v != p && accept(v)) { target = v; break; }
+      if (v != p && singular[v]) continue;  // never through another singularity
+      for (const auto& [w, e] : nbr[v]) {
+        if (topo.boundary_vertex[w]) continue;
+        const double nd = d + (P3(w) - P3(v)).norm();
+        if (nd < dist[w]) { dist[w] = nd; via[w] = e; pq.push({nd, w}); }
+      }
+    }
+    std::vector<int> path;
+    for (int v = target; target >= 0 && v != p;) {
+      const int e = via[v];
+      path.push_back(e);
+      v = topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0];
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
+  };
+  // Moves the cone at p along the path; returns the vertex it ends on.
+  auto move_cone = [&](int p, const std::vector<int>& path) {
+    int a = p;
+    for (int e : path) {
+      const int b = topo.edges[e][0] == a ? topo.edges[e][1] : topo.edges[e][0];
+      const int k0 = G.edge_rotation[e];
+      int dk = 1;
+      for (; dk < 4; ++dk) {
+        G.edge_rotation[e] = (k0 + dk) % 4;
+        if (holonomy(a) == 0) break;
+      }
+      SKEWFRAME_CHECK(dk < 4);  // edge e is in a's ring: one of the three k clears it
+      tree_edge[e] = 0;
+      singular[a] = 0;
+      singular[b] = holonomy(b) != 0;
+      a = b;
+    }
+    return a;
+  };
+  if (opt.singularity_merge_distance > 0) {
+    const double dmerge = opt.singularity_merge_distance * H;
+    for (int p = 0; p < nv; ++p) {
+      if (!singular[p]) continue;
+      // Quarter-turn cones only (holonomy 1 and 3): two half turns also add to 0 mod 4,
+      // but their indices may add to +-1, which no regular vertex has.
+      const int hp = holonomy(p);
+      if (hp != 1 && hp != 3) continue;
+      const auto path = path_to(p, dmerge, [&](int q) { return singular[q] && holonomy(q) == 4 - hp; });
+      if (path.empty()) continue;
+      const int q = move_cone(p, path);
+      SKEWFRAME_CHECK(!singular[p] && !singular[q]);
+      ++G.merged_singularity_pairs;
+    }
+  }
+  if (opt.singularity_boundary_distance > 0 && !topo.boundary_edges.empty() &&
+      std::count(singular.begin(), singular.end(), 1) > 0) {
     const double dmin = opt.singularity_boundary_distance * H;
-    auto P3 = [&](int v) { return mesh.point3d(v); };
     std::vector<double> bdist(nv, 1e300);
     for (int v = 0; v < nv; ++v) {
       const Vec3 x = P3(v);
@@ -149,11 +227,6 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
         bdist[v] = std::min(bdist[v], (a + s * d - x).norm());
       }
     }
-    std::vector<std::vector<std::pair<int, int>>> nbr(nv);  // (vertex, edge)
-    for (int e : topo.pairs) {
-      nbr[topo.edges[e][0]].push_back({topo.edges[e][1], e});
-      nbr[topo.edges[e][1]].push_back({topo.edges[e][0], e});
-    }
     for (int p = 0; p < nv; ++p) {
       if (!singular[p] || bdist[p] >= dmin) continue;
       auto far_from_singular = [&](int q) {
@@ -161,51 +234,10 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
           if (singular[r] && r != p && (P3(r) - P3(q)).norm() < dmin) return false;
         return true;
       };
-      // Dijkstra over interior vertices from p.
-      std::vector<double> dist(nv, 1e300);
-      std::vector<int> via(nv, -1);
-      using Item = std::pair<double, int>;
-      std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
-      dist[p] = 0;
-      pq.push({0, p});
-      int target = -1;
-      while (!pq.empty()) {
-        const auto [d, v] = pq.top();
-        pq.pop();
-        if (d > dist[v]) continue;
-        if (d > 3 * H) break;  // no room within three quads: leave it
-        if (v != p && !singular[v] && bdist[v] >= dmin && far_from_singular(v)) { target = v; break; }
-        for (const auto& [w, e] : nbr[v]) {
-          if (topo.boundary_vertex[w]) continue;
-          const double nd = d + (P3(w) - P3(v)).norm();
-          if (nd < dist[w]) { dist[w] = nd; via[w] = e; pq.push({nd, w}); }
-        }
-      }
-      if (target < 0) continue;
-      std::vector<int> path;  // edges from p to target
-      for (int v = target; v != p;) {
-        const int e = via[v];
-        path.push_back(e);
-        v = topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0];
-      }
-      std::reverse(path.begin(), path.end());
-      int a = p;
-      bool ok = true;
-      for (int e : path) {
-        const int b = topo.edges[e][0] == a ? topo.edges[e][1] : topo.edges[e][0];
-        const int k0 = G.edge_rotation[e];
-        int dk = 1;
-        for (; dk < 4; ++dk) {
-          G.edge_rotation[e] = (k0 + dk) % 4;
-          if (holonomy(a) == 0) break;
-        }
-        if (dk == 4) { G.edge_rotation[e] = k0; ok = false; break; }
-        tree_edge[e] = 0;
-        singular[a] = 0;
-        singular[b] = holonomy(b) != 0;
-        a = b;
-      }
-      SKEWFRAME_CHECK(ok && a == target && singular[target]);
+      const auto path = path_to(p, 3 * H, [&](int q) { return !singular[q] && bdist[q] >= dmin && far_from_singular(q); });
+      if (path.empty()) continue;
+      const int q = move_cone(p, path);
+      SKEWFRAME_CHECK(singular[q]);
       ++G.moved_singularities;
     }
   }

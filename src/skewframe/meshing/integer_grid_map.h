@@ -26,9 +26,10 @@
 //    both sides), integer translations, singular vertices
 //    (interior ones by holonomy, boundary ones by the field's boundary term,
 //    analysis/singularities_2d.h) and sharp corners integer in both coordinates;
-//  - singular vertices nearer the boundary than about a quad are moved inward first, by
-//    changing the rotations k along a path (the period jumps of MIQ Sec. 4.2): rounded
-//    where they are, they fold the map between them and the boundary;
+//  - singular vertices nearer the boundary than about a quad are moved inward first, and
+//    opposite ones nearer each other than half a quad merged, by changing the rotations
+//    k along a path (the period jumps of MIQ Sec. 4.2): rounded where they are, they fold
+//    the map between them and the boundary or each other;
 //  - greedy rounding (MIQ Sec. 3.2): solve, fix the integer variable closest to an
 //    integer, re-solve, until all are integer; then local stiffening (MIQ): triangles
 //    still folded get a stiffer energy and the map is solved again, a few times.
@@ -57,6 +58,9 @@ struct GridMapOptions2D {
   // to 0.36 from the hole and the chamfer) 6 valence-5 vertices and no other irregular
   // one, against 0.5 H: 12 and 0.7 H: 11 (none moved: 10, three of them on the boundary).
   double singularity_boundary_distance = 1.0;
+  // Opposite singular vertices (+1/4 and -1/4) closer than this (x H) are merged, both
+  // vanish (GridMap2D::merged_singularity_pairs); 0: never.
+  double singularity_merge_distance = 0.5;
   int stiffening_iterations = 8;    // local stiffening passes on folds after rounding
   double penalty = 1e8;             // W relative to the mean diagonal of H
   int multiplier_iterations = 6;    // augmented-Lagrangian updates per solve
@@ -72,6 +76,7 @@ struct GridMap2D {
                                                // boundary term (analysis/singularities_2d.h)
   std::vector<int> boundary_coordinate;  // #E: coordinate constant along a boundary or feature edge, -1 else
   int moved_singularities = 0;           // moved away from the boundary before rounding
+  int merged_singularity_pairs = 0;      // opposite pairs merged (both gone) before rounding
   int stiffened_folds = 0;               // folded triangles local stiffening unfolded
   int integer_variables = 0;             // rounded by the greedy loop
   int rounding_steps = 0;
