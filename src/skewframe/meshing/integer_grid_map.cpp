@@ -6,6 +6,7 @@
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numeric>
 #include <queue>
 #include <string>
@@ -72,6 +73,14 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
       throw NumericalError("triangle " + std::to_string(t) + " has a degenerate frame (parallel directions): no quad mesh can follow it");
     }
   }
+  // On a curved surface each frame is in its own triangle's tangent basis: the frame of
+  // the neighbour o is compared with t's after transport across their shared edge by the
+  // connection angle (a direction at angle x in o's basis is at x - theta in t's).
+  auto transported = [&](int t, int o, int e) -> Mat2 {
+    if (!mesh.is_surface()) return F[o];
+    const double th = mesh.connection_angle(t, o, topo.edges[e][0], topo.edges[e][1]);
+    return Eigen::Rotation2Dd(-th).toRotationMatrix() * F[o];
+  };
   std::vector<char> tree_edge(ne, 0), visited(nf, 0);
   for (int root = 0; root < nf; ++root) {
     if (visited[root]) continue;
@@ -87,7 +96,7 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
         if (o < 0 || visited[o]) continue;
         visited[o] = 1;
         tree_edge[e] = 1;
-        F[o] = F[o] * quarter_turn(best_rotation(F[t], F[o]));
+        F[o] = F[o] * quarter_turn(best_rotation(F[t], transported(t, o, e)));
         q.push(o);
       }
     }
@@ -97,13 +106,11 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   G.edge_rotation.assign(ne, 0);
   for (int e : topo.pairs) {
     const int t0 = topo.edge_tris[e][0], t1 = topo.edge_tris[e][1];
-    G.edge_rotation[e] = tree_edge[e] ? 0 : best_rotation(F[t0], F[t1]);
+    G.edge_rotation[e] = tree_edge[e] ? 0 : best_rotation(F[t0], transported(t0, t1, e));
   }
 
   // 2. Holonomy around interior vertices: walk the ring, sum the signed rotations.
-  std::vector<char> singular(nv, 0);
-  for (int v = 0; v < nv; ++v) {
-    if (topo.boundary_vertex[v] || topo.vertex_tris[v].empty()) continue;
+  auto holonomy = [&](int v) {
     const int t0 = topo.vertex_tris[v][0];
     int t = t0, came = -1, sum = 0, guard = 0;
     do {
@@ -116,11 +123,125 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
       came = e;
       t = o;
     } while (t != t0 && ++guard < 10000);
-    if (((sum % 4) + 4) % 4 != 0) {
-      singular[v] = 1;
-      G.singular_vertices.push_back(v);
+    return ((sum % 4) + 4) % 4;
+  };
+  std::vector<char> singular(nv, 0);
+  for (int v = 0; v < nv; ++v) {
+    if (topo.boundary_vertex[v] || topo.vertex_tris[v].empty()) continue;
+    if (holonomy(v) != 0) singular[v] = 1;
+  }
+
+  // 2b. Singularities too close to each other or to the boundary to round apart.
+  // Moving a cone from a to b across the edge (a, b) is a change of that edge's rotation
+  // k (the period jumps of MIQ Sec. 4.2): the k that makes a's holonomy 0 puts it on b.
+  // The edges of such a path leave the spanning tree (they carry a transition) and join
+  // the cut. Paths run along interior mesh edges (shortest, Dijkstra) and never through
+  // another singular vertex.
+  //  - A pair of opposite singular vertices (holonomies adding to 0 mod 4, a +1/4 and a
+  //    -1/4) closer than `singularity_merge_distance` H is merged: one moved onto the
+  //    other, both vanish (a dipole smaller than a quad has no quad mesh).
+  //  - A singular vertex within `singularity_boundary_distance` H of the boundary is
+  //    moved to the nearest interior vertex at least that far from the boundary and from
+  //    every other singular vertex (within 3 H; else it stays).
+  auto P3 = [&](int v) { return mesh.point3d(v); };
+  std::vector<std::vector<std::pair<int, int>>> nbr(nv);  // (vertex, edge)
+  for (int e : topo.pairs) {
+    nbr[topo.edges[e][0]].push_back({topo.edges[e][1], e});
+    nbr[topo.edges[e][1]].push_back({topo.edges[e][0], e});
+  }
+  // The edges of the shortest path from p to the nearest vertex `accept` takes, within
+  // max_length; empty when there is none.
+  auto path_to = [&](int p, double max_length, const std::function<bool(int)>& accept) {
+    std::vector<double> dist(nv, 1e300);
+    std::vector<int> via(nv, -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
+    dist[p] = 0;
+    pq.push({0, p});
+    int target = -1;
+    while (!pq.empty()) {
+      const auto [d, v] = pq.top();
+      pq.pop();
+      if (d > dist[v]) continue;
+      if (d > max_length) break;
+      if (v != p && accept(v)) { target = v; break; }
+      if (v != p && singular[v]) continue;  // never through another singularity
+      for (const auto& [w, e] : nbr[v]) {
+        if (topo.boundary_vertex[w]) continue;
+        const double nd = d + (P3(w) - P3(v)).norm();
+        if (nd < dist[w]) { dist[w] = nd; via[w] = e; pq.push({nd, w}); }
+      }
+    }
+    std::vector<int> path;
+    for (int v = target; target >= 0 && v != p;) {
+      const int e = via[v];
+      path.push_back(e);
+      v = topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0];
+    }
+    std::reverse(path.begin(), path.end());
+    return path;
+  };
+  // Moves the cone at p along the path; returns the vertex it ends on.
+  auto move_cone = [&](int p, const std::vector<int>& path) {
+    int a = p;
+    for (int e : path) {
+      const int b = topo.edges[e][0] == a ? topo.edges[e][1] : topo.edges[e][0];
+      const int k0 = G.edge_rotation[e];
+      int dk = 1;
+      for (; dk < 4; ++dk) {
+        G.edge_rotation[e] = (k0 + dk) % 4;
+        if (holonomy(a) == 0) break;
+      }
+      SKEWFRAME_CHECK(dk < 4);  // edge e is in a's ring: one of the three k clears it
+      tree_edge[e] = 0;
+      singular[a] = 0;
+      singular[b] = holonomy(b) != 0;
+      a = b;
+    }
+    return a;
+  };
+  if (opt.singularity_merge_distance > 0) {
+    const double dmerge = opt.singularity_merge_distance * H;
+    for (int p = 0; p < nv; ++p) {
+      if (!singular[p]) continue;
+      // Quarter-turn cones only (holonomy 1 and 3): two half turns also add to 0 mod 4,
+      // but their indices may add to +-1, which no regular vertex has.
+      const int hp = holonomy(p);
+      if (hp != 1 && hp != 3) continue;
+      const auto path = path_to(p, dmerge, [&](int q) { return singular[q] && holonomy(q) == 4 - hp; });
+      if (path.empty()) continue;
+      const int q = move_cone(p, path);
+      SKEWFRAME_CHECK(!singular[p] && !singular[q]);
+      ++G.merged_singularity_pairs;
     }
   }
+  if (opt.singularity_boundary_distance > 0 && !topo.boundary_edges.empty() &&
+      std::count(singular.begin(), singular.end(), 1) > 0) {
+    const double dmin = opt.singularity_boundary_distance * H;
+    std::vector<double> bdist(nv, 1e300);
+    for (int v = 0; v < nv; ++v) {
+      const Vec3 x = P3(v);
+      for (int e : topo.boundary_edges) {
+        const Vec3 a = P3(topo.edges[e][0]), d = P3(topo.edges[e][1]) - a;
+        const double s = std::clamp((x - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
+        bdist[v] = std::min(bdist[v], (a + s * d - x).norm());
+      }
+    }
+    for (int p = 0; p < nv; ++p) {
+      if (!singular[p] || bdist[p] >= dmin) continue;
+      auto far_from_singular = [&](int q) {
+        for (int r = 0; r < nv; ++r)
+          if (singular[r] && r != p && (P3(r) - P3(q)).norm() < dmin) return false;
+        return true;
+      };
+      const auto path = path_to(p, 3 * H, [&](int q) { return !singular[q] && bdist[q] >= dmin && far_from_singular(q); });
+      if (path.empty()) continue;
+      const int q = move_cone(p, path);
+      SKEWFRAME_CHECK(singular[q]);
+      ++G.moved_singularities;
+    }
+  }
+  for (int v = 0; v < nv; ++v) if (singular[v]) G.singular_vertices.push_back(v);
 
   // 3. Cut graph: non-tree interior edges, pruned of branches that end at a regular
   // interior vertex (their rotation is then 0 by the holonomy argument).
@@ -183,9 +304,9 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   Eigen::VectorXd b = Eigen::VectorXd::Zero(4 * nf);
   for (int t = 0; t < nf; ++t) {
     const auto& f = mesh.triangles[t];
-    Mat2 E;
-    E.col(0) = mesh.vertices[f[1]] - mesh.vertices[f[0]];
-    E.col(1) = mesh.vertices[f[2]] - mesh.vertices[f[0]];
+    Mat2 E;  // the triangle's edges in its tangent basis
+    E.col(0) = mesh.tangent(t, f[0], f[1]);
+    E.col(1) = mesh.tangent(t, f[0], f[2]);
     Eigen::Matrix<double, 3, 2> S;
     S << -1, -1, 1, 0, 0, 1;
     const Eigen::Matrix<double, 3, 2> B = S * E.inverse();
@@ -201,7 +322,17 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   SpMat A(4 * nf, n);
   A.setFromTriplets(trip.begin(), trip.end());
   SpMat Hm = SpMat(A.transpose()) * A;
-  const Eigen::VectorXd Atb = A.transpose() * b;
+  Eigen::VectorXd Atb = A.transpose() * b;
+  // Per-triangle stiffness (the weights of local stiffening, step 7b): the energy's rows
+  // of triangle t scaled by sqrt(stiff[t]).
+  std::vector<double> stiff(nf, 1.0);
+  auto reweight = [&]() {
+    Eigen::VectorXd d(4 * nf);
+    for (int t = 0; t < nf; ++t) d.segment<4>(4 * t).setConstant(std::sqrt(stiff[t]));
+    const SpMat Aw = d.asDiagonal() * A;
+    Hm = SpMat(Aw.transpose()) * Aw;
+    Atb = Aw.transpose() * d.asDiagonal() * b;
+  };
   double mean_diag = 0;
   for (int i = 0; i < n; ++i) mean_diag += Hm.coeff(i, i);
   mean_diag = std::max(mean_diag / std::max(n, 1), 1e-300);
@@ -235,12 +366,28 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     int k = 0;
     while (topo.tri_edges[t][k] != e) ++k;
     const int pa = f[k], pb = f[(k + 1) % 3];
-    const Vec2 Jd = F[t].inverse() * (mesh.vertices[pb] - mesh.vertices[pa]);
+    const Vec2 Jd = F[t].inverse() * mesh.tangent(t, pa, pb);
     const int c = std::abs(Jd[0]) < std::abs(Jd[1]) ? 0 : 1;
     G.boundary_coordinate[e] = c;
     rows.push_back({{{var(t, pb, c), 1.0}, {var(t, pa, c), -1.0}}, 0.0});
     candidates.push_back(var(t, pa, c));
     group[var(t, pa, c)] = std::min(group[var(t, pa, c)], 2);
+  }
+  // Feature curves constrain like boundaries, on both sides (the two sides are different
+  // wedges where the curve is a cut): the coordinate that does not run along the edge is
+  // constant on it and integer.
+  for (int e : opt.feature_edges) {
+    if (e < 0 || e >= ne || topo.is_boundary_edge(e)) continue;
+    for (int side = 0; side < 2; ++side) {
+      const int t = topo.edge_tris[e][side];
+      const int pa = topo.edges[e][0], pb = topo.edges[e][1];
+      const Vec2 Jd = F[t].inverse() * mesh.tangent(t, pa, pb);
+      const int c = std::abs(Jd[0]) < std::abs(Jd[1]) ? 0 : 1;
+      if (side == 0) G.boundary_coordinate[e] = c;
+      rows.push_back({{{var(t, pb, c), 1.0}, {var(t, pa, c), -1.0}}, 0.0});
+      candidates.push_back(var(t, pa, c));
+      group[var(t, pa, c)] = std::min(group[var(t, pa, c)], 2);
+    }
   }
   auto add_vertex_candidates = [&](int p, int g) {
     if (p < 0 || p >= nv || topo.vertex_tris[p].empty()) return;
@@ -305,14 +452,15 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     G.max_constraint_residual = m ? (C * x - d).cwiseAbs().maxCoeff() : 0.0;
   };
   // Parametric triangles with det <= 0 for the current solution.
+  auto flipped = [&](int t) {
+    Vec2 g[3];
+    for (int i = 0; i < 3; ++i) g[i] = Vec2(x[2 * wedge[3 * t + i]], x[2 * wedge[3 * t + i] + 1]);
+    const Vec2 a = g[1] - g[0], c = g[2] - g[0];
+    return a.x() * c.y() - a.y() * c.x() <= 0;
+  };
   auto count_flips = [&]() {
     int flips = 0;
-    for (int t = 0; t < nf; ++t) {
-      Vec2 g[3];
-      for (int i = 0; i < 3; ++i) g[i] = Vec2(x[2 * wedge[3 * t + i]], x[2 * wedge[3 * t + i] + 1]);
-      const Vec2 a = g[1] - g[0], c = g[2] - g[0];
-      if (a.x() * c.y() - a.y() * c.x() <= 0) ++flips;
-    }
+    for (int t = 0; t < nf; ++t) flips += flipped(t);
     return flips;
   };
   auto fix = [&](int j, double value) {
@@ -367,6 +515,37 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     ++G.rounding_steps;
   }
   solve();
+
+  // 7b. Local stiffening (MIQ, "local stiffening"): with every integer fixed, triangles the map
+  // still folds get a stiffer energy (x 8, their vertex neighbours x 2) and the map is
+  // solved again, a few times; the solution with the fewest folds is kept.
+  if (opt.stiffening_iterations > 0) {
+    const int f0 = count_flips();
+    int best_f = f0;
+    Eigen::VectorXd best_x = x;
+    double best_res = G.max_constraint_residual;
+    for (int it = 0; it < opt.stiffening_iterations && best_f > 0; ++it) {
+      std::vector<char> hit(nf, 0);
+      for (int t = 0; t < nf; ++t) {
+        if (!flipped(t)) continue;
+        hit[t] = 2;
+        for (int v : mesh.triangles[t])
+          for (int o : topo.vertex_tris[v]) hit[o] = std::max<char>(hit[o], 1);
+      }
+      for (int t = 0; t < nf; ++t) stiff[t] *= hit[t] == 2 ? 8.0 : hit[t] == 1 ? 2.0 : 1.0;
+      reweight();
+      solve();
+      const int f = count_flips();
+      if (f < best_f && G.max_constraint_residual <= kConflict) {
+        best_f = f;
+        best_x = x;
+        best_res = G.max_constraint_residual;
+      }
+    }
+    x = best_x;
+    G.max_constraint_residual = best_res;
+    G.stiffened_folds = f0 - best_f;
+  }
   for (int j : candidates) if (std::abs(x[j] - std::round(x[j])) < 1e-6) x[j] = std::round(x[j]);
 
   // 8. Per-corner coordinates; values within 1e-6 of an integer are snapped so that the
