@@ -102,6 +102,22 @@ TEST(CliSurface, CadPartSurfaceEndToEnd) {
   EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 
+TEST(CliSurface, SeamOfACadSphereIsNoFeature) {
+  // OpenCASCADE's sphere is one surface whose seam (a meridian) is a model curve with the
+  // same surface on both sides: it separates nothing, so it must not constrain frames.
+  TempDir dir;
+  const std::string geo = write_temp_file(dir, "sphere.geo", "SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, 1};\nMesh.MeshSizeMax = 0.2;\n");
+  const std::string out = dir.file("out");
+  const CliRun r = run_cli(SKEWFRAME_CLI, "field " + geo + " --surface -o " + out + " -q --threads 1", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = report_of(out);
+  EXPECT_EQ(j["constraints"]["features_from"], "cad");
+  EXPECT_EQ(j["constraints"]["feature_edges"], 0);
+  EXPECT_EQ(j["constraints"]["sharp_corners"], 0);
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  EXPECT_NEAR(j["index_sum"].get<double>(), 2.0, 1e-9);  // Poincare-Hopf, no corner terms
+}
+
 TEST(CliSurface, StlSurfaceFieldAndQuads) {
   TempDir dir;
   // The torus as ASCII STL.

@@ -70,7 +70,12 @@ std::vector<int> feature_edges_2d(const TriMesh2D& mesh, const TriTopology& topo
     for (int e = 0; e < static_cast<int>(topo.edges.size()); ++e) id[{topo.edges[e][0], topo.edges[e][1]}] = e;
     for (const auto& l : mesh.line_hints) {
       const auto it = id.find(std::minmax(l[0], l[1]));
-      if (it != id.end() && !topo.is_boundary_edge(it->second)) hinted[it->second] = 1;
+      if (it == id.end() || topo.is_boundary_edge(it->second)) continue;
+      // A curve inside one model surface (the seam of a sphere or a cylinder) separates
+      // nothing: the same rule as in 3D (constraints_3d.cpp).
+      const auto& ts = topo.edge_tris[it->second];
+      if (!mesh.triangle_tags.empty() && mesh.triangle_tags[ts[0]] == mesh.triangle_tags[ts[1]]) continue;
+      hinted[it->second] = 1;
     }
     for (int e = 0; e < static_cast<int>(topo.edges.size()); ++e)
       if (hinted[e]) out.push_back(e);

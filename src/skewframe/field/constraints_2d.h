@@ -80,8 +80,9 @@ std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& top
 
 // Feature edges of a curved surface (none on a planar domain): the interior edges on
 // the model's curves when the mesh carries them (TriMesh2D::line_hints, as gmsh writes
-// a CAD model's curves), else the interior edges whose dihedral angle (between the two
-// facet normals) is at least the feature angle.
+// a CAD model's curves), except seams (the same model surface on both sides, when the
+// facets carry their surface tags), else the interior edges whose dihedral angle
+// (between the two facet normals) is at least the feature angle.
 std::vector<int> feature_edges_2d(const TriMesh2D& mesh, const TriTopology& topo,
                                   const ConstraintOptions2D& opt);
 

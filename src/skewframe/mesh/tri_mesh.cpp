@@ -229,6 +229,8 @@ void carry_hints(const RawMesh& raw, const std::vector<int>& newid, TriMesh2D& m
       m.line_hints.push_back({newid[l[0]], newid[l[1]]});
     }
   }
+  if (raw.triangle_tags.size() == raw.triangles.size() && m.triangles.size() == raw.triangles.size())
+    m.triangle_tags = raw.triangle_tags;
 }
 
 TriMesh2D finish_planar(const RawMesh& raw, Validated V) {

@@ -43,6 +43,9 @@ struct TriMesh2D {
   // Corner / feature hints carried over from the file (vertex ids in this mesh).
   std::vector<int> corner_hints;
   std::vector<Seg> line_hints;
+  // The model surface of each facet (the file's triangle entity tags, e.g. gmsh's
+  // geometric surfaces); empty when the file has none.
+  std::vector<int> triangle_tags;
   // Curved surfaces only (both empty for a planar domain).
   std::vector<Vec3> points;         // #V x 3
   std::vector<TangentBasis> basis;  // #F
