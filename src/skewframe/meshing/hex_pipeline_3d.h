@@ -1,0 +1,42 @@
+// The 3D hex meshing pipeline as one library call: integer-grid map of the frame field
+// (integer_grid_map_3d.h), hex extraction from its integer lattice (extract_hexes.h) and
+// the quality and fit measures (hex_quality.h), with the validity test every written hex
+// mesh passes. The CLI (`skewframe hex`) fills the options, calls this and writes.
+#pragma once
+#include <map>
+#include <string>
+
+#include "skewframe/field/frame_field_3d.h"
+#include "skewframe/meshing/extract_hexes.h"
+#include "skewframe/meshing/hex_quality.h"
+#include "skewframe/meshing/integer_grid_map_3d.h"
+
+namespace skewframe {
+
+struct HexOptions3D {
+  // Target distance H between hex layers; <= 0: 3 x the mean edge length of the tet mesh.
+  double edge_length = 0;
+  double max_volume_error = 0.01;  // relative
+};
+
+struct HexResult3D {
+  double edge_length = 0;       // H used
+  double mean_edge_length = 0;  // measured on the hex mesh
+  GridMap3D map;
+  HexExtraction3D extraction;
+  HexQuality3D quality;
+  // Valid: the map was computed without a flipped tet, every lattice cell inside the image
+  // became a hex, the mesh is conforming, every corner's scaled Jacobian is > 0, the volume
+  // is within max_volume_error of the tet mesh's and every boundary hex vertex lies on the
+  // tet mesh's boundary (within 1e-6 H). Otherwise `failure` says why, in one line.
+  bool valid = false;
+  std::string failure;
+  std::map<std::string, double> timings_s;  // parametrization, extraction, quality
+};
+
+double mean_edge_length_3d(const TetMesh& mesh, const TetTopology& topo);
+
+HexResult3D hex_mesh_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field,
+                        const HexOptions3D& opt);
+
+}  // namespace skewframe
