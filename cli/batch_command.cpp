@@ -283,7 +283,7 @@ std::string read_all_fd(int fd) {
 // The option checks of the field (and quad) command, once, before any model runs.
 void check_options(const BatchArgs& a) {
   if (a.command == "hex")
-    throw UsageError("--command hex: hex meshing is not implemented yet (there is no hex mesh extraction); --command field computes the 3D frame field");
+    throw UsageError("--command hex: batch does not run `skewframe hex` yet (run it on each model); --command field computes the 3D frame field");
   if (a.command != "field" && a.command != "quad") throw UsageError("unknown --command '" + a.command + "' (field or quad)");
   if (a.jobs < 1) throw UsageError("--jobs must be >= 1");
   if (!(a.timeout >= 0) || !std::isfinite(a.timeout)) throw UsageError("--timeout must be a number of seconds >= 0");

@@ -115,7 +115,9 @@ int run_field_2d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::stea
   return finish_code();
 }
 
-int run_field_3d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::steady_clock::time_point t_start) {
+}  // namespace
+
+FieldOptions3D field_options_3d(const FieldArgs& a) {
   FieldOptions3D o;
   o.weights = a.opt.weights;
   o.constraints.feature_angle_deg = a.opt.constraints.feature_angle_deg;
@@ -129,6 +131,17 @@ int run_field_3d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::stea
   o.mbo.b = a.b ? *a.b : defaults.b;
   if (a.lambda) o.lambda = *a.lambda;
   o.continuation = a.continuation;
+  return o;
+}
+
+nlohmann::json field_parameters_json(const FieldArgs& a, int dim, double lambda, const MboOptions& mbo, double feature_angle) {
+  return parameters_json(a, dim, lambda, mbo, feature_angle);
+}
+
+namespace {
+
+int run_field_3d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::steady_clock::time_point t_start) {
+  FieldOptions3D o = field_options_3d(a);
   TetMesh mesh = build_tet_mesh(raw);
   const double mesh_size = raw.mesh_size;
   const std::string mesh_size_rule = raw.mesh_size_rule;
@@ -234,14 +247,16 @@ void add_trace(nlohmann::json& report, const FieldArgs& a, const Warnings& w) {
 
 void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
   const bool quad = set == OptionSet::Quad;
+  const bool hex = set == OptionSet::Hex;
   if (set != OptionSet::Batch) {
     cmd->add_option("input", a.input, quad ? "Planar triangle mesh (.msh .mesh .obj .off .vtk) or a 2D model gmsh meshes (.geo; .step .stp .brep .iges)"
+                                      : hex ? "Tet mesh (.msh .mesh .vtk) or a solid model gmsh meshes (.geo; .step .stp .brep .iges)"
                                            : "Triangle or tet mesh (.msh .mesh .obj .off .vtk) or a model gmsh meshes (.geo; .step .stp .brep .iges)")->required();
     cmd->add_option("-o,--output", a.output, "Output folder, replaced whole by the results (a non-empty folder without report.json needs --force)")->capture_default_str();
     cmd->add_flag("--force", a.force, "Replace the output folder even when it does not look like a skewframe result (no report.json)");
   }
-  if (!quad) cmd->add_option("--dim", a.dim, "Dimension 2 or 3 (default: 3 when the mesh or model has volumes, else 2)");
-  if (!quad) {
+  if (!quad && !hex) cmd->add_option("--dim", a.dim, "Dimension 2 or 3 (default: 3 when the mesh or model has volumes, else 2)");
+  if (!quad && !hex) {
     cmd->add_flag("--surface", a.surface,
                   "The 2D field on the boundary surface of a model (.geo, STEP, ...: gmsh meshes its surfaces, the CAD curves are feature curves), or on the triangles of a mesh with tets");
   }
@@ -251,8 +266,8 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
   if (!quad) cmd->add_option("--continuation", a.continuation, "3D: first run the MBO at this fraction of lambda, then at lambda (0: off)")->capture_default_str();
   cmd->add_option("--tau", a.tau, quad ? "MBO proximal weight, diffusion step 1/tau (default 0.5)" : "MBO proximal weight, diffusion step 1/tau (default 0.5 in 2D, 1 in 3D)");
   cmd->add_option("--boundary-weight", a.b, quad ? "Weight b of the unit-norm term on boundary facets (default 10)" : "Weight b of the unit-norm term on boundary facets (default 10 in 2D, 100 in 3D)");
-  cmd->add_option("--c4", a.c4, quad ? "c4 coefficient form: equivariant | paper (Eq. 5)" : "2D: c4 coefficient form: equivariant | paper (Eq. 5)")->capture_default_str();
-  cmd->add_option("--energy", a.energy, quad ? "Coefficients: ours | polyvector (Eqs. 7-8)" : "2D: coefficients: ours | polyvector (Eqs. 7-8)")->capture_default_str();
+  if (!hex) cmd->add_option("--c4", a.c4, quad ? "c4 coefficient form: equivariant | paper (Eq. 5)" : "2D: c4 coefficient form: equivariant | paper (Eq. 5)")->capture_default_str();
+  if (!hex) cmd->add_option("--energy", a.energy, quad ? "Coefficients: ours | polyvector (Eqs. 7-8)" : "2D: coefficients: ours | polyvector (Eqs. 7-8)")->capture_default_str();
   cmd->add_option("--weights", a.weights, "Pair weights: uniform (Eq. 2) | geometric (edge length / centroid distance)")->capture_default_str();
   cmd->add_option("--init", a.init, quad ? "Initial field: polyvector (default: the smoothest PolyVector field holding the boundary tangents) | smooth (the smoothest orthogonal cross field) | random-orthogonal | random"
                                          : "Initial field: polyvector (2D default: the smoothest PolyVector field holding the boundary tangents) | smooth (the smoothest orthogonal cross field; the 3D default, Ray et al. 2016) | random-orthogonal | random");
@@ -269,7 +284,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
                                              : "Optimizer (default: manifold in 2D, gauss-newton in 3D): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
   cmd->add_option("--threads", a.threads, "Threads for the solver (0: all cores); results do not depend on it")->capture_default_str();
   cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step (--solver lbfgs)")->capture_default_str();
-  cmd->add_option("--png-size", a.png_px, quad ? "Long side of quad.png in pixels" : "Long side of field.png in pixels")->capture_default_str();
+  cmd->add_option("--png-size", a.png_px, quad ? "Long side of quad.png in pixels" : hex ? "Long side of hex.png and field.png in pixels" : "Long side of field.png in pixels")->capture_default_str();
   cmd->add_flag("--vtu-ascii", a.vtu_ascii, "Write the VTK files (.vtu, .vtp) as text instead of zlib-compressed binary");
   cmd->add_flag("--history", a.history, "Keep the per-iteration history (iterations arrays) in report.json");
   if (set != OptionSet::Batch)

@@ -12,6 +12,7 @@
 
 #include "cli/run_control.h"
 #include "skewframe/field/pipeline_2d.h"
+#include "skewframe/field/pipeline_3d.h"
 
 namespace skewframe::cli {
 
@@ -38,7 +39,7 @@ struct FieldArgs {
 };
 
 // Which command the options are registered on: each lists only its own.
-enum class OptionSet { Field, Batch, Quad };
+enum class OptionSet { Field, Batch, Quad, Hex };
 
 // Registers the field options on a (sub)command; Field and Quad add the positional
 // input and -o (batch supplies them itself); Quad leaves out the 3D-only ones.
@@ -68,6 +69,13 @@ void apply_common_field_options(FieldArgs& a);
 // The 2D options: a.opt (after apply_common_field_options) with the 2D coefficient
 // forms and the lambda / tau / b given on the command line.
 FieldOptions2D field_options_2d(FieldArgs& a);
+
+// The 3D options: a.opt (after apply_common_field_options) with the 3D defaults of
+// lambda, tau, b, the start and the solver unless given on the command line.
+FieldOptions3D field_options_3d(const FieldArgs& a);
+
+// The report's "parameters" of a field run.
+nlohmann::json field_parameters_json(const FieldArgs& a, int dim, double lambda, const MboOptions& mbo, double feature_angle);
 
 // Checks the option values (UsageError), reads, computes and writes; returns 0. Throws
 // the library's errors.

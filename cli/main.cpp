@@ -1,4 +1,4 @@
-// The skewframe command: parse, dispatch to a subcommand (field, batch, quad), exit with a
+// The skewframe command: parse, dispatch to a subcommand (field, batch, quad, hex), exit with a
 // documented code (README "Exit codes"): 0 ok, 2 bad usage or parameter, 3 bad input (or
 // unwritable output; batch: a model failed), 4 numerical failure, 1 internal error,
 // 130 / 143 interrupted by SIGINT / SIGTERM.
@@ -10,6 +10,7 @@
 
 #include "cli/batch_command.h"
 #include "cli/field_command.h"
+#include "cli/hex_command.h"
 #include "cli/quad_command.h"
 #include "cli/run_control.h"
 #include "skewframe/core/allocator.h"
@@ -75,7 +76,7 @@ int main(int argc, char** argv) {
   cli::start_signal_watch();
   cli::set_invocation(argc, argv);
   keep_freed_memory_for_reuse();
-  CLI::App app{"skewframe: smooth non-orthogonal frame fields on triangle and tetrahedral meshes (Desobry et al.), and quad meshes that follow them"};
+  CLI::App app{"skewframe: smooth non-orthogonal frame fields on triangle and tetrahedral meshes (Desobry et al.), and quad and hex meshes that follow them"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("skewframe ") + cli::version());
   app.footer(
@@ -84,6 +85,7 @@ int main(int argc, char** argv) {
       "  skewframe field data/bracket.geo -o out/bracket      3D field of a solid\n"
       "  skewframe field part.step --size 1.5% -o out/part    mesh a CAD file finer\n"
       "  skewframe quad data/plate.geo --edge-length 0.45 -o out/plate_quad\n"
+      "  skewframe hex block.geo --edge-length 0.2 -o out/block_hex\n"
       "  skewframe batch models/ -o results --jobs 2 --timeout 600\n"
       "Each command: skewframe COMMAND --help. Exit codes: 0 ok, 2 bad usage, 3 bad input or output folder,\n"
       "4 numerical failure, 1 internal error, 130 / 143 interrupted (SIGINT / SIGTERM).");
@@ -114,6 +116,16 @@ int main(int argc, char** argv) {
       "  skewframe quad data/plate.geo --edge-length 0.45 -o out/plate_quad\n"
       "  skewframe quad out/plate/mesh.msh --field out/plate/field.txt -o out/plate_quad   reuse a field run\n"
       "Volumes are not quad meshed: for a solid use skewframe field.");
+  cli::HexArgs hex_args;
+  auto* hex = app.add_subcommand("hex", "Compute the 3D field of a solid (or read it, --field) and an all-hex mesh aligned with it; write hex.mesh (MEDIT), hex.msh, hex.vtu, hex.png and report.json; exit 4 and write nothing when no valid hex mesh results (fields without singular edges only)");
+  cli::add_hex_options(hex, hex_args);
+  hex->footer(
+      "Examples:\n"
+      "  skewframe hex block.geo --size 0.1 --edge-length 0.2 -o out/block_hex\n"
+      "  skewframe hex block.geo --lambda 100 -o out/block_hex_orthogonal       a nearly orthogonal field\n"
+      "  skewframe hex out/block/mesh.msh --field out/block/field.txt -o out/block_hex   reuse a field run\n"
+      "Exit 4 (nothing written): the parametrization flips tets, the field has singular edges, or the hexes\n"
+      "fail the checks (a corner with scaled Jacobian <= 0, volume off by more than 1%, a boundary vertex off the surface).");
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -148,6 +160,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (quad->parsed()) return cli::run_quad(quad_args);
+    if (hex->parsed()) return cli::run_hex(hex_args);
     return batch->parsed() ? cli::run_batch(batch_args) : cli::run_field(a);
   } catch (...) {
     return cli::report_exception(std::current_exception());

@@ -22,7 +22,7 @@ bool has(const std::string& text, const std::string& part) { return text.find(pa
 
 TEST(CliHelp, ExamplesInEveryHelp) {
   TempDir dir;
-  for (const std::string cmd : {"", "field ", "quad ", "batch "}) {
+  for (const std::string cmd : {"", "field ", "quad ", "hex ", "batch "}) {
     const CliRun r = run_cli(cmd + "--help", dir);
     EXPECT_EQ(r.code, 0) << cmd;
     EXPECT_TRUE(has(r.out, "Examples:")) << cmd << r.out;
@@ -84,11 +84,11 @@ TEST(CliHelp, UnknownFormatListsCadFormats) {
   skewframe::test::expect_clean_failure(SKEWFRAME_CLI, c, dir, "ply");
 }
 
-TEST(CliHelp, BatchHexIsNotImplemented) {
+TEST(CliHelp, BatchHexIsRefused) {
   TempDir dir;
   skewframe::test::write_temp_file(dir, "p.geo", skewframe::test::cad_plate_geo(0.5));
   const CliRun r = run_cli("batch " + dir.path().string() + " --command hex -o " + dir.file("out"), dir);
   EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(has(r.err, "hex meshing is not implemented yet")) << r.err;
+  EXPECT_TRUE(has(r.err, "batch does not run `skewframe hex` yet")) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
 }

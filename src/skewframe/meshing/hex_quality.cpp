@@ -100,7 +100,7 @@ HexQuality3D hex_quality_3d(const HexMesh& M, const TetMesh& mesh, const TetTopo
     }
   }
   q.sj_mean = q.hexes ? sum / q.hexes : 0;
-  for (int b = 0; b < 20; ++b) q.sj_histogram.push_back({-1 + 0.1 * (b + 1), bins[b]});
+  for (int b = 0; b < 20; ++b) q.sj_histogram.push_back({(b - 9) / 10.0, bins[b]});
   q.volume_error = q.reference_volume > 0 ? std::abs(q.volume - q.reference_volume) / q.reference_volume : 1;
 
   // Faces and edges.

@@ -1,0 +1,209 @@
+// End-to-end runs of `skewframe hex` on small gmsh models: the unit box gives the unit
+// lattice (every output, report section, MEDIT file checked); a sheared box, a rhombus
+// prism, a twisted bar and a block with a 45 deg corner give valid all-hex meshes with no
+// irregular edge; --field reuses a run's field; the equilateral-triangle prism (a field
+// with a singular line, not meshed yet), bad usage and a 2D input fail cleanly with
+// their exit codes and no output.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "support/cli_run.h"
+#include "support/test_domains.h"
+
+namespace fs = std::filesystem;
+using skewframe::test::CliRun;
+using skewframe::test::TempDir;
+
+namespace {
+
+CliRun run_cli(const std::string& args, const TempDir& dir) { return skewframe::test::run_cli(SKEWFRAME_CLI, args, dir); }
+
+nlohmann::json report(const std::string& out) {
+  return nlohmann::json::parse(skewframe::test::read_bytes(out + "/report.json"));
+}
+
+const char* kBox = "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\n";
+
+// A unit cube sheared by x += 0.5 y.
+const char* kShearedBox = R"(SetFactory("OpenCASCADE");
+Box(1) = {0, 0, 0, 1, 1, 1};
+Affine{1, 0.5, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0} { Volume{1}; }
+)";
+
+// The 60 deg rhombus with unit sides extruded by 1: opposite side faces sin 60 apart.
+const char* kRhombusPrism = R"(SetFactory("OpenCASCADE");
+c = Cos(60 * Pi / 180); s = Sin(60 * Pi / 180);
+Point(1) = {0, 0, 0}; Point(2) = {1, 0, 0}; Point(3) = {1 + c, s, 0}; Point(4) = {c, s, 0};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};
+Extrude {0, 0, 1} { Surface{1}; }
+)";
+
+// A 1 x 1 square bar of length 2 twisted by 90 deg (lofted rotated squares).
+const char* kTwistedBar = R"(SetFactory("OpenCASCADE");
+n = 6;
+For i In {0:n}
+  For j In {0:3}
+    b = Pi / 2 * i / n + Pi / 4 + j * Pi / 2;
+    pt[j] = newp;
+    Point(pt[j]) = {Sqrt(0.5) * Cos(b), Sqrt(0.5) * Sin(b), 2 * i / n};
+  EndFor
+  For j In {0:3}
+    ln[j] = newl;
+    Line(ln[j]) = {pt[j], pt[(j + 1) % 4]};
+  EndFor
+  w[i] = newll;
+  Curve Loop(w[i]) = {ln[0], ln[1], ln[2], ln[3]};
+EndFor
+ThruSections(1) = {w[]};
+)";
+
+// A block whose section has a 45 deg corner at the origin (and 90, 90, 135 deg ones).
+const char* kAcuteBlock = R"(SetFactory("OpenCASCADE");
+Point(1) = {0, 0, 0}; Point(2) = {2, 0, 0}; Point(3) = {2, 1, 0}; Point(4) = {1, 1, 0};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};
+Extrude {0, 0, 1} { Surface{1}; }
+)";
+
+// The equilateral triangle with unit sides extruded by 0.5: its field has a singular line.
+const char* kTrianglePrism = R"(SetFactory("OpenCASCADE");
+Point(1) = {0, 0, 0}; Point(2) = {1, 0, 0}; Point(3) = {0.5, Sqrt(3) / 2, 0};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 1};
+Curve Loop(1) = {1, 2, 3}; Plane Surface(1) = {1};
+Extrude {0, 0, 0.5} { Surface{1}; }
+)";
+
+// Checks the facts every written hex mesh must satisfy; returns the hex section.
+nlohmann::json expect_valid_hexes(const std::string& out, const std::string& what) {
+  const auto rep = report(out);
+  const auto& h = rep.at("hex");
+  EXPECT_TRUE(h.at("quality").at("valid").get<bool>()) << what;
+  EXPECT_GT(h.at("quality").at("scaled_jacobian").at("min").get<double>(), 0.0) << what;
+  EXPECT_EQ(h.at("quality").at("scaled_jacobian").at("non_positive_corners").get<int>(), 0) << what;
+  EXPECT_LT(h.at("fit").at("volume_error").get<double>(), 0.01) << what;
+  EXPECT_LT(h.at("fit").at("boundary_distance").get<double>(), 1e-6) << what;
+  EXPECT_EQ(h.at("extraction").at("incomplete_cells").get<int>(), 0) << what;
+  int hist = 0;
+  for (const auto& b : h.at("quality").at("scaled_jacobian").at("histogram")) hist += b.at("count").get<int>();
+  EXPECT_EQ(hist, h.at("counts").at("hexes").get<int>()) << what;
+  for (const char* f : {"hex.mesh", "hex.msh", "hex.vtu", "hex.png", "report.json"}) {
+    EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << what << " " << f;
+  }
+  return h;
+}
+
+}  // namespace
+
+TEST(CliHex, UnitBoxGivesTheUnitLattice) {
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "box.geo", kBox);
+  const std::string out = dir.file("out");
+  const CliRun r = run_cli("hex " + geo + " --size 0.25 --edge-length 0.25 -q -o " + out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const auto h = expect_valid_hexes(out, "box");
+  EXPECT_EQ(h.at("counts").at("hexes").get<int>(), 64);
+  EXPECT_EQ(h.at("counts").at("vertices").get<int>(), 125);
+  EXPECT_EQ(h.at("counts").at("boundary_vertices").get<int>(), 98);
+  EXPECT_EQ(h.at("counts").at("irregular_edges").at("interior").get<int>(), 0);
+  EXPECT_EQ(h.at("counts").at("boundary_edges_by_valence").at("1").get<int>(), 48);  // the 12 box edges, 4 segments each
+  EXPECT_GT(h.at("quality").at("scaled_jacobian").at("min").get<double>(), 0.999999);
+  EXPECT_NEAR(h.at("fit").at("volume").get<double>(), 1.0, 1e-9);
+  for (const char* s : {"parametrization", "extraction", "quality", "field", "write", "total"}) EXPECT_TRUE(h.at("time_s").contains(s)) << s;
+  for (const char* f : {"field.txt", "mesh.msh"}) EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
+  // The MEDIT file: 125 vertices on the 0.25 lattice, 64 hexes, positively oriented.
+  std::istringstream in(skewframe::test::read_bytes(out + "/hex.mesh"));
+  std::string word;
+  int nv = -1, nh = -1;
+  std::vector<std::array<double, 3>> v;
+  while (in >> word) {
+    if (word == "Vertices") {
+      in >> nv;
+      for (int i = 0; i < nv; ++i) {
+        std::array<double, 3> p;
+        int ref;
+        in >> p[0] >> p[1] >> p[2] >> ref;
+        for (double x : p) EXPECT_NEAR(x / 0.25, std::round(x / 0.25), 1e-9);
+        v.push_back(p);
+      }
+    } else if (word == "Hexahedra") {
+      in >> nh;
+      for (int i = 0; i < nh; ++i) {
+        int c[8], ref;
+        for (int& k : c) in >> k;
+        in >> ref;
+        auto d = [&](int a, int b, int k) { return v[c[b] - 1][k] - v[c[a] - 1][k]; };
+        const double det = d(0, 1, 0) * (d(0, 3, 1) * d(0, 4, 2) - d(0, 3, 2) * d(0, 4, 1)) -
+                           d(0, 1, 1) * (d(0, 3, 0) * d(0, 4, 2) - d(0, 3, 2) * d(0, 4, 0)) +
+                           d(0, 1, 2) * (d(0, 3, 0) * d(0, 4, 1) - d(0, 3, 1) * d(0, 4, 0));
+        EXPECT_GT(det, 0);
+      }
+    }
+  }
+  EXPECT_EQ(nv, 125);
+  EXPECT_EQ(nh, 64);
+  // --field: the same hexes from the run's mesh.msh and field.txt.
+  const std::string out2 = dir.file("out2");
+  const CliRun r2 = run_cli("hex " + out + "/mesh.msh --field " + out + "/field.txt --edge-length 0.25 -q -o " + out2, dir);
+  ASSERT_EQ(r2.code, 0) << r2.err;
+  const auto h2 = expect_valid_hexes(out2, "box --field");
+  EXPECT_EQ(h2.at("counts"), h.at("counts"));
+}
+
+TEST(CliHex, SkewedAndTwistedModelsGiveValidRegularHexMeshes) {
+  struct Case {
+    const char* name;
+    const char* geo;
+    const char* args;
+    int hexes;  // -1: not checked
+  };
+  // Rhombus prism at H 0.25: round(sin 60 / 0.25) = 3 layers across each pair of side faces, 4 along z.
+  const Case cases[] = {{"sheared", kShearedBox, "--size 0.25 --edge-length 0.25", 64},
+                        {"rhombus", kRhombusPrism, "--size 0.25 --edge-length 0.25", 36},
+                        {"twisted", kTwistedBar, "--size 0.25 --edge-length 0.25", -1},
+                        {"acute", kAcuteBlock, "--size 0.25 --edge-length 0.25", -1}};
+  for (const Case& c : cases) {
+    TempDir dir;
+    const std::string geo = skewframe::test::write_temp_file(dir, std::string(c.name) + ".geo", c.geo);
+    const std::string out = dir.file("out");
+    const CliRun r = run_cli("hex " + geo + " " + c.args + " -q -o " + out, dir);
+    ASSERT_EQ(r.code, 0) << c.name << ": " << r.err;
+    const auto h = expect_valid_hexes(out, c.name);
+    EXPECT_EQ(h.at("counts").at("irregular_edges").at("interior").get<int>(), 0) << c.name;
+    EXPECT_EQ(h.at("parametrization").at("singular_edges").get<int>(), 0) << c.name;
+    if (c.hexes >= 0) EXPECT_EQ(h.at("counts").at("hexes").get<int>(), c.hexes) << c.name;
+  }
+}
+
+TEST(CliHex, FailuresWriteNothing) {
+  TempDir dir;
+  const std::string tri = skewframe::test::write_temp_file(dir, "tri.geo", kTrianglePrism);
+  const std::string box = skewframe::test::write_temp_file(dir, "box.geo", kBox);
+  const std::string plate = skewframe::test::write_temp_file(dir, "plate.geo", skewframe::test::plate_with_hole_geo(0.2));
+  const std::string out = dir.file("out");
+  skewframe::test::BadRun singular;
+  singular.args = "hex " + tri + " --size 0.15 --edge-length 0.2 -q -o " + out;
+  singular.code = 4;
+  singular.message = {"tri.geo", "no valid hex mesh", "singular edges"};
+  singular.inputs = {tri};
+  singular.output = out;
+  skewframe::test::expect_clean_failure(SKEWFRAME_CLI, singular, dir, "singular field");
+  skewframe::test::BadRun usage;
+  usage.args = "hex " + box + " --edge-length -1 -q -o " + out;
+  usage.code = 2;
+  usage.message = {"--edge-length"};
+  usage.inputs = {box};
+  usage.output = out;
+  skewframe::test::expect_clean_failure(SKEWFRAME_CLI, usage, dir, "negative edge length");
+  skewframe::test::BadRun planar;
+  planar.args = "hex " + plate + " -q -o " + out;
+  planar.code = 3;
+  planar.message = {"plate.geo", "no tetrahedra"};
+  planar.inputs = {plate};
+  planar.output = out;
+  skewframe::test::expect_clean_failure(SKEWFRAME_CLI, planar, dir, "2D input");
+}
