@@ -63,6 +63,10 @@ set_target_properties(skewframe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/quad/CMakeLists.txt)
   add_subdirectory(bench/quad)
 endif()
+# Hex meshing benchmark against gmsh (bench/hex/compare.sh).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/hex/CMakeLists.txt)
+  add_subdirectory(bench/hex)
+endif()
 
 if(SKEWFRAME_BUILD_TESTS AND NOT SKEWFRAME_FUZZ)
   enable_testing()

@@ -1,0 +1,6 @@
+SetFactory("OpenCASCADE");
+c = Cos(60 * Pi / 180); s = Sin(60 * Pi / 180);
+Point(1) = {0, 0, 0}; Point(2) = {1, 0, 0}; Point(3) = {1 + c, s, 0}; Point(4) = {c, s, 0};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};
+Extrude {0, 0, 1} { Surface{1}; }
