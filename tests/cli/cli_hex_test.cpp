@@ -1,11 +1,13 @@
 // End-to-end runs of `skewframe hex` on small gmsh models: the unit box gives the unit
 // lattice (every output, report section, MEDIT file checked); a sheared box, a rhombus
 // prism, a twisted bar and a block with a 45 deg corner give valid all-hex meshes with no
-// irregular edge; --field reuses a run's field; the equilateral-triangle prism (a field
+// irregular edge; at a 30 deg corner the cross field fails and the skewed field gives
+// hexes; --field reuses a run's field; the equilateral-triangle prism (a field
 // with a singular line, not meshed yet), bad usage and a 2D input fail cleanly with
 // their exit codes and no output.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -67,6 +69,15 @@ Point(1) = {0, 0, 0}; Point(2) = {2, 0, 0}; Point(3) = {2, 1, 0}; Point(4) = {1,
 Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
 Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};
 Extrude {0, 0, 1} { Surface{1}; }
+)";
+
+// A block whose section has a 30 deg corner (Desobry et al. Fig. 11 in 3D).
+const char* kAcute30Block = R"(SetFactory("OpenCASCADE");
+t = Tan(30 * Pi / 180);
+Point(1) = {0, 0, 0}; Point(2) = {2, 0, 0}; Point(3) = {2, 0.8, 0}; Point(4) = {0.8 / t, 0.8, 0};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
+Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};
+Extrude {0, 0, 0.8} { Surface{1}; }
 )";
 
 // The equilateral triangle with unit sides extruded by 0.5: its field has a singular line.
@@ -177,6 +188,28 @@ TEST(CliHex, SkewedAndTwistedModelsGiveValidRegularHexMeshes) {
     EXPECT_EQ(h.at("parametrization").at("singular_edges").get<int>(), 0) << c.name;
     if (c.hexes >= 0) EXPECT_EQ(h.at("counts").at("hexes").get<int>(), c.hexes) << c.name;
   }
+}
+
+TEST(CliHex, ThirtyDegreeCornerNeedsTheSkewedField) {
+  // The orthogonal cross field (the smooth start kept) makes singular lines at the 30 deg
+  // corner: no hex mesh, nothing written. The skewed field (lambda 0.3) has none there and
+  // gives valid hexes whose corner is the 30 deg one (scaled Jacobian below sin 45 deg).
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "acute30.geo", kAcute30Block);
+  const std::string cross = dir.file("cross");
+  skewframe::test::BadRun c;
+  c.args = "hex " + geo + " --size 0.15 --edge-length 0.2 --max-iterations 0 --continuation 0 -q -o " + cross;
+  c.code = 4;
+  c.message = {"acute30.geo", "no valid hex mesh", "singular edges"};
+  c.inputs = {geo};
+  c.output = cross;
+  skewframe::test::expect_clean_failure(SKEWFRAME_CLI, c, dir, "cross field at 30 deg");
+  const std::string skewed = dir.file("skewed");
+  const CliRun r = run_cli("hex " + geo + " --size 0.15 --edge-length 0.2 --lambda 0.3 -q -o " + skewed, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto h = expect_valid_hexes(skewed, "skewed field at 30 deg");
+  EXPECT_EQ(h.at("counts").at("irregular_edges").at("interior").get<int>(), 0);
+  EXPECT_LT(h.at("quality").at("scaled_jacobian").at("min").get<double>(), std::sin(45 * 3.14159265358979 / 180));
 }
 
 TEST(CliHex, FailuresWriteNothing) {
