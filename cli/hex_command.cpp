@@ -80,7 +80,16 @@ int run_hex(HexArgs h) {
   HexResult3D X = hex_mesh_3d(R.mesh, R.topo, R.field, ho);
   X.timings_s["read"] = t_read;
   X.timings_s["field"] = field_s;
-  if (!X.valid) throw NumericalError(a.input + ": no valid hex mesh: " + X.failure);
+  if (!X.valid) {
+    const std::string tried = X.attempts > 1 ? " (" + std::to_string(X.attempts) + " sizes from 0.85 H to 1.15 H tried)" : "";
+    throw NumericalError(a.input + ": no valid hex mesh: " + X.failure + tried);
+  }
+  if (X.attempts > 1) {
+    char msg[200];
+    std::snprintf(msg, sizeof msg, "the hex mesh at edge length %.4g was not valid; edge length %.4g was used (%d sizes tried)",
+                  X.requested_edge_length, X.edge_length, X.attempts);
+    w.add(msg);
+  }
 
   if (!a.quiet) std::fprintf(stderr, "skewframe: writing the results ...\n");
   const auto t_write = std::chrono::steady_clock::now();

@@ -1,10 +1,9 @@
 // End-to-end runs of `skewframe hex` on small gmsh models: the unit box gives the unit
 // lattice (every output, report section, MEDIT file checked); a sheared box, a rhombus
 // prism, a twisted bar and a block with a 45 deg corner give valid all-hex meshes with no
-// irregular edge; at a 30 deg corner the cross field fails and the skewed field gives
-// hexes; --field reuses a run's field; the equilateral-triangle prism (a field
-// with a singular line, not meshed yet), bad usage and a 2D input fail cleanly with
-// their exit codes and no output.
+// irregular edge; the equilateral-triangle prism gets one valence-3 line; at a 30 deg
+// corner the cross field fails and the skewed field gives hexes; --field reuses a run's
+// field; bad usage and a 2D input fail cleanly with their exit codes and no output.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -190,17 +189,43 @@ TEST(CliHex, SkewedAndTwistedModelsGiveValidRegularHexMeshes) {
   }
 }
 
+TEST(CliHex, TrianglePrismHasOneValence3Line) {
+  // The field of the equilateral-triangle prism has one singular line through the prism:
+  // the hexes have one line of valence-3 edges across the thickness and no other
+  // irregular interior edge.
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "tri.geo", kTrianglePrism);
+  const std::string out = dir.file("out");
+  const CliRun r = run_cli("hex " + geo + " --size 0.15 --edge-length 0.2 -q -o " + out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto h = expect_valid_hexes(out, "triangle prism");
+  EXPECT_GT(h.at("parametrization").at("singular_edges").get<int>(), 0);
+  EXPECT_GT(h.at("cut_faces").get<int>(), 0);
+  const auto& irr = h.at("counts").at("irregular_edges").at("interior_by_valence");
+  ASSERT_EQ(irr.size(), 1u) << irr.dump();
+  ASSERT_TRUE(irr.contains("3")) << irr.dump();
+  // One line across the thickness: as many valence-3 edges as hex layers, and every layer
+  // holds the same number of hexes.
+  const int line = irr.at("3").get<int>(), hexes = h.at("counts").at("hexes").get<int>();
+  EXPECT_GE(line, 1);
+  EXPECT_EQ(hexes % line, 0) << hexes << " hexes, " << line << " valence-3 edges";
+  // The section (an equilateral triangle) is three quad patches around the line: a
+  // multiple of 3 hexes per layer.
+  EXPECT_EQ((hexes / line) % 3, 0) << hexes << " hexes, " << line << " layers";
+}
+
 TEST(CliHex, ThirtyDegreeCornerNeedsTheSkewedField) {
   // The orthogonal cross field (the smooth start kept) makes singular lines at the 30 deg
-  // corner: no hex mesh, nothing written. The skewed field (lambda 0.3) has none there and
-  // gives valid hexes whose corner is the 30 deg one (scaled Jacobian below sin 45 deg).
+  // corner, and its map folds there: no hex mesh, nothing written. The skewed field
+  // (lambda 0.3) has none there and gives valid hexes whose corner is the 30 deg one
+  // (scaled Jacobian below sin 45 deg).
   TempDir dir;
   const std::string geo = skewframe::test::write_temp_file(dir, "acute30.geo", kAcute30Block);
   const std::string cross = dir.file("cross");
   skewframe::test::BadRun c;
   c.args = "hex " + geo + " --size 0.15 --edge-length 0.2 --max-iterations 0 --continuation 0 -q -o " + cross;
   c.code = 4;
-  c.message = {"acute30.geo", "no valid hex mesh", "singular edges"};
+  c.message = {"acute30.geo", "no valid hex mesh"};
   c.inputs = {geo};
   c.output = cross;
   skewframe::test::expect_clean_failure(SKEWFRAME_CLI, c, dir, "cross field at 30 deg");
@@ -214,17 +239,9 @@ TEST(CliHex, ThirtyDegreeCornerNeedsTheSkewedField) {
 
 TEST(CliHex, FailuresWriteNothing) {
   TempDir dir;
-  const std::string tri = skewframe::test::write_temp_file(dir, "tri.geo", kTrianglePrism);
   const std::string box = skewframe::test::write_temp_file(dir, "box.geo", kBox);
   const std::string plate = skewframe::test::write_temp_file(dir, "plate.geo", skewframe::test::plate_with_hole_geo(0.2));
   const std::string out = dir.file("out");
-  skewframe::test::BadRun singular;
-  singular.args = "hex " + tri + " --size 0.15 --edge-length 0.2 -q -o " + out;
-  singular.code = 4;
-  singular.message = {"tri.geo", "no valid hex mesh", "singular edges"};
-  singular.inputs = {tri};
-  singular.output = out;
-  skewframe::test::expect_clean_failure(SKEWFRAME_CLI, singular, dir, "singular field");
   skewframe::test::BadRun usage;
   usage.args = "hex " + box + " --edge-length -1 -q -o " + out;
   usage.code = 2;

@@ -145,7 +145,10 @@ TEST(HexMesh, QuarterTurnAboutAnAxisIsSingularAndNotMapped) {
     const double a = phi / 4;
     f.dirs[t] = {Vec3(std::cos(a), std::sin(a), 0), Vec3(-std::sin(a), std::cos(a), 0), Vec3(0, 0, 1)};
   }
-  const GridMap3D m = integer_grid_map_3d(mesh, topo, f, {0.25});
+  GridMapOptions3D o;
+  o.edge_length = 0.25;
+  o.allow_cuts = false;  // the report only
+  const GridMap3D m = integer_grid_map_3d(mesh, topo, f, o);
   EXPECT_FALSE(m.ok);
   EXPECT_GT(m.unmatched_faces, 0);
   std::set<int> expected;

@@ -37,6 +37,9 @@ nlohmann::json hex_report_json(const HexResult3D& r) {
   nlohmann::json j = hex_quality_json(r.quality);
   j["quality"]["valid"] = r.valid;
   j["edge_length"] = r.edge_length;
+  j["requested_edge_length"] = r.requested_edge_length;
+  j["attempts"] = r.attempts;
+  j["cut_faces"] = r.map.cut_faces;
   j["mean_edge_length"] = r.mean_edge_length;
   j["parametrization"] = {{"singular_edges", r.map.singular_edges.size()},
                           {"boundary_patches", r.map.patches},

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <algorithm>
 #include <set>
 
 namespace skewframe {
@@ -19,10 +20,12 @@ double mean_edge_length_3d(const TetMesh& mesh, const TetTopology& topo) {
   return topo.edges.empty() ? 0 : s / topo.edges.size();
 }
 
-HexResult3D hex_mesh_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field,
-                        const HexOptions3D& opt) {
+namespace {
+
+HexResult3D hex_mesh_at(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field,
+                        const HexOptions3D& opt, double edge_length) {
   HexResult3D R;
-  R.edge_length = opt.edge_length > 0 ? opt.edge_length : 3 * mean_edge_length_3d(mesh, topo);
+  R.edge_length = edge_length;
   char msg[400];
   auto t0 = std::chrono::steady_clock::now();
   R.map = integer_grid_map_3d(mesh, topo, field, {R.edge_length});
@@ -75,6 +78,34 @@ HexResult3D hex_mesh_3d(const TetMesh& mesh, const TetTopology& topo, const Fram
   }
   R.failure = msg;
   return R;
+}
+
+}  // namespace
+
+HexResult3D hex_mesh_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field,
+                        const HexOptions3D& opt) {
+  const double H = opt.edge_length > 0 ? opt.edge_length : 3 * mean_edge_length_3d(mesh, topo);
+  HexResult3D first;
+  std::map<std::string, double> times;
+  for (int a = 0; a < std::max(1, opt.attempts); ++a) {
+    const double scale = a == 0 ? 1.0 : 1.0 + ((a + 1) / 2) * 0.05 * (a % 2 ? -1 : 1);
+    HexResult3D R = hex_mesh_at(mesh, topo, field, opt, H * scale);
+    for (const auto& [k, v] : R.timings_s) times[k] += v;
+    R.requested_edge_length = H;
+    R.attempts = a + 1;
+    // A field the map cannot follow at any size (e.g. singular edges without a cut) is
+    // not retried.
+    const bool size_independent = !R.map.ok;
+    if (R.valid || size_independent) {
+      R.timings_s = times;
+      if (!R.valid && a > 0) { first.timings_s = times; first.attempts = a + 1; return first; }
+      return R;
+    }
+    if (a == 0) first = std::move(R);
+  }
+  first.timings_s = times;
+  first.attempts = std::max(1, opt.attempts);
+  return first;
 }
 
 }  // namespace skewframe

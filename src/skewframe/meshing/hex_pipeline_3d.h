@@ -17,10 +17,15 @@ struct HexOptions3D {
   // Target distance H between hex layers; <= 0: 3 x the mean edge length of the tet mesh.
   double edge_length = 0;
   double max_volume_error = 0.01;  // relative
+  // When the mesh at H is not valid, retry with H scaled by 0.95, 1.05, 0.9, 1.1, ...
+  // (at most `attempts` runs in all) and keep the first valid one.
+  int attempts = 7;
 };
 
 struct HexResult3D {
   double edge_length = 0;       // H used
+  double requested_edge_length = 0;
+  int attempts = 1;
   double mean_edge_length = 0;  // measured on the hex mesh
   GridMap3D map;
   HexExtraction3D extraction;
@@ -31,7 +36,7 @@ struct HexResult3D {
   // tet mesh's boundary (within 1e-6 H). Otherwise `failure` says why, in one line.
   bool valid = false;
   std::string failure;
-  std::map<std::string, double> timings_s;  // parametrization, extraction, quality
+  std::map<std::string, double> timings_s;  // parametrization, extraction, quality (summed over attempts)
 };
 
 double mean_edge_length_3d(const TetMesh& mesh, const TetTopology& topo);

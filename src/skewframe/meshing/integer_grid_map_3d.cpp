@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numeric>
 #include <queue>
 
@@ -76,6 +77,287 @@ void solve_coordinate(CoordinateSystem& S) {
   for (int i = 0; i < S.n; ++i) if (free_id[i] >= 0) S.value[i] = x[free_id[i]];
 }
 
+struct SingularEdgeHolonomy {
+  int edge, tet;  // the edge, the first tet of its ring (the holonomy's chart)
+  Mat3 acc;       // product of the matchings around the edge
+};
+
+// The map of a field with singular edges (or unmatched faces): the non-tree faces form
+// the cut, pruned of faces that have an interior regular edge no other cut face shares
+// (their matching is then the identity); unknowns per tet corner (merged across uncut
+// faces) plus an integer translation per cut face; transitions x_0 = Q x_1 + T across the
+// cut (Q = P^T for the matching F_1 P ~ F_0, since J_0 = P^T J_1); boundary faces on
+// integer iso-surfaces; the vertices of singular edges integer in the two coordinates the
+// holonomy turns (CubeCover Sec. 5); greedy rounding with augmented-Lagrangian solves as
+// in the 2D map (integer_grid_map.cpp), the coordinates being coupled by the transitions.
+void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat3>& F, const std::vector<int>& match,
+             const std::vector<char>& tree_face, const std::vector<SingularEdgeHolonomy>& holonomy, double H, GridMap3D& G) {
+  const int nk = mesh.num_facets(), nv = mesh.num_vertices();
+  const int nfaces = static_cast<int>(topo.faces.size()), nedges = static_cast<int>(topo.edges.size());
+  const auto& group = chiral_octahedral_group();
+  auto local = [&](int k, int v) {
+    for (int i = 0; i < 4; ++i) if (mesh.tets[k][i] == v) return i;
+    return -1;
+  };
+  // 1. Cut faces: the interior faces not in the combing tree, pruned: a face is removable
+  // when one of its edges is interior, regular and lies on no other cut face.
+  std::vector<char> cut(nfaces, 0), singular_edge(nedges, 0);
+  for (int e : G.singular_edges) singular_edge[e] = 1;
+  for (int f : topo.pairs) cut[f] = !tree_face[f];
+  // Edge -> faces around it (through the tets of its ring).
+  std::map<std::pair<int, int>, int> edge_id;
+  for (int e = 0; e < nedges; ++e) edge_id[{topo.edges[e][0], topo.edges[e][1]}] = e;
+  std::vector<std::array<int, 3>> face_edges(nfaces);
+  std::vector<std::vector<int>> edge_faces(nedges);
+  for (int f = 0; f < nfaces; ++f) {
+    const Tri& t = topo.faces[f];
+    for (int i = 0; i < 3; ++i) {
+      const int a = std::min(t[i], t[(i + 1) % 3]), b = std::max(t[i], t[(i + 1) % 3]);
+      const int e = edge_id.at({a, b});
+      face_edges[f][i] = e;
+      edge_faces[e].push_back(f);
+    }
+  }
+  std::vector<int> cut_degree(nedges, 0);
+  for (int f = 0; f < nfaces; ++f) if (cut[f]) for (int e : face_edges[f]) ++cut_degree[e];
+  auto removable_edge = [&](int e) { return !topo.edge_boundary[e] && !singular_edge[e] && cut_degree[e] == 1; };
+  std::vector<int> stack;
+  for (int e = 0; e < nedges; ++e) if (removable_edge(e)) stack.push_back(e);
+  while (!stack.empty()) {
+    const int e = stack.back();
+    stack.pop_back();
+    if (!removable_edge(e)) continue;
+    for (int f : edge_faces[e]) {
+      if (!cut[f]) continue;
+      if (match[f] != 0) break;  // not removable after all (inconsistent matchings)
+      cut[f] = 0;
+      for (int e2 : face_edges[f]) {
+        --cut_degree[e2];
+        if (removable_edge(e2)) stack.push_back(e2);
+      }
+      break;
+    }
+  }
+  // 2. Corner unknowns: (tet, local vertex) merged across uncut interior faces.
+  std::vector<int> parent(4 * nk);
+  std::iota(parent.begin(), parent.end(), 0);
+  std::vector<int> cut_list;
+  for (int f : topo.pairs) {
+    if (cut[f]) { cut_list.push_back(f); continue; }
+    const int k0 = topo.face_tets[f][0], k1 = topo.face_tets[f][1];
+    for (int p : topo.faces[f]) {
+      const int a = find_root(parent, 4 * k0 + local(k0, p)), b = find_root(parent, 4 * k1 + local(k1, p));
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  G.cut_faces = static_cast<int>(cut_list.size());
+  std::vector<int> wedge(4 * nk), root_id(4 * nk, -1);
+  int nw = 0;
+  for (int c = 0; c < 4 * nk; ++c) {
+    const int r = find_root(parent, c);
+    if (root_id[r] < 0) root_id[r] = nw++;
+    wedge[c] = root_id[r];
+  }
+  auto var = [&](int k, int p, int coord) { return 3 * wedge[4 * k + local(k, p)] + coord; };
+  const int n = 3 * nw + 3 * static_cast<int>(cut_list.size());
+
+  // 3. Energy.
+  std::vector<Eigen::Triplet<double>> trip;
+  Eigen::VectorXd Atb = Eigen::VectorXd::Zero(n);
+  for (int t = 0; t < nk; ++t) {
+    const Tet& k = mesh.tets[t];
+    Mat3 E;
+    for (int i = 0; i < 3; ++i) E.col(i) = mesh.vertices[k[i + 1]] - mesh.vertices[k[0]];
+    const Mat3 Ei = E.inverse();
+    Eigen::Matrix<double, 4, 3> B;
+    B.row(1) = Ei.row(0);
+    B.row(2) = Ei.row(1);
+    B.row(3) = Ei.row(2);
+    B.row(0) = -(B.row(1) + B.row(2) + B.row(3));
+    const double vol = mesh.volume(t);
+    const Eigen::Matrix4d K = vol * B * B.transpose();
+    const Mat3 J = F[t].transpose() / H;
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector4d r = vol * B * J.row(c).transpose();
+      for (int i = 0; i < 4; ++i) {
+        const int vi = 3 * wedge[4 * t + i] + c;
+        Atb[vi] += r[i];
+        for (int j = 0; j < 4; ++j) trip.emplace_back(vi, 3 * wedge[4 * t + j] + c, K(i, j));
+      }
+    }
+  }
+  SpMat Hm(n, n);
+  Hm.setFromTriplets(trip.begin(), trip.end());
+  double mean_diag = 0;
+  for (int i = 0; i < n; ++i) mean_diag += Hm.coeff(i, i);
+  mean_diag = std::max(mean_diag / std::max(n, 1), 1e-300);
+
+  // 4. Constraints and integer candidates.
+  struct Row {
+    std::vector<std::pair<int, double>> terms;
+    double rhs = 0;
+  };
+  std::vector<Row> rows;
+  std::vector<int> candidates, group_of(n, 9);  // 0 singular, 2 boundary, 3 translation
+  G.face_matching.assign(nfaces, 0);
+  G.face_translation.assign(nfaces, Vec3::Zero());
+  for (std::size_t ci = 0; ci < cut_list.size(); ++ci) {
+    const int f = cut_list[ci];
+    const int k0 = topo.face_tets[f][0], k1 = topo.face_tets[f][1];
+    const Mat3 Q = group[match[f]].transpose();
+    const int tv = 3 * nw + 3 * static_cast<int>(ci);
+    for (int p : topo.faces[f])
+      for (int r = 0; r < 3; ++r) {
+        Row row;  // x0_r - sum_c Q_rc x1_c - T_r = 0
+        row.terms.push_back({var(k0, p, r), 1.0});
+        for (int c = 0; c < 3; ++c) if (Q(r, c) != 0) row.terms.push_back({var(k1, p, c), -Q(r, c)});
+        row.terms.push_back({tv + r, -1.0});
+        rows.push_back(row);
+      }
+    for (int r = 0; r < 3; ++r) { candidates.push_back(tv + r); group_of[tv + r] = 3; }
+  }
+  G.boundary_coordinate.resize(topo.boundary_faces.size());
+  for (std::size_t j = 0; j < topo.boundary_faces.size(); ++j) {
+    const int f = topo.boundary_faces[j];
+    const int t = topo.face_tets[f][0];
+    int c = 0;
+    double best = -1;
+    for (int k = 0; k < 3; ++k) {
+      const double d = std::abs(F[t].col(k).dot(topo.boundary_normal[j]));
+      if (d > best) { best = d; c = k; }
+    }
+    G.boundary_coordinate[j] = c;
+    const Tri& tri = topo.faces[f];
+    for (int i = 1; i < 3; ++i) rows.push_back({{{var(t, tri[i], c), 1.0}, {var(t, tri[0], c), -1.0}}, 0.0});
+    const int v0 = var(t, tri[0], c);
+    candidates.push_back(v0);
+    group_of[v0] = std::min(group_of[v0], 2);
+  }
+  for (const auto& h : holonomy) {
+    if (h.tet < 0) continue;
+    int axis = -1;
+    for (int c = 0; c < 3; ++c) if (std::abs(h.acc(c, c) - 1) < 1e-9) axis = c;
+    for (int p : topo.edges[h.edge])
+      for (int c = 0; c < 3; ++c) {
+        if (c == axis) continue;
+        const int v = var(h.tet, p, c);
+        candidates.push_back(v);
+        group_of[v] = 0;
+      }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
+  G.patches = static_cast<int>(candidates.size());
+
+  // 5. Greedy rounding with augmented-Lagrangian solves.
+  const double W = 1e8 * mean_diag;
+  SpMat reg(n, n);
+  reg.setIdentity();
+  reg *= 1e-9 * mean_diag;
+  Eigen::SimplicialLDLT<SpMat> solver;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
+  std::vector<char> fixed(n, 0);
+  double residual = 0;
+  auto solve = [&]() {
+    const int m = static_cast<int>(rows.size());
+    std::vector<Eigen::Triplet<double>> ct;
+    Eigen::VectorXd d(m);
+    for (int i = 0; i < m; ++i) {
+      for (auto [j, a] : rows[i].terms) ct.emplace_back(i, j, a);
+      d[i] = rows[i].rhs;
+    }
+    SpMat C(m, n);
+    C.setFromTriplets(ct.begin(), ct.end());
+    SpMat M = Hm + reg + W * SpMat(C.transpose()) * C;
+    solver.compute(M);
+    if (solver.info() != Eigen::Success) throw NumericalError("hex parametrization: the constrained least-squares factorization failed");
+    Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
+    for (int it = 0; it <= 6; ++it) {
+      x = solver.solve(Atb + C.transpose() * (W * d - y));
+      y += W * (C * x - d);
+    }
+    if (!x.allFinite()) throw NumericalError("hex parametrization: the solve produced NaN or Inf");
+    residual = m ? (C * x - d).cwiseAbs().maxCoeff() : 0.0;
+  };
+  auto corner = [&](int t, int i) { const int w = wedge[4 * t + i]; return Vec3(x[3 * w], x[3 * w + 1], x[3 * w + 2]); };
+  auto count_flips = [&]() {
+    int flips = 0;
+    for (int t = 0; t < nk; ++t) if (tet_det({corner(t, 0), corner(t, 1), corner(t, 2), corner(t, 3)}) <= 0) ++flips;
+    return flips;
+  };
+  auto fix = [&](int j, double value) {
+    fixed[j] = 1;
+    rows.push_back({{{j, 1.0}}, value});
+  };
+  solve();
+  int flips = count_flips();
+  const double kConflict = 1e-6;
+  for (;;) {
+    int best = -1, bg = 10;
+    double bd = 1e300;
+    for (int j : candidates) {
+      if (fixed[j]) continue;
+      const double dist = std::abs(x[j] - std::round(x[j]));
+      if (dist < 1e-9) { fix(j, std::round(x[j])); continue; }
+      if (group_of[j] < bg || (group_of[j] == bg && dist < bd)) { bd = dist; best = j; bg = group_of[j]; }
+    }
+    if (best < 0) break;
+    const double near = std::round(x[best]);
+    const double other = x[best] > near ? near + 1 : near - 1;
+    const Eigen::VectorXd x_before = x;
+    fix(best, near);
+    solve();
+    if (residual > kConflict) {
+      rows.pop_back();
+      x = x_before;
+      continue;
+    }
+    int f_near = count_flips();
+    if (f_near > flips) {
+      const Eigen::VectorXd x_near = x;
+      rows.back().rhs = other;
+      solve();
+      const int f_other = count_flips();
+      if (f_other < f_near && residual <= kConflict) f_near = f_other;
+      else { rows.back().rhs = near; x = x_near; }
+    }
+    flips = f_near;
+    ++G.rounding_steps;
+  }
+  solve();
+  G.max_constraint_residual = residual;
+  for (int j : candidates) if (std::abs(x[j] - std::round(x[j])) < 1e-6) x[j] = std::round(x[j]);
+  for (std::size_t ci = 0; ci < cut_list.size(); ++ci) {
+    const int f = cut_list[ci];
+    G.face_matching[f] = match[f] == 0 ? 0 : static_cast<int>(std::find_if(group.begin(), group.end(), [&](const Mat3& P) {
+                                                return (P - group[match[f]].transpose()).norm() < 1e-12;
+                                              }) - group.begin());
+    for (int r = 0; r < 3; ++r) G.face_translation[f][r] = std::round(x[3 * nw + 3 * ci + r]);
+  }
+  // 6. Per-corner coordinates, snapped to integers within 1e-6.
+  G.f.resize(nk);
+  G.flipped_tets = 0;
+  G.flipped.clear();
+  for (int t = 0; t < nk; ++t) {
+    for (int i = 0; i < 4; ++i) {
+      Vec3 c = corner(t, i);
+      for (int r = 0; r < 3; ++r) if (std::abs(c[r] - std::round(c[r])) < 1e-6) c[r] = std::round(c[r]);
+      G.f[t][i] = c;
+    }
+    if (tet_det(G.f[t]) <= 0) {
+      ++G.flipped_tets;
+      if (G.flipped.size() < 100) G.flipped.push_back(t);
+    }
+  }
+  if (G.max_constraint_residual > 1e-6) {
+    G.failure = "the cut parametrization does not satisfy its constraints (residual " + std::to_string(G.max_constraint_residual) + ")";
+    return;
+  }
+  G.cut = true;
+  G.ok = true;
+  (void)nv;
+}
+
 }  // namespace
 
 const std::vector<Mat3>& chiral_octahedral_group() {
@@ -125,7 +407,7 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
       throw NumericalError("tet " + std::to_string(t) + " has a degenerate frame (coplanar directions): no hex mesh can follow it");
     }
   }
-  std::vector<char> visited(nk, 0);
+  std::vector<char> visited(nk, 0), tree_face(topo.faces.size(), 0);
   for (int root = 0; root < nk; ++root) {
     if (visited[root]) continue;
     std::queue<int> q;
@@ -139,6 +421,7 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
         const int o = other_tet(topo, f, t);
         if (o < 0 || visited[o]) continue;
         visited[o] = 1;
+        tree_face[f] = 1;
         F[o] = F[o] * group[best_matching_3d(F[t], F[o])];
         q.push(o);
       }
@@ -153,6 +436,7 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
     if (match[f] != 0) ++G.unmatched_faces;
   }
   if (G.unmatched_faces > 0) {
+    std::vector<SingularEdgeHolonomy> holonomy;
     for (std::size_t e = 0; e < topo.edges.size(); ++e) {
       if (topo.edge_boundary[e]) continue;
       const auto& ring = topo.edge_tets[e];
@@ -165,7 +449,14 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
         const Mat3& P = group[match[face]];
         acc = (topo.face_tets[face][0] == a ? P : Mat3(P.transpose())) * acc;  // F_a ~ F_b P_ab
       }
-      if ((acc - Mat3::Identity()).norm() > 1e-9) G.singular_edges.push_back(static_cast<int>(e));
+      if ((acc - Mat3::Identity()).norm() > 1e-9) {
+        G.singular_edges.push_back(static_cast<int>(e));
+        holonomy.push_back({static_cast<int>(e), ring.empty() ? -1 : ring[0], acc});
+      }
+    }
+    if (opt.allow_cuts) {
+      cut_map(mesh, topo, F, match, tree_face, holonomy, H, G);
+      if (G.ok) return G;
     }
     char msg[300];
     if (!G.singular_edges.empty()) {
@@ -181,7 +472,7 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
                     "simply connected needs a cut, not supported)",
                     G.unmatched_faces);
     }
-    G.failure = msg;
+    G.failure = G.failure.empty() ? std::string(msg) : G.failure;
     return G;
   }
 

@@ -48,6 +48,7 @@ namespace skewframe {
 
 struct GridMapOptions3D {
   double edge_length = 0;  // H > 0: the distance between hex layers (parametric unit)
+  bool allow_cuts = true;  // fields with singular edges: the cut map (see below); false: report only
 };
 
 struct GridMap3D {
@@ -63,6 +64,13 @@ struct GridMap3D {
   int flipped_tets = 0;                  // det of the parametric tet <= 0
   std::vector<int> flipped;              // their ids (the first 100)
   double max_constraint_residual = 0;    // largest |f_c - round(f_c)| over constrained corners
+  // The cut map (fields with singular edges): per face, the transition from the chart of
+  // face_tets[f][1] to that of face_tets[f][0], x_0 = Q x_1 + T (Q = the group element
+  // face_matching[f], T = face_translation[f], integer); identity and 0 off the cut.
+  bool cut = false;
+  int cut_faces = 0;
+  std::vector<int> face_matching;
+  std::vector<Vec3> face_translation;
 };
 
 // The 24 rotations of the cube as signed permutation matrices (det +1).
