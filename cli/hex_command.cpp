@@ -77,7 +77,12 @@ int run_hex(HexArgs h) {
 
   HexOptions3D ho;
   ho.edge_length = h.edge_length;
-  HexResult3D X = hex_mesh_3d(R.mesh, R.topo, R.field, ho);
+  HexResult3D X;
+  try {
+    X = hex_mesh_3d(R.mesh, R.topo, R.field, ho);
+  } catch (const NumericalError& e) {
+    throw NumericalError(a.input + ": no valid hex mesh: " + e.what());
+  }
   X.timings_s["read"] = t_read;
   X.timings_s["field"] = field_s;
   if (!X.valid) {

@@ -404,7 +404,12 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
     for (int c = 0; c < 3; ++c) F[t].col(c) = field.dirs[t][c].normalized();
     if (F[t].determinant() < 0) F[t].col(2) = -F[t].col(2);
     if (!(F[t].determinant() > 1e-3)) {
-      throw NumericalError("tet " + std::to_string(t) + " has a degenerate frame (coplanar directions): no hex mesh can follow it");
+      const Vec3 c = mesh.centroid(t);
+      char msg[200];
+      std::snprintf(msg, sizeof msg, "tet %d near (%.4g, %.4g, %.4g) has a degenerate frame (coplanar directions): no hex mesh can follow it",
+                    t, c.x(), c.y(), c.z());
+      G.failure = msg;
+      return G;
     }
   }
   std::vector<char> visited(nk, 0), tree_face(topo.faces.size(), 0);
@@ -463,13 +468,11 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
       const auto& ed = topo.edges[G.singular_edges[0]];
       const Vec3 p = 0.5 * (mesh.vertices[ed[0]] + mesh.vertices[ed[1]]);
       std::snprintf(msg, sizeof msg,
-                    "the field has %zu singular edges (e.g. near (%.4g, %.4g, %.4g)); hex meshing supports fields without "
-                    "singular edges only",
+                    "the field has %zu singular edges (e.g. near (%.4g, %.4g, %.4g)) and no cut map was made",
                     G.singular_edges.size(), p.x(), p.y(), p.z());
     } else {
       std::snprintf(msg, sizeof msg,
-                    "%d faces do not match after combing the frames although no edge is singular (a domain that is not "
-                    "simply connected needs a cut, not supported)",
+                    "%d faces do not match after combing the frames although no edge is singular, and no cut map was made",
                     G.unmatched_faces);
     }
     G.failure = G.failure.empty() ? std::string(msg) : G.failure;

@@ -30,10 +30,13 @@
 // Written by hand because no Debian package offers a mixed-integer volume
 // parametrization (CubeCover, CoMISo and libigl's MIQ are not packaged).
 //
-// Only fields without singular edges on simply connected domains are parametrized: then
-// every face matching is the identity after combing and one global chart holds the whole
-// mesh (no cut). Otherwise the map reports the singular edges and is not computed
-// (singular_edges, unmatched_faces; ok = false).
+// Fields without singular edges on simply connected domains: every face matching is the
+// identity after combing and one global chart holds the whole mesh (no cut; the solve
+// decouples into three systems). Otherwise (singular edges, or a domain that is not
+// simply connected) the cut map of cut_map() in the .cpp: the non-tree faces pruned to a
+// cut, per-corner unknowns, integer transitions across the cut, singular-edge vertices
+// integer in the coordinates their holonomy turns (CubeCover Sec. 5); allow_cuts = false
+// reports the singular edges instead (ok = false).
 #pragma once
 #include <array>
 #include <string>
@@ -78,7 +81,8 @@ const std::vector<Eigen::Matrix3d>& chiral_octahedral_group();
 // The element P of the group minimising |B P - A|_F (A, B: frames as columns).
 int best_matching_3d(const Eigen::Matrix3d& A, const Eigen::Matrix3d& B);
 
-// Throws UsageError when H <= 0, NumericalError when a frame is degenerate or a solve fails.
+// Throws UsageError when H <= 0, NumericalError when a solve fails; a degenerate frame is
+// a failure (ok = false, `failure` says where).
 GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field,
                               const GridMapOptions3D& opt);
 
