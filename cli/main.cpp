@@ -117,14 +117,14 @@ int main(int argc, char** argv) {
       "  skewframe quad out/plate/mesh.msh --field out/plate/field.txt -o out/plate_quad   reuse a field run\n"
       "Volumes are not quad meshed: for a solid use skewframe field.");
   cli::HexArgs hex_args;
-  auto* hex = app.add_subcommand("hex", "Compute the 3D field of a solid (or read it, --field) and an all-hex mesh aligned with it; write hex.mesh (MEDIT), hex.msh, hex.vtu, hex.png and report.json; exit 4 and write nothing when no valid hex mesh results (fields without singular edges only)");
+  auto* hex = app.add_subcommand("hex", "Compute the 3D field of a solid (or read it, --field) and an all-hex mesh aligned with it; write hex.mesh (MEDIT), hex.msh, hex.vtu, hex.png and report.json; exit 4 and write nothing when no valid hex mesh results");
   cli::add_hex_options(hex, hex_args);
   hex->footer(
       "Examples:\n"
       "  skewframe hex block.geo --size 0.1 --edge-length 0.2 -o out/block_hex\n"
       "  skewframe hex block.geo --lambda 100 -o out/block_hex_orthogonal       a nearly orthogonal field\n"
       "  skewframe hex out/block/mesh.msh --field out/block/field.txt -o out/block_hex   reuse a field run\n"
-      "Exit 4 (nothing written): the parametrization flips tets, the field has singular edges, or the hexes\n"
+      "Exit 4 (nothing written): the parametrization flips tets (sizes 0.85 H to 1.15 H are tried) or the hexes\n"
       "fail the checks (a corner with scaled Jacobian <= 0, volume off by more than 1%, a boundary vertex off the surface).");
   try {
     app.parse(argc, argv);

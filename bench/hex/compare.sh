@@ -18,7 +18,7 @@ d=bench/hex/domains
 args=()
 # model=H=tet size of our tet mesh
 for spec in "$d/box.geo=0.2=0.1" "$d/sheared_box.geo=0.2=0.1" "$d/rhombus_prism.geo=0.2=0.1" \
-            "$d/twisted_bar.geo=0.2=0.1" "$d/acute_block.geo=0.2=0.1" "$d/triangle_prism.geo=0.1=0.06"; do
+            "$d/twisted_bar.geo=0.2=0.1" "$d/acute_block.geo=0.2=0.1" "$d/triangle_prism.geo=0.125=0.1"; do
   IFS== read -r geo H size <<<"$spec"
   name="$(basename "$geo" .geo)"
   sub="$out/${name}_gmsh_subdivision.msh"
