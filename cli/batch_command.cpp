@@ -193,10 +193,10 @@ void write_md(const fs::path& path, const std::string& dir, const std::vector<Ro
 void add_batch_options(CLI::App* cmd, BatchArgs& a) {
   cmd->add_option("dir", a.dir, "Folder whose mesh and model files (" + extension_list() + ", any case; subfolders are not searched) are each run")->required();
   cmd->add_option("-o,--output", a.output, "Output folder: one subfolder per model (its file name with '.' -> '_', replaced whole), summary.csv, summary.md")->required();
-  cmd->add_option("--command", a.command, "What to run on each model: field | quad (2D models only)")->capture_default_str();
+  cmd->add_option("--command", a.command, "What to run on each model: field | quad (2D models only) | hex (solids only)")->capture_default_str();
   cmd->add_option("--jobs", a.jobs, "Models run at the same time, each in its own process (with --threads 0 each uses every core: give --threads too)")->capture_default_str();
   cmd->add_option("--timeout", a.timeout, "Seconds per model; a model still running then is stopped and reported as timed out (0: no limit)")->capture_default_str();
-  cmd->add_option("--edge-length", a.edge_length, "--command quad: target quad edge length (default: 3 x the mean triangle edge)");
+  cmd->add_option("--edge-length", a.edge_length, "--command quad / hex: target quad / hex edge length (default: 3 x the mean triangle / tet edge)");
   add_field_options(cmd, a.field, OptionSet::Batch);
 }
 
@@ -246,6 +246,11 @@ void stop_children() {
       q.field = fa;
       q.edge_length = a.edge_length;
       code = run_quad(q);
+    } else if (a.command == "hex") {
+      HexArgs h;
+      h.field = fa;
+      h.edge_length = a.edge_length;
+      code = run_hex(h);
     } else {
       code = run_field(fa);
     }
@@ -282,19 +287,18 @@ std::string read_all_fd(int fd) {
 
 // The option checks of the field (and quad) command, once, before any model runs.
 void check_options(const BatchArgs& a) {
-  if (a.command == "hex")
-    throw UsageError("--command hex: batch does not run `skewframe hex` yet (run it on each model); --command field computes the 3D frame field");
-  if (a.command != "field" && a.command != "quad") throw UsageError("unknown --command '" + a.command + "' (field or quad)");
+  if (a.command != "field" && a.command != "quad" && a.command != "hex") throw UsageError("unknown --command '" + a.command + "' (field, quad or hex)");
   if (a.jobs < 1) throw UsageError("--jobs must be >= 1");
   if (!(a.timeout >= 0) || !std::isfinite(a.timeout)) throw UsageError("--timeout must be a number of seconds >= 0");
   if (!std::isfinite(a.edge_length) || a.edge_length < 0) throw UsageError("--edge-length must be a positive length");
-  if (a.command == "field" && a.edge_length > 0) throw UsageError("--edge-length applies to --command quad only");
+  if (a.command == "field" && a.edge_length > 0) throw UsageError("--edge-length applies to --command quad and hex only");
   FieldArgs f = a.field;
   if (!(f.continuation >= 0 && f.continuation < 1)) throw UsageError("--continuation must be in [0, 1)");
   apply_common_field_options(f);
   field_options_2d(f);
   if (f.dim != 0 && f.dim != 2 && f.dim != 3) throw UsageError("--dim must be 2 or 3");
   if (a.command == "quad" && f.dim == 3) throw UsageError("--command quad meshes planar 2D domains (--dim 3 given)");
+  if (a.command == "hex" && (f.dim == 2 || f.surface)) throw UsageError("--command hex meshes solids (--dim 2 or --surface given)");
   if (f.png_px < 200 || f.png_px > 20000) throw UsageError("--png-size must be in [200, 20000]");
   check_weights(f);
   ReadOptions ro;

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "cli/field_command.h"
+#include "cli/hex_command.h"
 #include "cli/quad_command.h"
 
 namespace skewframe::cli {

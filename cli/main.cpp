@@ -100,7 +100,7 @@ int main(int argc, char** argv) {
       "  skewframe field mesh.msh --constraints c.txt --history -o out/run\n"
       "The output folder is replaced whole; Ctrl-C leaves nothing behind (--save-on-interrupt: the best field so far).");
   cli::BatchArgs batch_args;
-  auto* batch = app.add_subcommand("batch", "Run the field (or quad) command on every mesh and model file in a folder, each into OUT/<name>/, and write OUT/summary.csv and OUT/summary.md; exit 3 when a model failed");
+  auto* batch = app.add_subcommand("batch", "Run the field (or quad, or hex) command on every mesh and model file in a folder, each into OUT/<name>/, and write OUT/summary.csv and OUT/summary.md; exit 3 when a model failed");
   cli::add_batch_options(batch, batch_args);
   batch->footer(
       "Examples:\n"

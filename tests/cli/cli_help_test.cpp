@@ -4,6 +4,8 @@
 // formats, batch --command hex is a clear usage error.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <string>
 
 #include "support/cli_run.h"
@@ -84,11 +86,17 @@ TEST(CliHelp, UnknownFormatListsCadFormats) {
   skewframe::test::expect_clean_failure(SKEWFRAME_CLI, c, dir, "ply");
 }
 
-TEST(CliHelp, BatchHexIsRefused) {
+TEST(CliHelp, BatchRunsHexOnSolidsOnly) {
   TempDir dir;
-  skewframe::test::write_temp_file(dir, "p.geo", skewframe::test::cad_plate_geo(0.5));
-  const CliRun r = run_cli("batch " + dir.path().string() + " --command hex -o " + dir.file("out"), dir);
-  EXPECT_EQ(r.code, 2);
-  EXPECT_TRUE(has(r.err, "batch does not run `skewframe hex` yet")) << r.err;
-  EXPECT_FALSE(std::filesystem::exists(dir.file("out")));
+  const std::string models = dir.file("models");
+  std::filesystem::create_directories(models);
+  std::ofstream(models + "/box.geo") << "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\n";
+  const CliRun r = run_cli("batch " + models + " --command hex --size 0.5 --edge-length 0.5 -o " + dir.file("out"), dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir.file("out") + "/box_geo/hex.mesh")) << r.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(dir.file("out") + "/summary.csv"));
+  const CliRun d2 = run_cli("batch " + models + " --command hex --dim 2 -o " + dir.file("out2"), dir);
+  EXPECT_EQ(d2.code, 2);
+  EXPECT_TRUE(has(d2.err, "--command hex meshes solids")) << d2.err;
+  EXPECT_FALSE(std::filesystem::exists(dir.file("out2")));
 }
