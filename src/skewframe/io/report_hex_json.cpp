@@ -45,6 +45,7 @@ nlohmann::json hex_report_json(const HexResult3D& r) {
                           {"boundary_patches", r.map.patches},
                           {"rounding_steps", r.map.rounding_steps},
                           {"flipped_tets", r.map.flipped_tets},
+                          {"degenerate_tets", r.map.degenerate_tets},
                           {"max_constraint_residual", r.map.max_constraint_residual}};
   j["extraction"] = {{"lattice_points", r.extraction.lattice_points},
                      {"cells_inside", r.extraction.cells_inside},

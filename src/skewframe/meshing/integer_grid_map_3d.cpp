@@ -37,6 +37,27 @@ double tet_det(const std::array<Vec3, 4>& p) {
   return E.determinant();
 }
 
+// Flipped (det < 0) and degenerate (|det| within 1e-9 of the mean |det|: a tet whose
+// image collapses, e.g. three vertices on a straight singular line) parametric tets. A
+// degenerate tet holds no lattice volume and does not fold the map; the extraction skips
+// it and the checks of the hexes decide.
+void classify_parametric_tets(GridMap3D& G) {
+  G.flipped_tets = G.degenerate_tets = 0;
+  G.flipped.clear();
+  double mean = 0;
+  for (const auto& p : G.f) mean += std::abs(tet_det(p));
+  mean /= std::max<std::size_t>(1, G.f.size());
+  for (std::size_t t = 0; t < G.f.size(); ++t) {
+    const double d = tet_det(G.f[t]);
+    if (std::abs(d) <= 1e-9 * mean) {
+      ++G.degenerate_tets;
+    } else if (d < 0) {
+      ++G.flipped_tets;
+      if (G.flipped.size() < 100) G.flipped.push_back(static_cast<int>(t));
+    }
+  }
+}
+
 // One coordinate's least-squares system over its unknown classes.
 struct CoordinateSystem {
   int n = 0;                      // classes
@@ -237,13 +258,18 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
     if (h.tet < 0) continue;
     int axis = -1;
     for (int c = 0; c < 3; ++c) if (std::abs(h.acc(c, c) - 1) < 1e-9) axis = c;
-    for (int p : topo.edges[h.edge])
-      for (int c = 0; c < 3; ++c) {
-        if (c == axis) continue;
+    // The edge runs along the axis of its holonomy: the other two coordinates are equal
+    // at both ends (and integer).
+    const Seg& ed = topo.edges[h.edge];
+    for (int c = 0; c < 3; ++c) {
+      if (c == axis) continue;
+      if (axis >= 0) rows.push_back({{{var(h.tet, ed[0], c), 1.0}, {var(h.tet, ed[1], c), -1.0}}, 0.0});
+      for (int p : ed) {
         const int v = var(h.tet, p, c);
         candidates.push_back(v);
         group_of[v] = 0;
       }
+    }
   }
   std::sort(candidates.begin(), candidates.end());
   candidates.erase(std::unique(candidates.begin(), candidates.end()), candidates.end());
@@ -344,11 +370,8 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
       for (int r = 0; r < 3; ++r) if (std::abs(c[r] - std::round(c[r])) < 1e-6) c[r] = std::round(c[r]);
       G.f[t][i] = c;
     }
-    if (tet_det(G.f[t]) <= 0) {
-      ++G.flipped_tets;
-      if (G.flipped.size() < 100) G.flipped.push_back(t);
-    }
   }
+  classify_parametric_tets(G);
   if (G.max_constraint_residual > 1e-6) {
     G.failure = "the cut parametrization does not satisfy its constraints (residual " + std::to_string(G.max_constraint_residual) + ")";
     return;
@@ -604,13 +627,9 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
 
   // 6. Per-corner coordinates, flips and the constraint residual.
   G.f.resize(nk);
-  for (int t = 0; t < nk; ++t) {
+  for (int t = 0; t < nk; ++t)
     for (int i = 0; i < 4; ++i) G.f[t][i] = corner(t, i);
-    if (tet_det(G.f[t]) <= 0) {
-      ++G.flipped_tets;
-      if (G.flipped.size() < 100) G.flipped.push_back(t);
-    }
-  }
+  classify_parametric_tets(G);
   for (int v = 0; v < nv; ++v)
     for (int c = 0; c < 3; ++c) {
       if (!constrained[find_root(parent, 3 * v + c)]) continue;

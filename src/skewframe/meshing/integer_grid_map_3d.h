@@ -64,7 +64,8 @@ struct GridMap3D {
   std::vector<int> boundary_coordinate;  // per boundary face (TetTopology::boundary_faces order): 0, 1 or 2
   int patches = 0;                       // integer unknowns (boundary patches)
   int rounding_steps = 0;
-  int flipped_tets = 0;                  // det of the parametric tet <= 0
+  int flipped_tets = 0;                  // det of the parametric tet < 0 (folds)
+  int degenerate_tets = 0;               // det 0 (within 1e-9 of the mean |det|): collapsed, not folded
   std::vector<int> flipped;              // their ids (the first 100)
   double max_constraint_residual = 0;    // largest |f_c - round(f_c)| over constrained corners
   // The cut map (fields with singular edges): per face, the transition from the chart of
