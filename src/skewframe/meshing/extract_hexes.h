@@ -1,4 +1,8 @@
-// Hex extraction from a cut-free integer-grid map (integer_grid_map_3d.h): the hex
+// Hex extraction from an integer-grid map (integer_grid_map_3d.h). A cut map (fields with
+// singular edges) is extracted chart by chart: lattice points per tet in its own chart,
+// joined across faces by the transitions, each cell assembled in the chart of a tet
+// holding its centre by a walk over the tets whose images meet it (HexEx Sec. 4-5).
+// For a cut-free map, as follows: the hex
 // vertices are the integer lattice points inside the parametric images of the tets,
 // mapped back to 3D by the barycentric coordinates of the tet holding them; every
 // lattice cell whose centre lies inside the image and whose 8 corners exist is a hex.

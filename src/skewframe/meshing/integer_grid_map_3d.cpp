@@ -113,7 +113,7 @@ struct SingularEdgeHolonomy {
 // in the 2D map (integer_grid_map.cpp), the coordinates being coupled by the transitions.
 void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat3>& F, const std::vector<int>& match,
              const std::vector<char>& tree_face, const std::vector<SingularEdgeHolonomy>& holonomy, double H, GridMap3D& G) {
-  const int nk = mesh.num_facets(), nv = mesh.num_vertices();
+  const int nk = mesh.num_facets();
   const int nfaces = static_cast<int>(topo.faces.size()), nedges = static_cast<int>(topo.edges.size());
   const auto& group = chiral_octahedral_group();
   auto local = [&](int k, int v) {
@@ -378,7 +378,6 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
   }
   G.cut = true;
   G.ok = true;
-  (void)nv;
 }
 
 }  // namespace
