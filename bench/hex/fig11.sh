@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # bench/hex/fig11.sh [OUTDIR]: the situation of Desobry et al.'s Fig. 11 in 3D: a block
 # with a 30 deg corner (bench/hex/domains/acute30_block.geo). The orthogonal cross field
-# (the smooth start of Ray et al. 2016, kept as it is: --max-iterations 0 --continuation 0)
+# (the smooth start of Ray et al. 2016, kept as it is: --init smooth --max-iterations 0 --continuation 0)
 # cannot hold both faces at the corner and makes singular lines, so there is no hex mesh
 # without them; the non-orthogonal field (lambda 0.3) skews the frames there and gives a
 # valid hex mesh with no irregular edge. Writes OUTDIR/cross (field only, with its
@@ -13,9 +13,9 @@ mkdir -p "$out"
 [ -x build/skewframe ] || { echo "bench/hex: build/skewframe missing (scripts/build)" >&2; exit 2; }
 geo=bench/hex/domains/acute30_block.geo
 common=(--size 0.1 --edge-length 0.2 -q --force)
-build/skewframe hex "$geo" "${common[@]}" --max-iterations 0 --continuation 0 -o "$out/cross_hex" 2>"$out/cross_hex.err"
+build/skewframe hex "$geo" "${common[@]}" --init smooth --max-iterations 0 --continuation 0 -o "$out/cross_hex" 2>"$out/cross_hex.err"
 cross_code=$?
-build/skewframe field "$geo" --size 0.1 -q --force --max-iterations 0 --continuation 0 -o "$out/cross"
+build/skewframe field "$geo" --size 0.1 -q --force --init smooth --max-iterations 0 --continuation 0 -o "$out/cross"
 build/skewframe hex "$geo" "${common[@]}" --lambda 0.3 -o "$out/skewed" 2>"$out/skewed.err"
 skewed_code=$?
 {

@@ -223,7 +223,7 @@ TEST(CliHex, ThirtyDegreeCornerNeedsTheSkewedField) {
   const std::string geo = skewframe::test::write_temp_file(dir, "acute30.geo", kAcute30Block);
   const std::string cross = dir.file("cross");
   skewframe::test::BadRun c;
-  c.args = "hex " + geo + " --size 0.15 --edge-length 0.2 --max-iterations 0 --continuation 0 -q -o " + cross;
+  c.args = "hex " + geo + " --size 0.15 --edge-length 0.2 --init smooth --max-iterations 0 --continuation 0 -q -o " + cross;
   c.code = 4;
   c.message = {"acute30.geo", "no valid hex mesh"};
   c.inputs = {geo};
