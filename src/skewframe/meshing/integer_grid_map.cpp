@@ -13,6 +13,7 @@
 
 #include "skewframe/analysis/singularities_2d.h"
 #include "skewframe/core/errors.h"
+#include "skewframe/meshing/greedy_rounding.h"
 
 namespace skewframe {
 
@@ -42,10 +43,7 @@ int best_rotation(const Mat2& F1, const Mat2& F2) {
   return best;
 }
 
-struct Row {
-  std::vector<std::pair<int, double>> terms;
-  double rhs = 0;
-};
+using Row = LinearRow;
 
 }  // namespace
 
@@ -463,58 +461,15 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     for (int t = 0; t < nf; ++t) flips += flipped(t);
     return flips;
   };
-  auto fix = [&](int j, double value) {
-    fixed[j] = 1;
-    rows.push_back({{{j, 1.0}}, value});
-  };
   // Singular vertices are rounded first: a singular point is the fixed point of its
   // transition, (I - R)^{-1} T, so rounding translations first could force it onto a
   // half-integer. A rounding that the constraints cannot satisfy (the value is already
   // implied, non-integer) is undone and the variable left to the constraints.
-  solve();
-  int flips = count_flips();
-  const double kConflict = 1e-6;
-  for (;;) {
-    int best = -1;
-    double bd = 1e300;
-    int bg = 10;
-    for (int j : candidates) {
-      if (fixed[j]) continue;
-      const double dist = std::abs(x[j] - std::round(x[j]));
-      if (dist < 1e-9) { fix(j, std::round(x[j])); continue; }
-      if (group[j] < bg || (group[j] == bg && dist < bd)) { bd = dist; best = j; bg = group[j]; }
-    }
-    if (best < 0) break;
-    // Round to the nearer integer; if that folds more triangles than before, try the
-    // other neighbouring integer and keep the one that folds fewer (a singularity or a
-    // boundary line rounded across a nearby boundary collapses a strip of quads).
-    const double near = std::round(x[best]);
-    const double other = x[best] > near ? near + 1 : near - 1;
-    const Eigen::VectorXd x_before = x;
-    fix(best, near);
+  G.rounding_steps += greedy_round(x, candidates, group, fixed, rows, [&] {
     solve();
-    if (G.max_constraint_residual > kConflict) {  // implied by the constraints: drop it
-      rows.pop_back();
-      x = x_before;
-      continue;
-    }
-    int f_near = count_flips();
-    if (f_near > flips) {
-      const Eigen::VectorXd x_near = x;
-      rows.back().rhs = other;
-      solve();
-      const int f_other = count_flips();
-      if (f_other < f_near && G.max_constraint_residual <= kConflict) {
-        f_near = f_other;
-      } else {
-        rows.back().rhs = near;
-        x = x_near;
-      }
-    }
-    flips = f_near;
-    ++G.rounding_steps;
-  }
-  solve();
+    return G.max_constraint_residual;
+  }, count_flips);
+  const double kConflict = 1e-6;  // a solve that misses its constraints (greedy_rounding.h)
 
   // 7b. Local stiffening (MIQ, "local stiffening"): with every integer fixed, triangles the map
   // still folds get a stiffer energy (x 8, their vertex neighbours x 2) and the map is

@@ -12,6 +12,7 @@
 #include <queue>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/meshing/greedy_rounding.h"
 
 namespace skewframe {
 
@@ -214,11 +215,7 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
   mean_diag = std::max(mean_diag / std::max(n, 1), 1e-300);
 
   // 4. Constraints and integer candidates.
-  struct Row {
-    std::vector<std::pair<int, double>> terms;
-    double rhs = 0;
-  };
-  std::vector<Row> rows;
+  std::vector<LinearRow> rows;
   std::vector<int> candidates, group_of(n, 9);  // 0 singular, 2 boundary, 3 translation
   G.face_matching.assign(nfaces, 0);
   G.face_translation.assign(nfaces, Vec3::Zero());
@@ -229,7 +226,7 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
     const int tv = 3 * nw + 3 * static_cast<int>(ci);
     for (int p : topo.faces[f])
       for (int r = 0; r < 3; ++r) {
-        Row row;  // x0_r - sum_c Q_rc x1_c - T_r = 0
+        LinearRow row;  // x0_r - sum_c Q_rc x1_c - T_r = 0
         row.terms.push_back({var(k0, p, r), 1.0});
         for (int c = 0; c < 3; ++c) if (Q(r, c) != 0) row.terms.push_back({var(k1, p, c), -Q(r, c)});
         row.terms.push_back({tv + r, -1.0});
@@ -311,46 +308,10 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
     for (int t = 0; t < nk; ++t) if (tet_det({corner(t, 0), corner(t, 1), corner(t, 2), corner(t, 3)}) <= 0) ++flips;
     return flips;
   };
-  auto fix = [&](int j, double value) {
-    fixed[j] = 1;
-    rows.push_back({{{j, 1.0}}, value});
-  };
-  solve();
-  int flips = count_flips();
-  const double kConflict = 1e-6;
-  for (;;) {
-    int best = -1, bg = 10;
-    double bd = 1e300;
-    for (int j : candidates) {
-      if (fixed[j]) continue;
-      const double dist = std::abs(x[j] - std::round(x[j]));
-      if (dist < 1e-9) { fix(j, std::round(x[j])); continue; }
-      if (group_of[j] < bg || (group_of[j] == bg && dist < bd)) { bd = dist; best = j; bg = group_of[j]; }
-    }
-    if (best < 0) break;
-    const double near = std::round(x[best]);
-    const double other = x[best] > near ? near + 1 : near - 1;
-    const Eigen::VectorXd x_before = x;
-    fix(best, near);
+  G.rounding_steps += greedy_round(x, candidates, group_of, fixed, rows, [&] {
     solve();
-    if (residual > kConflict) {
-      rows.pop_back();
-      x = x_before;
-      continue;
-    }
-    int f_near = count_flips();
-    if (f_near > flips) {
-      const Eigen::VectorXd x_near = x;
-      rows.back().rhs = other;
-      solve();
-      const int f_other = count_flips();
-      if (f_other < f_near && residual <= kConflict) f_near = f_other;
-      else { rows.back().rhs = near; x = x_near; }
-    }
-    flips = f_near;
-    ++G.rounding_steps;
-  }
-  solve();
+    return residual;
+  }, count_flips);
   G.max_constraint_residual = residual;
   for (int j : candidates) if (std::abs(x[j] - std::round(x[j])) < 1e-6) x[j] = std::round(x[j]);
   for (std::size_t ci = 0; ci < cut_list.size(); ++ci) {

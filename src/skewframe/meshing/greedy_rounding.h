@@ -1,0 +1,37 @@
+// Greedy rounding of a mixed-integer least-squares map (Bommes, Zimmer, Kobbelt,
+// "Mixed-Integer Quadrangulation", SIGGRAPH 2009, Sec. 3.2), shared by the planar /
+// surface integer-grid map (integer_grid_map.h) and the cut 3D map
+// (integer_grid_map_3d.h). Linear constraints are rows sum_j a_j x_j = rhs; rounding a
+// variable appends the row x_j = value. The loop:
+//  - variables within 1e-9 of an integer are fixed there at once;
+//  - otherwise the one of lowest group (the caller's order: singular first, ...) and,
+//    within it, closest to an integer is fixed at the nearest integer and the map solved
+//    again;
+//  - a rounding the constraints cannot meet (the solve's residual exceeds 1e-6: the value
+//    is already implied, and not that integer) is undone and the variable left to them;
+//  - a rounding that folds more elements than before tries the other neighbouring
+//    integer and keeps the one that folds fewer.
+// Written here because no Debian package offers a mixed-integer constrained
+// least-squares solver (CoMISo is not packaged).
+#pragma once
+#include <Eigen/Core>
+#include <functional>
+#include <utility>
+#include <vector>
+
+namespace skewframe {
+
+struct LinearRow {
+  std::vector<std::pair<int, double>> terms;
+  double rhs = 0;
+};
+
+// `solve` re-solves x under the current rows and returns the largest constraint
+// residual; `count_flips` counts the folded elements of the current x. `fixed` marks the
+// variables already rounded (or given up on). Returns the number of rounding steps;
+// x ends solved under the final rows.
+int greedy_round(Eigen::VectorXd& x, const std::vector<int>& candidates, const std::vector<int>& group,
+                 std::vector<char>& fixed, std::vector<LinearRow>& rows, const std::function<double()>& solve,
+                 const std::function<int()>& count_flips);
+
+}  // namespace skewframe
