@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "support/cli_run.h"
+#include "support/tet_domains.h"
 #include "support/test_domains.h"
 
 namespace fs = std::filesystem;
@@ -41,25 +42,6 @@ Point(1) = {0, 0, 0}; Point(2) = {1, 0, 0}; Point(3) = {1 + c, s, 0}; Point(4) =
 Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};
 Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};
 Extrude {0, 0, 1} { Surface{1}; }
-)";
-
-// A 1 x 1 square bar of length 2 twisted by 90 deg (lofted rotated squares).
-const char* kTwistedBar = R"(SetFactory("OpenCASCADE");
-n = 6;
-For i In {0:n}
-  For j In {0:3}
-    b = Pi / 2 * i / n + Pi / 4 + j * Pi / 2;
-    pt[j] = newp;
-    Point(pt[j]) = {Sqrt(0.5) * Cos(b), Sqrt(0.5) * Sin(b), 2 * i / n};
-  EndFor
-  For j In {0:3}
-    ln[j] = newl;
-    Line(ln[j]) = {pt[j], pt[(j + 1) % 4]};
-  EndFor
-  w[i] = newll;
-  Curve Loop(w[i]) = {ln[0], ln[1], ln[2], ln[3]};
-EndFor
-ThruSections(1) = {w[]};
 )";
 
 // A block whose section has a 45 deg corner at the origin (and 90, 90, 135 deg ones).
@@ -174,11 +156,12 @@ TEST(CliHex, SkewedAndTwistedModelsGiveValidRegularHexMeshes) {
   // Rhombus prism at H 0.25: round(sin 60 / 0.25) = 3 layers across each pair of side faces, 4 along z.
   const Case cases[] = {{"sheared", kShearedBox, "--size 0.25 --edge-length 0.25", 64},
                         {"rhombus", kRhombusPrism, "--size 0.25 --edge-length 0.25", 36},
-                        {"twisted", kTwistedBar, "--size 0.25 --edge-length 0.25", -1},
+                        {"twisted", nullptr, "--size 0.25 --edge-length 0.25", -1},  // twisted_bar_geo(6, 2)
                         {"acute", kAcuteBlock, "--size 0.25 --edge-length 0.25", -1}};
   for (const Case& c : cases) {
     TempDir dir;
-    const std::string geo = skewframe::test::write_temp_file(dir, std::string(c.name) + ".geo", c.geo);
+    const std::string geo = skewframe::test::write_temp_file(
+        dir, std::string(c.name) + ".geo", c.geo ? std::string(c.geo) : skewframe::test::twisted_bar_geo(6, 2));
     const std::string out = dir.file("out");
     const CliRun r = run_cli("hex " + geo + " " + c.args + " -q -o " + out, dir);
     ASSERT_EQ(r.code, 0) << c.name << ": " << r.err;

@@ -85,15 +85,15 @@ RawMesh ball(double r, double h) {
   return mesh3d("SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, " + num(r) + "};\n", h, "ball");
 }
 
-RawMesh twisted_bar(double h) {
-  // Nine square sections, each rotated by a further 90 / 8 deg, lofted by OpenCASCADE.
-  const char* geo = R"(SetFactory("OpenCASCADE");
-n = 8;
-For i In {0:n}
+std::string twisted_bar_geo(int sections, double length) {
+  // sections + 1 square sections, each rotated by a further 90 / sections deg, lofted by
+  // OpenCASCADE.
+  return "SetFactory(\"OpenCASCADE\");\nn = " + std::to_string(sections) + ";\nL = " + num(length) + ";\n" +
+         R"(For i In {0:n}
   For j In {0:3}
     b = Pi / 2 * i / n + Pi / 4 + j * Pi / 2;
     pt[j] = newp;
-    Point(pt[j]) = {Sqrt(0.5) * Cos(b), Sqrt(0.5) * Sin(b), 4 * i / n};
+    Point(pt[j]) = {Sqrt(0.5) * Cos(b), Sqrt(0.5) * Sin(b), L * i / n};
   EndFor
   For j In {0:3}
     ln[j] = newl;
@@ -104,8 +104,9 @@ For i In {0:n}
 EndFor
 ThruSections(1) = {w[]};
 )";
-  return mesh3d(geo, h, "twisted_bar");
 }
+
+RawMesh twisted_bar(double h) { return mesh3d(twisted_bar_geo(8, 4), h, "twisted_bar"); }
 
 RawMesh box_with_filleted_edge(double h, double radius) {
   const std::string geo = "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\n"

@@ -31,6 +31,8 @@ RawMesh tube(double r_in, double r_out, double height, double h);
 // A square bar, section 1 x 1 centred on the z axis, z in [0, 4], twisted by 90 deg
 // about z along its length (OpenCASCADE ThruSections of rotated squares; volume ~4).
 RawMesh twisted_bar(double h);
+// Its .geo: a unit square bar of the given length, `sections` steps of 90/sections deg.
+std::string twisted_bar_geo(int sections = 8, double length = 4);
 // The unit cube with its edge {x = 1, y = 1} (along z) rounded with the given radius.
 RawMesh box_with_filleted_edge(double h, double radius = 0.3);
 
