@@ -1,15 +1,10 @@
 // The `hex` section of report.json (see report_hex_json.h).
 #include "skewframe/io/report_hex_json.h"
 
+#include "skewframe/io/report_quad_json.h"  // valence_counts_json
+
 namespace skewframe {
 
-namespace {
-nlohmann::json valence_counts(const std::map<int, int>& m) {
-  nlohmann::json j = nlohmann::json::object();
-  for (const auto& [v, c] : m) j[std::to_string(v)] = c;
-  return j;
-}
-}  // namespace
 
 nlohmann::json hex_quality_json(const HexQuality3D& q) {
   nlohmann::json hist = nlohmann::json::array();
@@ -21,8 +16,8 @@ nlohmann::json hex_quality_json(const HexQuality3D& q) {
            {{"hexes", q.hexes},
             {"vertices", q.vertices},
             {"boundary_vertices", q.boundary_vertices},
-            {"irregular_edges", {{"interior", q.irregular_interior_edges()}, {"interior_by_valence", valence_counts(q.interior_irregular_edges)}}},
-            {"boundary_edges_by_valence", valence_counts(q.boundary_edge_valence)}}},
+            {"irregular_edges", {{"interior", q.irregular_interior_edges()}, {"interior_by_valence", valence_counts_json(q.interior_irregular_edges)}}},
+            {"boundary_edges_by_valence", valence_counts_json(q.boundary_edge_valence)}}},
           {"quality",
            {{"scaled_jacobian", {{"min", q.sj_min}, {"mean", q.sj_mean}, {"non_positive_corners", q.non_positive_corners}, {"histogram", hist}}},
             {"non_manifold_faces", q.non_manifold_faces}}},

@@ -6,13 +6,11 @@
 
 namespace skewframe {
 
-namespace {
-nlohmann::json valence_counts(const std::map<int, int>& m) {
+nlohmann::json valence_counts_json(const std::map<int, int>& m) {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& [v, c] : m) j[std::to_string(v)] = c;
   return j;
 }
-}  // namespace
 
 nlohmann::json quad_quality_json(const QuadQuality2D& q) {
   nlohmann::json hist = nlohmann::json::array();
@@ -27,9 +25,9 @@ nlohmann::json quad_quality_json(const QuadQuality2D& q) {
       {"boundary_vertices", q.boundary_vertices},
       {"irregular_vertices",
        {{"interior", q.irregular_interior},
-        {"interior_by_valence", valence_counts(q.interior_irregular)},
+        {"interior_by_valence", valence_counts_json(q.interior_irregular)},
         {"boundary", q.irregular_boundary},
-        {"boundary_by_valence", valence_counts(q.boundary_irregular)}}},
+        {"boundary_by_valence", valence_counts_json(q.boundary_irregular)}}},
       {"scaled_jacobian", {{"min", q.sj_min}, {"mean", q.sj_mean}, {"inverted", q.inverted}, {"histogram", hist}}},
       {"area", q.area},
       {"sharp_corners", {{"count", q.corners}, {"kept", q.corners_kept}}},
