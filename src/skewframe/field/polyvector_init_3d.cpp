@@ -320,9 +320,10 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
     }
     for (int k = 0; k < nk; ++k) project(space[k], count[k], mhat, out[k]);
   };
-  std::vector<Poly6> a(nk), x(nk, Poly6::Zero()), r(nk), z(nk), p(nk), Ap(nk);
-  for (int k = 0; k < nk; ++k) a[k] = space[k].a;
-  apply_L(a, r);
+  std::vector<Poly6> x(nk), r(nk), z(nk), p(nk), Ap(nk);
+  for (int k = 0; k < nk; ++k) x[k] = space[k].a;  // L a first; x is the solve's unknown after
+  apply_L(x, r);
+  for (int k = 0; k < nk; ++k) x[k].setZero();
   for (int k = 0; k < nk; ++k) r[k] = -r[k];
   auto dot = [&](const std::vector<Poly6>& u, const std::vector<Poly6>& v) {
     double s = 0;
@@ -364,9 +365,14 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
   // Fits: first from the orthogonal start; then, in passes, a tet whose fit failed tries
   // the fitted frames of its neighbours as starts (a Jacobi sweep: independent of the
   // numbering of the tets).
-  std::vector<Poly6> f(nk);
+  // f = a + x, in place (the CG vectors are released first).
+  std::vector<Poly6>().swap(r);
+  std::vector<Poly6>().swap(z);
+  std::vector<Poly6>().swap(p);
+  std::vector<Poly6>().swap(Ap);
+  std::vector<Poly6>& f = x;
   for (int k = 0; k < nk; ++k) {
-    f[k] = a[k] + x[k];
+    f[k] += space[k].a;
     if (!f[k].allFinite()) throw NumericalError("3D PolyVector start: the solve produced NaN");
   }
   auto start_from = [&](int k, const std::array<Vec3, 3>& d) {
