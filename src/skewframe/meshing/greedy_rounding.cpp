@@ -3,7 +3,45 @@
 
 #include <cmath>
 
+#include "skewframe/core/errors.h"
+
 namespace skewframe {
+
+ConstrainedSolve::ConstrainedSolve(const SpMat& H, const Eigen::VectorXd& g, double W, double reg,
+                                   int multiplier_iterations, std::string what)
+    : H_(H), g_(g), W_(W), reg_(H.rows(), H.cols()), iterations_(multiplier_iterations), what_(std::move(what)) {
+  reg_.setIdentity();
+  reg_ *= reg;
+}
+
+double ConstrainedSolve::operator()(const std::vector<LinearRow>& rows, Eigen::VectorXd& x) {
+  const int m = static_cast<int>(rows.size()), n = static_cast<int>(H_.cols());
+  std::vector<Eigen::Triplet<double>> ct;
+  Eigen::VectorXd d(m);
+  for (int i = 0; i < m; ++i) {
+    for (auto [j, a] : rows[i].terms) ct.emplace_back(i, j, a);
+    d[i] = rows[i].rhs;
+  }
+  SpMat C(m, n);
+  C.setFromTriplets(ct.begin(), ct.end());
+  SpMat M = H_ + reg_ + W_ * SpMat(C.transpose()) * C;
+  if (!analyzed_) {
+    solver_.analyzePattern(M);
+    analyzed_ = true;
+  }
+  solver_.factorize(M);
+  if (solver_.info() != Eigen::Success) {
+    solver_.compute(M);
+    if (solver_.info() != Eigen::Success) throw NumericalError(what_ + ": the constrained least-squares factorization failed");
+  }
+  Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
+  for (int it = 0; it <= iterations_; ++it) {
+    x = solver_.solve(g_ + C.transpose() * (W_ * d - y));
+    y += W_ * (C * x - d);
+  }
+  if (!x.allFinite()) throw NumericalError(what_ + ": the solve produced NaN or Inf");
+  return m ? (C * x - d).cwiseAbs().maxCoeff() : 0.0;
+}
 
 int greedy_round(Eigen::VectorXd& x, const std::vector<int>& candidates, const std::vector<int>& group,
                  std::vector<char>& fixed, std::vector<LinearRow>& rows, const std::function<double()>& solve,

@@ -1,4 +1,5 @@
-// Greedy rounding of a mixed-integer least-squares map (Bommes, Zimmer, Kobbelt,
+// The constrained least-squares solve and the greedy rounding of a mixed-integer
+// least-squares map (Bommes, Zimmer, Kobbelt,
 // "Mixed-Integer Quadrangulation", SIGGRAPH 2009, Sec. 3.2), shared by the planar /
 // surface integer-grid map (integer_grid_map.h) and the cut 3D map
 // (integer_grid_map_3d.h). Linear constraints are rows sum_j a_j x_j = rhs; rounding a
@@ -15,7 +16,10 @@
 // least-squares solver (CoMISo is not packaged).
 #pragma once
 #include <Eigen/Core>
+#include <Eigen/Sparse>
+#include <Eigen/SparseCholesky>
 #include <functional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -24,6 +28,32 @@ namespace skewframe {
 struct LinearRow {
   std::vector<std::pair<int, double>> terms;
   double rhs = 0;
+};
+
+// minimize x^T H x - 2 g^T x subject to the rows C x = d, by an augmented Lagrangian on
+// the penalty system (H + reg I + W C^T C) x = g + C^T (W d - y): one factorization per
+// call, then multiplier_iterations + 1 solves with updates y += W (C x - d). The fill-in
+// ordering is computed once (rows added by rounding only touch the diagonal); H and g are
+// read at every call (the planar map stiffens H between calls). Written here because
+// CoMISo, which eliminates the constraints instead, is not packaged.
+class ConstrainedSolve {
+ public:
+  using SpMat = Eigen::SparseMatrix<double>;
+  // `what` starts the NumericalError messages ("integer-grid map", ...).
+  ConstrainedSolve(const SpMat& H, const Eigen::VectorXd& g, double W, double reg, int multiplier_iterations,
+                   std::string what);
+  // Solves into x and returns the largest |C x - d| (0 without rows).
+  double operator()(const std::vector<LinearRow>& rows, Eigen::VectorXd& x);
+
+ private:
+  const SpMat& H_;
+  const Eigen::VectorXd& g_;
+  double W_;
+  SpMat reg_;
+  int iterations_;
+  std::string what_;
+  Eigen::SimplicialLDLT<SpMat> solver_;
+  bool analyzed_ = false;
 };
 
 // `solve` re-solves x under the current rows and returns the largest constraint

@@ -416,39 +416,11 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   G.integer_variables = static_cast<int>(candidates.size());
 
   // 7. Greedy rounding with augmented-Lagrangian constrained solves.
-  const double W = opt.penalty * mean_diag;
-  SpMat reg(n, n);
-  reg.setIdentity();
-  reg *= 1e-9 * mean_diag;
-  Eigen::SimplicialLDLT<SpMat> solver;
-  bool analyzed = false;
+  ConstrainedSolve constrained(Hm, Atb, opt.penalty * mean_diag, 1e-9 * mean_diag, opt.multiplier_iterations,
+                               "integer-grid map");
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   std::vector<char> fixed(n, 0);
-  auto solve = [&]() {
-    const int m = static_cast<int>(rows.size());
-    std::vector<Eigen::Triplet<double>> ct;
-    Eigen::VectorXd d(m);
-    for (int i = 0; i < m; ++i) {
-      for (auto [j, a] : rows[i].terms) ct.emplace_back(i, j, a);
-      d[i] = rows[i].rhs;
-    }
-    SpMat C(m, n);
-    C.setFromTriplets(ct.begin(), ct.end());
-    SpMat M = Hm + reg + W * SpMat(C.transpose()) * C;
-    if (!analyzed) { solver.analyzePattern(M); analyzed = true; }
-    solver.factorize(M);
-    if (solver.info() != Eigen::Success) {
-      solver.compute(M);
-      if (solver.info() != Eigen::Success) throw NumericalError("integer-grid map: the constrained least-squares factorization failed");
-    }
-    Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
-    for (int it = 0; it <= opt.multiplier_iterations; ++it) {
-      x = solver.solve(Atb + C.transpose() * (W * d - y));
-      y += W * (C * x - d);
-    }
-    if (!x.allFinite()) throw NumericalError("integer-grid map: the solve produced NaN or Inf");
-    G.max_constraint_residual = m ? (C * x - d).cwiseAbs().maxCoeff() : 0.0;
-  };
+  auto solve = [&]() { G.max_constraint_residual = constrained(rows, x); };
   // Parametric triangles with det <= 0 for the current solution.
   auto flipped = [&](int t) {
     Vec2 g[3];

@@ -30,6 +30,30 @@ int other_tet(const TetTopology& topo, int f, int t) {
   return topo.face_tets[f][0] == t ? topo.face_tets[f][1] : topo.face_tets[f][0];
 }
 
+// Tet t's terms of vol |grad f_c - J.row(c)|^2 (f linear on the tet): K = vol B B^T over
+// its four corners, B the gradients of the barycentric coordinates, and for each
+// coordinate c the right-hand side column vol B J.row(c)^T.
+struct TetTerms {
+  Eigen::Matrix4d K;
+  Eigen::Matrix<double, 4, 3> rhs;
+};
+TetTerms tet_terms(const TetMesh& mesh, int t, const Mat3& J) {
+  const Tet& k = mesh.tets[t];
+  Mat3 E;
+  for (int i = 0; i < 3; ++i) E.col(i) = mesh.vertices[k[i + 1]] - mesh.vertices[k[0]];
+  const Mat3 Ei = E.inverse();
+  Eigen::Matrix<double, 4, 3> B;
+  B.row(1) = Ei.row(0);
+  B.row(2) = Ei.row(1);
+  B.row(3) = Ei.row(2);
+  B.row(0) = -(B.row(1) + B.row(2) + B.row(3));
+  const double vol = mesh.volume(t);
+  TetTerms T;
+  T.K = vol * B * B.transpose();
+  for (int c = 0; c < 3; ++c) T.rhs.col(c) = vol * B * J.row(c).transpose();
+  return T;
+}
+
 double tet_det(const std::array<Vec3, 4>& p) {
   Mat3 E;
   E.col(0) = p[1] - p[0];
@@ -187,24 +211,12 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
   std::vector<Eigen::Triplet<double>> trip;
   Eigen::VectorXd Atb = Eigen::VectorXd::Zero(n);
   for (int t = 0; t < nk; ++t) {
-    const Tet& k = mesh.tets[t];
-    Mat3 E;
-    for (int i = 0; i < 3; ++i) E.col(i) = mesh.vertices[k[i + 1]] - mesh.vertices[k[0]];
-    const Mat3 Ei = E.inverse();
-    Eigen::Matrix<double, 4, 3> B;
-    B.row(1) = Ei.row(0);
-    B.row(2) = Ei.row(1);
-    B.row(3) = Ei.row(2);
-    B.row(0) = -(B.row(1) + B.row(2) + B.row(3));
-    const double vol = mesh.volume(t);
-    const Eigen::Matrix4d K = vol * B * B.transpose();
-    const Mat3 J = F[t].transpose() / H;
+    const TetTerms T = tet_terms(mesh, t, F[t].transpose() / H);
     for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector4d r = vol * B * J.row(c).transpose();
       for (int i = 0; i < 4; ++i) {
         const int vi = 3 * wedge[4 * t + i] + c;
-        Atb[vi] += r[i];
-        for (int j = 0; j < 4; ++j) trip.emplace_back(vi, 3 * wedge[4 * t + j] + c, K(i, j));
+        Atb[vi] += T.rhs(i, c);
+        for (int j = 0; j < 4; ++j) trip.emplace_back(vi, 3 * wedge[4 * t + j] + c, T.K(i, j));
       }
     }
   }
@@ -273,35 +285,11 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
   G.patches = static_cast<int>(candidates.size());
 
   // 5. Greedy rounding with augmented-Lagrangian solves.
-  const double W = 1e8 * mean_diag;
-  SpMat reg(n, n);
-  reg.setIdentity();
-  reg *= 1e-9 * mean_diag;
-  Eigen::SimplicialLDLT<SpMat> solver;
+  ConstrainedSolve constrained(Hm, Atb, 1e8 * mean_diag, 1e-9 * mean_diag, 6, "hex parametrization");
   Eigen::VectorXd x = Eigen::VectorXd::Zero(n);
   std::vector<char> fixed(n, 0);
   double residual = 0;
-  auto solve = [&]() {
-    const int m = static_cast<int>(rows.size());
-    std::vector<Eigen::Triplet<double>> ct;
-    Eigen::VectorXd d(m);
-    for (int i = 0; i < m; ++i) {
-      for (auto [j, a] : rows[i].terms) ct.emplace_back(i, j, a);
-      d[i] = rows[i].rhs;
-    }
-    SpMat C(m, n);
-    C.setFromTriplets(ct.begin(), ct.end());
-    SpMat M = Hm + reg + W * SpMat(C.transpose()) * C;
-    solver.compute(M);
-    if (solver.info() != Eigen::Success) throw NumericalError("hex parametrization: the constrained least-squares factorization failed");
-    Eigen::VectorXd y = Eigen::VectorXd::Zero(m);
-    for (int it = 0; it <= 6; ++it) {
-      x = solver.solve(Atb + C.transpose() * (W * d - y));
-      y += W * (C * x - d);
-    }
-    if (!x.allFinite()) throw NumericalError("hex parametrization: the solve produced NaN or Inf");
-    residual = m ? (C * x - d).cwiseAbs().maxCoeff() : 0.0;
-  };
+  auto solve = [&]() { residual = constrained(rows, x); };
   auto corner = [&](int t, int i) { const int w = wedge[4 * t + i]; return Vec3(x[3 * w], x[3 * w + 1], x[3 * w + 2]); };
   auto count_flips = [&]() {
     int flips = 0;
@@ -510,23 +498,12 @@ GridMap3D integer_grid_map_3d(const TetMesh& mesh, const TetTopology& topo, cons
   std::array<std::vector<Eigen::Triplet<double>>, 3> trip;
   for (int t = 0; t < nk; ++t) {
     const Tet& k = mesh.tets[t];
-    Mat3 E;
-    for (int i = 0; i < 3; ++i) E.col(i) = mesh.vertices[k[i + 1]] - mesh.vertices[k[0]];
-    const Mat3 Ei = E.inverse();
-    Eigen::Matrix<double, 4, 3> B;  // rows: gradients of the barycentric coordinates
-    B.row(1) = Ei.row(0);
-    B.row(2) = Ei.row(1);
-    B.row(3) = Ei.row(2);
-    B.row(0) = -(B.row(1) + B.row(2) + B.row(3));
-    const double vol = mesh.volume(t);
-    const Eigen::Matrix4d K = vol * B * B.transpose();
-    const Mat3 J = F[t].transpose() / H;
+    const TetTerms T = tet_terms(mesh, t, F[t].transpose() / H);
     for (int c = 0; c < 3; ++c) {
-      const Eigen::Vector4d r = vol * B * J.row(c).transpose();
       for (int i = 0; i < 4; ++i) {
         const int ci = S[c].cls[k[i]];
-        S[c].rhs[ci] += r[i];
-        for (int j = 0; j < 4; ++j) trip[c].emplace_back(ci, S[c].cls[k[j]], K(i, j));
+        S[c].rhs[ci] += T.rhs(i, c);
+        for (int j = 0; j < 4; ++j) trip[c].emplace_back(ci, S[c].cls[k[j]], T.K(i, j));
       }
     }
   }
