@@ -61,6 +61,8 @@ TEST(CliField3D, GeoVolumeWritesEveryOutput) {
   EXPECT_EQ(j["singular_edges"]["other"], 0);
   // Against the orthogonal start's energy: the default PolyVector start is already it.
   EXPECT_EQ(j["start"]["used"], "polyvector");
+  EXPECT_GT(j["start"]["polyvector_cg_iterations"].get<int>(), 0);
+  EXPECT_TRUE(j["start"]["polyvector_skipped"].is_null());
   EXPECT_LT(j["energy"]["final"].get<double>(), 1e-8 * j["start"]["orthogonal_energy"].get<double>());
   EXPECT_NEAR(j["frames"]["min_angle_deg"].get<double>(), 63.435, 0.05);
   EXPECT_EQ(j["constraints"]["target_residual"], 0.0);  // fixed directions held exactly

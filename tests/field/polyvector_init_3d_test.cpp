@@ -134,12 +134,14 @@ TEST(PolyVectorStart3D, PipelineKeepsTheLowerStartAndSaysWhich) {
     EXPECT_NEAR(R.mbo.initial_energy, R.start.energy, 1e-9 * (1 + R.start.energy)) << what;
     if (std::string(what) == "cylinder") {
       EXPECT_TRUE(R.start.polyvector_skipped);
+      EXPECT_EQ(R.start.cg_iterations, 0);
       EXPECT_TRUE(std::isnan(R.start.polyvector_energy));
       EXPECT_EQ(R.start.used, InitKind::Smooth);
       EXPECT_DOUBLE_EQ(R.start.energy, R.start.orthogonal_energy);
       continue;
     }
     EXPECT_FALSE(R.start.polyvector_skipped) << what;
+    EXPECT_GT(R.start.cg_iterations, 0) << what;
     ASSERT_TRUE(std::isfinite(R.start.polyvector_energy)) << what;
     const bool pv = R.start.polyvector_energy < (1 - 1e-3) * R.start.orthogonal_energy;
     EXPECT_EQ(R.start.used, pv ? InitKind::PolyVector : InitKind::Smooth) << what;

@@ -180,6 +180,7 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     FrameField3D orthogonal = init_field_3d(R.mesh, R.topo, pairs, R.constraints, smooth);
     PolyVectorStart3D pv = polyvector_start_3d(R.mesh.num_facets(), pairs, R.constraints, orthogonal);
     R.start.fallback_tets = pv.fallback_facets;
+    R.start.cg_iterations = pv.cg_iterations;
     R.start.orthogonal_energy = energy.evaluate(pack_field_3d(orthogonal), nullptr);
     R.start.polyvector_energy = energy.evaluate(pack_field_3d(pv.field), nullptr);
     // Clearly lower only: by 0.1%, and not where the orthogonal start is already a zero

@@ -58,6 +58,7 @@ struct StartInfo3D {
   InitKind requested = InitKind::Smooth, used = InitKind::Smooth;
   bool polyvector_skipped = false;
   int fallback_tets = 0;                                       // PolyVector tets holding the orthogonal frame
+  int cg_iterations = 0;                                       // of the PolyVector solve (0: not computed)
   double energy = 0;                                           // E_s of the start used, at lambda
   double orthogonal_energy = std::numeric_limits<double>::quiet_NaN();  // E_s of the orthogonal start (when computed)
   double polyvector_energy = std::numeric_limits<double>::quiet_NaN();  // E_s of the PolyVector start (when computed)

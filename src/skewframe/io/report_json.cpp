@@ -152,6 +152,7 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
                   {"orthogonal_energy", num(R.start.orthogonal_energy)},
                   {"polyvector_energy", num(R.start.polyvector_energy)},
                   {"polyvector_fallback_tets", R.start.fallback_tets},
+                  {"polyvector_cg_iterations", R.start.cg_iterations},
                   {"polyvector_skipped", R.start.polyvector_skipped
                                              ? json("no tet holds two fixed directions more than 5 deg from perpendicular")
                                              : json(nullptr)}};
