@@ -47,7 +47,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
       {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
       {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
       {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"inner_iterations", mbo.inner_max_iterations},
-      {"solver", solver_name(mbo.solver)}};
+      {"solver", solver_name(mbo.solver)}, {"descent", descent_name(mbo.descend.method)}};
   if (dim == 2) {
     p["surface"] = a.surface;
     p["c4"] = a.c4;
@@ -126,6 +126,7 @@ FieldOptions3D field_options_3d(const FieldArgs& a) {
   const MboOptions defaults = default_mbo_options_3d();
   o.mbo = a.opt.mbo;  // iteration controls from the command line
   if (a.solver.empty()) o.mbo.solver = defaults.solver;  // the 3D default
+  if (a.descent.empty()) o.mbo.descend.method = defaults.descend.method;
   // The 3D default start: the PolyVector one where it is lower (pipeline_3d.h); the
   // paper's scheme starts from the smooth orthogonal field.
   if (a.init.empty()) o.init.kind = o.mbo.solver == MboSolver::Paper ? InitKind::Smooth : InitKind::PolyVector;
@@ -287,6 +288,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
   cmd->add_option("--settle-tolerance", a.opt.mbo.settle_tolerance, "Window tolerance of the monotone MBO steps between the explore phase and the Riemannian L-BFGS of the manifold solver (1: none)")->capture_default_str();
   cmd->add_option("--solver", a.solver, quad ? "Optimizer (default: manifold): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step; the reference)"
                                              : "Optimizer (default: manifold in 2D, gauss-newton in 3D): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
+  cmd->add_option("--descent", a.descent, std::string("Descent of the manifold solver after its MBO steps (default: ") + (quad ? "gauss-newton" : "gauss-newton in 2D, lbfgs in 3D") + "): gauss-newton (Levenberg-Marquardt steps on the direction angles, one sparse factorization reused as the preconditioner) | lbfgs (Riemannian L-BFGS)");
   cmd->add_option("--threads", a.threads, "Threads for the solver (0: all cores); results do not depend on it")->capture_default_str();
   cmd->add_option("--inner-iterations", a.opt.mbo.inner_max_iterations, "L-BFGS iterations per diffusion step (--solver lbfgs)")->capture_default_str();
   cmd->add_option("--png-size", a.png_px, quad ? "Long side of quad.png in pixels" : hex ? "Long side of hex.png and field.png in pixels" : "Long side of field.png in pixels")->capture_default_str();
@@ -304,6 +306,7 @@ void apply_common_field_options(FieldArgs& a) {
   o.init.seed = a.seed;
   o.constraints_file = a.constraints;
   if (!a.solver.empty()) o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"manifold", MboSolver::Manifold}, {"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "--solver");
+  if (!a.descent.empty()) o.mbo.descend.method = parse_choice<DescendMethod>(a.descent, {{"gauss-newton", DescendMethod::GaussNewton}, {"lbfgs", DescendMethod::Lbfgs}}, "--descent");
   if (a.threads < 0) throw UsageError("--threads must be >= 0");
   o.mbo.threads = a.threads;
   if (o.mbo.max_iterations < 0) throw UsageError("--max-iterations must be >= 0");

@@ -24,6 +24,7 @@ struct FieldArgs {
   std::string c4 = "equivariant", energy = "ours", weights = "uniform", init;  // init "": the dimension's default
   std::string constraints;
   std::string solver;  // "": the dimension's default (2D manifold, 3D gauss-newton)
+  std::string descent;  // "": the dimension's default (2D gauss-newton, 3D lbfgs)
   int threads = 0;  // 0: all cores
   std::uint64_t seed = 1;
   int png_px = 1600;

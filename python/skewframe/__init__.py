@@ -41,7 +41,7 @@ def read_mesh(path, *, dim=None, size=None):
 
 def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=None, continuation=None,
           tau=None, boundary_weight=None, c4=None, energy=None, weights=None, init=None,
-          seed=None, feature_angle=None, constraints=None, solver=None,
+          seed=None, feature_angle=None, constraints=None, solver=None, descent=None,
           settle_tolerance=None, threads=None, max_iterations=None, tolerance=None,
           window=None, explore_iterations=None, inner_iterations=None, progress=None):
     """Computes the frame field of a mesh: ``skewframe field`` without the files.
@@ -67,7 +67,7 @@ def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=N
     options = dict(dim=dim, surface=surface, size=size, lambda_=lambda_, continuation=continuation, tau=tau,
                    boundary_weight=boundary_weight, c4=c4, energy=energy, weights=weights,
                    init=init, seed=seed, feature_angle=feature_angle, constraints=constraints,
-                   solver=solver, settle_tolerance=settle_tolerance, threads=threads,
+                   solver=solver, descent=descent, settle_tolerance=settle_tolerance, threads=threads,
                    max_iterations=max_iterations, tolerance=tolerance, window=window,
                    explore_iterations=explore_iterations, inner_iterations=inner_iterations)
     options = {k: v for k, v in options.items() if v is not None}

@@ -71,7 +71,7 @@ struct Options {
   std::string size;  // "" default, an absolute length, or "P%"
   std::optional<double> lambda, tau, b;
   double continuation = 0.3;
-  std::string c4 = "equivariant", energy = "ours", weights = "uniform", init, solver;
+  std::string c4 = "equivariant", energy = "ours", weights = "uniform", init, solver, descent;
   std::uint64_t seed = 1;
   std::optional<double> feature_angle, tolerance, settle_tolerance;
   std::string constraints;
@@ -96,6 +96,8 @@ FieldOptions2D common_options(const Options& a) {
   if (a.feature_angle) o.constraints.feature_angle_deg = *a.feature_angle;
   if (!a.solver.empty())
     o.mbo.solver = parse_choice<MboSolver>(a.solver, {{"manifold", MboSolver::Manifold}, {"gauss-newton", MboSolver::GaussNewton}, {"lbfgs", MboSolver::Lbfgs}, {"paper", MboSolver::Paper}}, "solver");
+  if (!a.descent.empty())
+    o.mbo.descend.method = parse_choice<DescendMethod>(a.descent, {{"gauss-newton", DescendMethod::GaussNewton}, {"lbfgs", DescendMethod::Lbfgs}}, "descent");
   if (a.threads < 0) throw UsageError("threads must be >= 0");
   o.mbo.threads = a.threads;
   if (a.max_iterations) o.mbo.max_iterations = *a.max_iterations;
@@ -135,6 +137,7 @@ FieldOptions3D options_3d(const Options& a) {
   const MboOptions defaults = default_mbo_options_3d();
   o.mbo = c.mbo;
   if (a.solver.empty()) o.mbo.solver = defaults.solver;
+  if (a.descent.empty()) o.mbo.descend.method = defaults.descend.method;
   // The 3D default start: the PolyVector one where it is lower (pipeline_3d.h); the
   // paper's scheme starts from the smooth orthogonal field.
   if (a.init.empty()) o.init.kind = o.mbo.solver == MboSolver::Paper ? InitKind::Smooth : InitKind::PolyVector;
@@ -155,7 +158,7 @@ nlohmann::json parameters_json(const Options& a, const std::string& input, int d
       {"constraints", a.constraints}, {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance},
       {"window", mbo.window}, {"explore_iterations", mbo.explore_iterations},
       {"settle_tolerance", mbo.settle_tolerance}, {"inner_iterations", mbo.inner_max_iterations},
-      {"solver", solver_name(mbo.solver)}};
+      {"solver", solver_name(mbo.solver)}, {"descent", descent_name(mbo.descend.method)}};
   if (dim == 2) {
     p["surface"] = a.surface;
     p["c4"] = a.c4;
@@ -493,6 +496,7 @@ Options options_from(const py::kwargs& kw) {
     else if (k == "weights") a.weights = text();
     else if (k == "init") a.init = text();
     else if (k == "solver") a.solver = text();
+    else if (k == "descent") a.descent = text();
     else if (k == "seed") {
       const long long s = integer();
       if (s < 0) throw UsageError("seed must be >= 0");

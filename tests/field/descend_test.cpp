@@ -1,12 +1,16 @@
-// The Riemannian L-BFGS of the default optimizer (field/descend.h): the parallel kernel
-// it drives is E_s with its gradient (against the energies and finite differences), it
-// lowers E_s at unit vectors to a point where the projected gradient meets its test,
-// fixed directions never move, frames never become degenerate, and the result does not
-// depend on the thread count.
+// The descents of the default optimizer (field/descend.h): the Riemannian L-BFGS and
+// the Gauss-Newton (Levenberg-Marquardt) one. The parallel kernel they drive is E_s with
+// its gradient (against the energies and finite differences); each lowers E_s at unit
+// vectors to a point where the projected gradient meets its test, fixed directions never
+// move, frames never become degenerate, the result does not depend on the thread count,
+// and both reach the same minimum from the same start (planes, curved surfaces, 3D).
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include <Eigen/Geometry>
 
 #include "skewframe/core/threads.h"
 #include "skewframe/field/descend.h"
@@ -14,6 +18,7 @@
 #include "skewframe/field/pipeline_2d.h"
 #include "skewframe/field/pipeline_3d.h"
 #include "support/test_domains.h"
+#include "support/surface_meshes.h"
 #include "support/tet_domains.h"
 
 using namespace skewframe;
@@ -27,12 +32,12 @@ struct Case {
   std::shared_ptr<void> keep;          // owns what P's callbacks refer to
 };
 
-// The 2D plate from a random orthogonal start (far from any minimum).
-Case plate_case(double h = 0.4, InitKind start = InitKind::RandomOrthogonal) {
+// A 2D case (planar or a curved surface) from the given start.
+Case case_2d(TriMesh2D mesh, InitKind start) {
   FieldOptions2D o;
   o.mbo.max_iterations = 0;
   o.init.kind = start;
-  auto R = std::make_shared<FieldResult2D>(compute_field_2d(planar_tri_mesh(test::cad_plate(h)), o));
+  auto R = std::make_shared<FieldResult2D>(compute_field_2d(std::move(mesh), o));
   auto E = std::make_shared<SmoothnessEnergy2D>(facet_pairs_2d(R->mesh, R->topo, o.weights), R->mesh.num_facets(), 1.5, o.fourier);
   Case c;
   c.P.dim = 2;
@@ -52,12 +57,22 @@ Case plate_case(double h = 0.4, InitKind start = InitKind::RandomOrthogonal) {
   return c;
 }
 
+// The 2D plate from a random orthogonal start (far from any minimum).
+Case plate_case(double h = 0.4, InitKind start = InitKind::RandomOrthogonal) {
+  return case_2d(planar_tri_mesh(test::cad_plate(h)), start);
+}
+
+// The cube sphere (a closed surface: every pair transported) from a random start.
+Case sphere_case(InitKind start = InitKind::RandomOrthogonal) {
+  return case_2d(build_tri_mesh(test::cube_sphere(6)), start);
+}
+
 // The 3D twisted bar from a random orthogonal start.
-Case bar_case() {
+Case bar_case(InitKind start = InitKind::RandomOrthogonal) {
   FieldOptions3D o;
   o.mbo.max_iterations = 0;
   o.continuation = 0;
-  o.init.kind = InitKind::RandomOrthogonal;
+  o.init.kind = start;
   auto R = std::make_shared<FieldResult3D>(compute_field_3d(build_tet_mesh(test::twisted_bar(0.4)), o));
   auto E = std::make_shared<SmoothnessEnergy3D>(facet_pairs_3d(R->mesh, R->topo, o.weights), R->mesh.num_facets(), 1.0);
   Case c;
@@ -104,14 +119,21 @@ void check_kernel(const Case& c) {
   }
 }
 
-void check_descent(const Case& c) {
+DescendOptions with_method(DescendMethod m) {
   DescendOptions o;
+  o.method = m;
+  return o;
+}
+
+DescendResult check_descent(const Case& c, DescendMethod method, bool far_start = true) {
+  const DescendOptions o = with_method(method);
   const DescendResult D = descend(c.X, c.P, o, 0.0);
-  EXPECT_LT(D.final_energy, 0.8 * D.initial_energy);
+  if (far_start) EXPECT_LT(D.final_energy, 0.8 * D.initial_energy);
   EXPECT_EQ(D.stop_reason, "converged");
   EXPECT_LE(D.gradient_norm, o.gradient_tolerance * D.initial_gradient_norm);
   // Energies recorded per iteration never rise (Armijo line search), the last is the result.
-  ASSERT_EQ(static_cast<int>(D.energies.size()), D.iterations);
+  EXPECT_EQ(static_cast<int>(D.energies.size()), D.iterations);
+  if (D.energies.empty()) return D;
   double prev = D.initial_energy;
   for (double e : D.energies) {
     EXPECT_LE(e, prev);
@@ -126,14 +148,55 @@ void check_descent(const Case& c) {
   for (Eigen::Index t = 0; t < D.X.size() / fv; ++t) EXPECT_FALSE(c.P.degenerate(D.X.data() + t * fv)) << "facet " << t;
   // The reported gradient norm is the projected gradient at the result (no facet held).
   if (D.held_facets == 0) EXPECT_NEAR(projected_gradient_norm(D.X, c.P), D.gradient_norm, 1e-9 * (1 + D.gradient_norm));
+  return D;
+}
+
+// Each descent reaches a stationary point from a random start (not the same one: the
+// energy is not convex, and the test |g| <= 1e-4 |g_0| is loose after a random start's
+// large g_0). From near the minimum the Gauss-Newton descent finds from a smooth start
+// (every free direction turned by up to 0.05 rad), both come back to it, within what
+// their common stop test leaves (E within ~1e-6 of its limit).
+void check_same_minimum(const Case& random_start, const Case& c) {
+  for (DescendMethod m : {DescendMethod::Lbfgs, DescendMethod::GaussNewton}) {
+    const DescendResult r = check_descent(random_start, m);
+    EXPECT_EQ(r.factorizations > 0, m == DescendMethod::GaussNewton) << descent_name(m);
+  }
+  const DescendResult a = check_descent(c, DescendMethod::GaussNewton, false);
+  Case near = c;
+  near.X = a.X;
+  std::uint32_t state = 12345;
+  for (int s : c.P.free_slots) {
+    state = state * 1664525u + 1013904223u;
+    const double t = 0.05 * (static_cast<double>(state) / 4294967296.0 * 2 - 1);
+    auto x = near.X.segment(c.P.dim * s, c.P.dim);
+    Eigen::VectorXd turned = x;  // turned about the slot's first tangent direction
+    if (c.P.dim == 2) {
+      turned << std::cos(t) * x[0] - std::sin(t) * x[1], std::sin(t) * x[0] + std::cos(t) * x[1];
+    } else {
+      Eigen::Vector3d v = x, axis = v.unitOrthogonal();
+      turned = std::cos(t) * v + std::sin(t) * axis.cross(v);
+    }
+    x = turned;
+  }
+  for (DescendMethod m : {DescendMethod::Lbfgs, DescendMethod::GaussNewton}) {
+    const DescendResult r = check_descent(near, m, false);
+    EXPECT_NEAR(r.final_energy, a.final_energy, 1e-5 * a.final_energy) << descent_name(m);
+  }
 }
 
 }  // namespace
 
 TEST(Descend, KernelIsTheSmoothnessEnergyAndItsGradient2D) { check_kernel(plate_case()); }
 TEST(Descend, KernelIsTheSmoothnessEnergyAndItsGradient3D) { check_kernel(bar_case()); }
-TEST(Descend, ReachesAStationaryPointWithValidFrames2D) { check_descent(plate_case()); }
-TEST(Descend, ReachesAStationaryPointWithValidFrames3D) { check_descent(bar_case()); }
+TEST(Descend, ReachesAStationaryPointWithValidFrames2D) {
+  check_same_minimum(plate_case(), plate_case(0.4, InitKind::PolyVector));
+}
+TEST(Descend, ReachesAStationaryPointWithValidFramesOnACurvedSurface) {
+  check_same_minimum(sphere_case(), sphere_case(InitKind::Smooth));
+}
+TEST(Descend, ReachesAStationaryPointWithValidFrames3D) {
+  check_same_minimum(bar_case(), bar_case(InitKind::Smooth));
+}
 
 TEST(Descend, RepairsDegenerateFramesItStartsFrom) {
   // A start whose free frames are all collapsed (vb = ub): repaired, then kept valid.
@@ -142,23 +205,27 @@ TEST(Descend, RepairsDegenerateFramesItStartsFrom) {
     if (std::find(c.P.free_slots.begin(), c.P.free_slots.end(), 2 * t + 1) == c.P.free_slots.end()) continue;
     c.X.segment<2>(4 * t + 2) = c.X.segment<2>(4 * t);
   }
-  const DescendResult D = descend(c.X, c.P, DescendOptions{}, 0.0);
-  EXPECT_GT(D.repaired_facets, 0);
-  for (Eigen::Index t = 0; t < D.X.size() / 4; ++t) EXPECT_FALSE(c.P.degenerate(D.X.data() + 4 * t)) << "facet " << t;
+  for (DescendMethod m : {DescendMethod::Lbfgs, DescendMethod::GaussNewton}) {
+    const DescendResult D = descend(c.X, c.P, with_method(m), 0.0);
+    EXPECT_GT(D.repaired_facets, 0);
+    for (Eigen::Index t = 0; t < D.X.size() / 4; ++t) EXPECT_FALSE(c.P.degenerate(D.X.data() + 4 * t)) << "facet " << t;
+  }
 }
 
 TEST(Descend, ResultDoesNotDependOnTheThreadCount) {
   const Case c = plate_case(0.16, InitKind::Smooth);  // large enough for the parallel sums
-  DescendResult a, b;
-  {
-    const ScopedThreads one(1);
-    a = descend(c.X, c.P, DescendOptions{}, 0.0);
+  for (DescendMethod m : {DescendMethod::Lbfgs, DescendMethod::GaussNewton}) {
+    DescendResult a, b;
+    {
+      const ScopedThreads one(1);
+      a = descend(c.X, c.P, with_method(m), 0.0);
+    }
+    {
+      const ScopedThreads two(2);
+      b = descend(c.X, c.P, with_method(m), 0.0);
+    }
+    EXPECT_EQ(a.iterations, b.iterations) << descent_name(m);
+    EXPECT_EQ(a.final_energy, b.final_energy) << descent_name(m);
+    EXPECT_TRUE(a.X == b.X) << descent_name(m);
   }
-  {
-    const ScopedThreads two(2);
-    b = descend(c.X, c.P, DescendOptions{}, 0.0);
-  }
-  EXPECT_EQ(a.iterations, b.iterations);
-  EXPECT_EQ(a.final_energy, b.final_energy);
-  EXPECT_TRUE(a.X == b.X);
 }

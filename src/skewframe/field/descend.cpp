@@ -11,41 +11,11 @@
 
 #include "skewframe/core/errors.h"
 #include "skewframe/field/connection_laplacian.h"
+#include "skewframe/field/descend_detail.h"
 
 namespace skewframe {
 
 namespace {
-
-// E_s and its Euclidean gradient (fixed entries zero) through the parallel kernel when
-// the problem has a least-squares model, else through P.energy.
-struct Smoothness {
-  const MboProblem& P;
-  std::vector<int> free_idx;
-  std::unique_ptr<GaussNewtonDiffusion> kernel;
-  int evaluations = 0;
-
-  explicit Smoothness(const MboProblem& p) : P(p) {
-    for (int s : P.free_slots)
-      for (int c = 0; c < P.dim; ++c) free_idx.push_back(P.dim * s + c);
-  }
-  void bind(Eigen::Index n) {
-    if (P.model.coeffs > 0 && !kernel) {
-      kernel = std::make_unique<GaussNewtonDiffusion>(P.model, static_cast<int>(n / P.model.vars), P.dim,
-                                                      P.free_slots, std::vector<int>{}, 0.0);
-    }
-  }
-  double operator()(const Eigen::VectorXd& X, Eigen::VectorXd* grad) {
-    ++evaluations;
-    bind(X.size());
-    if (kernel) return kernel->smoothness(X, grad);
-    if (!grad) return P.energy(X, nullptr);
-    Eigen::VectorXd full = Eigen::VectorXd::Zero(X.size());
-    const double E = P.energy(X, &full);
-    grad->setZero(X.size());
-    for (int k : free_idx) (*grad)[k] = full[k];
-    return E;
-  }
-};
 
 // The initial inverse Hessian of the L-BFGS, a Sobolev metric (the preconditioned
 // L-BFGS of e.g. Nocedal and Wright, Numerical Optimization, Sec. 7.2): per slot label
@@ -109,7 +79,30 @@ class LaplacePreconditioner {
   std::unique_ptr<ConnectionLaplacian2D> connection_;  // curved surfaces (connection_laplacian.h)
 };
 
-// v minus, per free slot, its component along the slot's direction in X (X unit there).
+}  // namespace
+
+namespace descend_detail {
+
+Smoothness::Smoothness(const MboProblem& p) : P(p) {
+  for (int s : P.free_slots)
+    for (int c = 0; c < P.dim; ++c) free_idx.push_back(P.dim * s + c);
+}
+
+double Smoothness::operator()(const Eigen::VectorXd& X, Eigen::VectorXd* grad) {
+  ++evaluations;
+  if (P.model.coeffs > 0 && !kernel) {
+    kernel = std::make_unique<GaussNewtonDiffusion>(P.model, static_cast<int>(X.size() / P.model.vars), P.dim,
+                                                    P.free_slots, std::vector<int>{}, 0.0);
+  }
+  if (kernel) return kernel->smoothness(X, grad);
+  if (!grad) return P.energy(X, nullptr);
+  Eigen::VectorXd full = Eigen::VectorXd::Zero(X.size());
+  const double E = P.energy(X, &full);
+  grad->setZero(X.size());
+  for (int k : free_idx) (*grad)[k] = full[k];
+  return E;
+}
+
 void project_tangent(const Eigen::VectorXd& X, const MboProblem& P, Eigen::VectorXd& v) {
   for (int s : P.free_slots) {
     const auto x = X.segment(P.dim * s, P.dim);
@@ -126,7 +119,30 @@ void retract(Eigen::VectorXd& X, const MboProblem& P) {
   }
 }
 
-}  // namespace
+int repair_degenerate(Eigen::VectorXd& X, const MboProblem& P, const Eigen::VectorXd& mask,
+                      std::vector<char>& was_degenerate) {
+  if (!P.degenerate) return 0;
+  const int fv = P.dim * P.dim;
+  const int nf = static_cast<int>(X.size() / fv);
+  int repaired = 0;
+  for (int t = 0; t < nf; ++t) {
+    if (!P.degenerate(X.data() + static_cast<std::size_t>(t) * fv)) continue;
+    int fixed = 0;  // leading fixed directions
+    while (fixed < P.dim && mask[static_cast<Eigen::Index>(t) * fv + fixed * P.dim] == 0) ++fixed;
+    if (fixed < P.dim && P.repair) {
+      P.repair(X.data() + static_cast<std::size_t>(t) * fv, fixed);
+      ++repaired;
+    }
+    was_degenerate[t] = P.degenerate(X.data() + static_cast<std::size_t>(t) * fv);
+  }
+  return repaired;
+}
+
+}  // namespace descend_detail
+
+using descend_detail::project_tangent;
+using descend_detail::retract;
+using descend_detail::Smoothness;
 
 double projected_gradient_norm(const Eigen::VectorXd& X, const MboProblem& P) {
   Smoothness S(P);
@@ -138,6 +154,7 @@ double projected_gradient_norm(const Eigen::VectorXd& X, const MboProblem& P) {
 
 DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const DescendOptions& opt, double E_zero,
                       double g_ref) {
+  if (opt.method == DescendMethod::GaussNewton && P.model.coeffs > 0) return descend_gauss_newton(X0, P, opt, E_zero, g_ref);
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   Smoothness S(P);
@@ -151,18 +168,7 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   for (int s : P.free_slots) mask.segment(P.dim * s, P.dim).setOnes();
   std::vector<char> held(nf, 0), was_degenerate(nf, 0);
   auto degenerate = [&](const Eigen::VectorXd& X, int t) { return P.degenerate(X.data() + static_cast<std::size_t>(t) * fv); };
-  if (P.degenerate) {
-    for (int t = 0; t < nf; ++t) {
-      if (!degenerate(R.X, t)) continue;
-      int fixed = 0;  // leading fixed directions
-      while (fixed < P.dim && mask[static_cast<Eigen::Index>(t) * fv + fixed * P.dim] == 0) ++fixed;
-      if (fixed < P.dim && P.repair) {
-        P.repair(R.X.data() + static_cast<std::size_t>(t) * fv, fixed);
-        ++R.repaired_facets;
-      }
-      was_degenerate[t] = degenerate(R.X, t);  // fully fixed (or unrepairable): left alone
-    }
-  }
+  R.repaired_facets = descend_detail::repair_degenerate(R.X, P, mask, was_degenerate);
   auto gradient = [&](const Eigen::VectorXd& X, Eigen::VectorXd& out) {
     const double e = S(X, &out);
     out = out.cwiseProduct(mask);

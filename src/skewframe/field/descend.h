@@ -54,6 +54,8 @@ struct DescendResult {
   double initial_gradient_norm = 0, gradient_norm = 0;  // projected (Riemannian) gradient
   int iterations = 0;
   int evaluations = 0;  // energy evaluations (with or without gradient)
+  int factorizations = 0;  // sparse factorizations (Gauss-Newton descent)
+  int cg_iterations = 0;   // preconditioned CG iterations (Gauss-Newton descent)
   int held_facets = 0;  // facets held at the edge of degeneracy (see above)
   int repaired_facets = 0;
   std::vector<double> energies;  // after each iteration
@@ -68,6 +70,11 @@ struct DescendResult {
 // (the caller passes the gradient norm at the start of the whole optimization).
 DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const DescendOptions& opt,
                       double E_zero, double g_ref = 0);
+
+// The same problem and stop rules by Levenberg-Marquardt steps on the tangent spaces
+// (descend_newton.cpp); needs P.model. descend() calls it for DescendMethod::GaussNewton.
+DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& P, const DescendOptions& opt,
+                                   double E_zero, double g_ref = 0);
 
 // The Riemannian gradient norm of E_s at X over the free slots of P (X unit on them).
 double projected_gradient_norm(const Eigen::VectorXd& X, const MboProblem& P);

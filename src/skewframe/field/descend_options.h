@@ -5,7 +5,16 @@
 
 namespace skewframe {
 
+// How the descent steps: a Riemannian L-BFGS (descend.cpp) or a Levenberg-Marquardt
+// Gauss-Newton method on the tangent spaces with a sparse factorization per step
+// (descend_newton.cpp).
+// GaussNewton is the default (2D); default_mbo_options_3d() picks Lbfgs, whose steps
+// cost no factorization of the 3D system (docs/design-2d.md, docs/design-3d.md).
+enum class DescendMethod { Lbfgs, GaussNewton };
+inline const char* descent_name(DescendMethod m) { return m == DescendMethod::Lbfgs ? "lbfgs" : "gauss-newton"; }
+
 struct DescendOptions {
+  DescendMethod method = DescendMethod::GaussNewton;
   int max_iterations = 3000;          // "iteration cap"
   int memory = 10;                    // (s, y) pairs kept by the L-BFGS
   // "converged": |g| <= this * |g_ref| (projected gradients; g_ref: at the start of the

@@ -265,6 +265,8 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     for (int k = 0; k < D.iterations; ++k)
       R.iterations.push_back({it0 + k + 1, D.energies[k], 0.0, 0, true, t_explore + D.seconds[k], D.gradient_norms[k]});
     R.evaluations = D.evaluations;
+    R.factorizations = D.factorizations;
+    R.cg_iterations = D.cg_iterations;
     R.held_facets = D.held_facets;
     R.repaired_facets = D.repaired_facets;
     R.stop_reason = D.stop_reason;

@@ -120,6 +120,8 @@ struct MboResult {
   std::vector<MboIteration> iterations;
   int rejected_steps = 0;   // descend MBO steps undone (two-phase solvers)
   int evaluations = 0;      // energy evaluations of the Riemannian descent
+  int factorizations = 0;   // sparse factorizations of the Gauss-Newton descent
+  int cg_iterations = 0;    // preconditioned CG iterations of the Gauss-Newton descent
   int held_facets = 0;      // facets the descent held at the edge of degeneracy
   int repaired_facets = 0;  // degenerate frames the descent found and made orthogonal
   // The Riemannian gradient norm of E_s (over the free directions, at unit vectors) at

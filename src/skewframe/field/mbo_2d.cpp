@@ -28,6 +28,8 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   R.iterations = std::move(r.iterations);
   R.rejected_steps = r.rejected_steps;
   R.evaluations = r.evaluations;
+  R.factorizations = r.factorizations;
+  R.cg_iterations = r.cg_iterations;
   R.held_facets = r.held_facets;
   R.repaired_facets = r.repaired_facets;
   R.initial_gradient_norm = r.initial_gradient_norm;

@@ -20,6 +20,7 @@ struct MboResult2D {
   std::vector<MboIteration> iterations;
   int rejected_steps = 0;
   int evaluations = 0;
+  int factorizations = 0, cg_iterations = 0;  // see MboResult
   int held_facets = 0, repaired_facets = 0;
   double initial_gradient_norm = 0, gradient_norm = 0;  // see MboResult
   std::string stop_reason;  // see MboResult

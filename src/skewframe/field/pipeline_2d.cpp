@@ -51,6 +51,8 @@ MboResult2D optimize_by_component_2d(FieldResult2D& R, const FieldOptions2D& opt
     M.final_energy += r.final_energy;
     M.rejected_steps += r.rejected_steps;
     M.evaluations += r.evaluations;
+    M.factorizations += r.factorizations;
+    M.cg_iterations += r.cg_iterations;
     M.held_facets += r.held_facets;
     M.repaired_facets += r.repaired_facets;
     g0 += r.initial_gradient_norm * r.initial_gradient_norm;

@@ -223,6 +223,8 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
       R.mbo.final_energy += s.final.final_energy;
       R.mbo.rejected_steps += s.final.rejected_steps;
       R.mbo.evaluations += s.final.evaluations;
+      R.mbo.factorizations += s.final.factorizations;
+      R.mbo.cg_iterations += s.final.cg_iterations;
       R.mbo.held_facets += s.final.held_facets;
       R.mbo.repaired_facets += s.final.repaired_facets;
       g0 += s.final.initial_gradient_norm * s.final.initial_gradient_norm;

@@ -28,6 +28,10 @@ inline MboOptions default_mbo_options_3d() {
   // plateaus while singular lines move) and leaves more unclassified singular edges on
   // the ball (docs/design-3d.md).
   o.solver = MboSolver::GaussNewton;
+  // The manifold solver's descent in 3D: L-BFGS. The Gauss-Newton descent's
+  // factorizations fill in (notched block, 4.3k tets: 12.9 s against 5.8 s, the same
+  // energy).
+  o.descend.method = DescendMethod::Lbfgs;
   return o;
 }
 

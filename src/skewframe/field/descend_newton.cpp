@@ -1,0 +1,408 @@
+// The Gauss-Newton descent of the field optimizer (descend.h, DescendMethod::GaussNewton):
+// a Levenberg-Marquardt method on the manifold of unit directions.
+//
+// E_s (Desobry et al. Eq. 2; MATH.md sec. 4) is a sum of squares,
+//   E_s = sum_(i,j) w_ij r_ij^T B r_ij,   r_ij = c_i - T_ij c_j,
+// (T_ij the transport of a curved surface, the identity on planes and in 3D), and each
+// facet's coefficients c_t depend on its directions only. In tangent coordinates (one
+// angle per free 2D direction, two per free 3D direction: x_s(d) = normalize(x_s +
+// U_s d), U_s an orthonormal basis of the tangent space at x_s) the linearized residual
+// is r_ij + J_i U_i d_i - T_ij J_j U_j d_j, so one step solves
+//   (H + mu D) d = -g,   H = 2 sum w A^T B A   (the Gauss-Newton matrix), D = diag(H),
+// with g the Riemannian gradient in the same coordinates (Nocedal and Wright, Numerical
+// Optimization, Sec. 10.3; on manifolds Absil, Mahony and Sepulchre, Optimization
+// Algorithms on Matrix Manifolds, Sec. 8.4). H is sparse with the facet graph's pattern,
+// fixed for the whole descent, so CHOLMOD analyses it once and refactors its values per
+// step. mu follows the gain ratio (Nielsen's update: Madsen, Nielsen and Tingleff,
+// "Methods for non-linear least squares problems", 2004, Sec. 3.2). Unlike the L-BFGS,
+// every step sees the coupling of the two or three directions of a facet and the slow
+// modes (a singularity drifting across the mesh) at their true curvature, so the
+// iteration count does not grow with the mesh.
+//
+// Degenerate frames are handled as in the L-BFGS (descend.h): a step that would make a
+// frame degenerate is not taken, the facet is held from then on (its rows become the
+// identity with a zero right-hand side: the pattern stays fixed).
+// Written by hand: Debian ships no Riemannian least-squares solver; the factorization
+// is CHOLMOD's.
+#include <Eigen/CholmodSupport>
+#include <Eigen/SparseCore>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "skewframe/core/errors.h"
+#include "skewframe/field/descend.h"
+#include "skewframe/field/descend_detail.h"
+
+namespace skewframe {
+
+namespace {
+
+// An orthonormal basis of the tangent space of the unit sphere (or circle) at x:
+// dim - 1 columns of length dim, written to U (row-major: column k at U + k * dim).
+void tangent_basis(const double* x, int dim, double* U) {
+  if (dim == 2) {
+    U[0] = -x[1];
+    U[1] = x[0];
+    return;
+  }
+  // 3D: the axis least aligned with x, made orthogonal to it, then x cross that.
+  int k = 0;
+  for (int c = 1; c < 3; ++c)
+    if (std::abs(x[c]) < std::abs(x[k])) k = c;
+  double e[3] = {0, 0, 0};
+  e[k] = 1;
+  double a[3] = {e[0] - x[k] * x[0], e[1] - x[k] * x[1], e[2] - x[k] * x[2]};
+  const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+  for (double& v : a) v /= n;
+  U[0] = a[0], U[1] = a[1], U[2] = a[2];
+  U[3] = x[1] * a[2] - x[2] * a[1];
+  U[4] = x[2] * a[0] - x[0] * a[2];
+  U[5] = x[0] * a[1] - x[1] * a[0];
+}
+
+}  // namespace
+
+DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& P, const DescendOptions& opt,
+                                   double E_zero, double g_ref) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  SKEWFRAME_CHECK(P.model.coeffs > 0);
+  const int dim = P.dim, K = P.model.coeffs, V = P.model.vars, slots = V / dim, td = dim - 1;
+  const int fv = dim * dim;
+  SKEWFRAME_CHECK(V == fv);
+  descend_detail::Smoothness S(P);
+  DescendResult R;
+  R.X = X0;
+  descend_detail::retract(R.X, P);
+  const int nf = static_cast<int>(R.X.size() / fv);
+  Eigen::VectorXd mask = Eigen::VectorXd::Zero(R.X.size());
+  for (int s : P.free_slots) mask.segment(dim * s, dim).setOnes();
+  std::vector<char> held(nf, 0), was_degenerate(nf, 0);
+  R.repaired_facets = descend_detail::repair_degenerate(R.X, P, mask, was_degenerate);
+  auto degenerate = [&](const Eigen::VectorXd& X, int t) { return P.degenerate(X.data() + static_cast<std::size_t>(t) * fv); };
+
+  // Unknowns: td per free slot, in slot order.
+  const int nslots = nf * slots;
+  std::vector<int> col(nslots, -1);
+  int n = 0;
+  for (int s : P.free_slots) { col[s] = n; n += td; }
+
+  // The fixed pattern of H: per facet its free slots' block, per pair the cross block.
+  std::vector<Eigen::Triplet<double>> trip;
+  auto facet_cols = [&](int t, std::vector<int>& out) {
+    out.clear();
+    for (int a = 0; a < slots; ++a) {
+      const int c = col[t * slots + a];
+      if (c >= 0)
+        for (int k = 0; k < td; ++k) out.push_back(c + k);
+    }
+  };
+  std::vector<int> ci, cj;
+  for (int t = 0; t < nf; ++t) {
+    facet_cols(t, ci);
+    for (int r : ci)
+      for (int c : ci)
+        if (c <= r) trip.emplace_back(r, c, 0.0);
+  }
+  for (const auto& p : P.model.pairs) {
+    facet_cols(p.i, ci);
+    facet_cols(p.j, cj);
+    for (int r : ci)
+      for (int c : cj) trip.emplace_back(std::max(r, c), std::min(r, c), 0.0);
+  }
+  Eigen::SparseMatrix<double> H(n, n);
+  H.setFromTriplets(trip.begin(), trip.end());
+  trip.clear();
+  trip.shrink_to_fit();
+  H.makeCompressed();
+  // Lower-triangle position of (r, c) in H's values.
+  auto pos = [&](int r, int c) {
+    if (r < c) std::swap(r, c);
+    const int* begin = H.innerIndexPtr() + H.outerIndexPtr()[c];
+    const int* end = H.innerIndexPtr() + H.outerIndexPtr()[c + 1];
+    return static_cast<int>(std::lower_bound(begin, end, r) - H.innerIndexPtr());
+  };
+  // Value positions of every facet block and pair block, in the order they are filled.
+  std::vector<int> facet_pos, pair_pos;
+  std::vector<int> facet_pos_start(nf + 1, 0);
+  for (int t = 0; t < nf; ++t) {
+    facet_cols(t, ci);
+    for (int r : ci)
+      for (int c : ci)
+        if (c <= r) facet_pos.push_back(pos(r, c));
+    facet_pos_start[t + 1] = static_cast<int>(facet_pos.size());
+  }
+  std::vector<int> pair_pos_start(P.model.pairs.size() + 1, 0);
+  for (std::size_t e = 0; e < P.model.pairs.size(); ++e) {
+    facet_cols(P.model.pairs[e].i, ci);
+    facet_cols(P.model.pairs[e].j, cj);
+    for (int r : ci)
+      for (int c : cj) pair_pos.push_back(pos(r, c));
+    pair_pos_start[e + 1] = static_cast<int>(pair_pos.size());
+  }
+
+  const bool transport = !P.model.transport_orders.empty();
+  Eigen::VectorXd bw = P.model.band_weight;
+  // Per facet: c (K), and the tangent Jacobian JU (K x slots*td, column-major; the
+  // columns of fixed or held slots are zero).
+  const int tc = slots * td;
+  std::vector<double> c(static_cast<std::size_t>(nf) * K), JU(static_cast<std::size_t>(nf) * K * tc);
+  std::vector<double> U(static_cast<std::size_t>(nslots) * dim * td, 0.0);
+  auto linearize = [&](const Eigen::VectorXd& X) {
+#pragma omp parallel for schedule(static)
+    for (int t = 0; t < nf; ++t) {
+      double J[64 * 9];
+      P.model.coefficients(X.data() + static_cast<std::size_t>(t) * fv, c.data() + static_cast<std::size_t>(t) * K, J);
+      double* ju = JU.data() + static_cast<std::size_t>(t) * K * tc;
+      std::fill(ju, ju + K * tc, 0.0);
+      for (int a = 0; a < slots; ++a) {
+        const int s = t * slots + a;
+        if (col[s] < 0 || held[t]) continue;
+        double* u = U.data() + static_cast<std::size_t>(s) * dim * td;
+        tangent_basis(X.data() + static_cast<std::size_t>(dim) * s, dim, u);
+        for (int k = 0; k < td; ++k)
+          for (int r = 0; r < K; ++r) {
+            double v = 0;
+            for (int d = 0; d < dim; ++d) v += J[(a * dim + d) * K + r] * u[k * dim + d];
+            ju[(a * td + k) * K + r] = v;
+          }
+      }
+    }
+  };
+  // T_ij applied to the columns of a K x m matrix (curved surfaces), in place.
+  auto turn = [&](double angle, double* M, int m) {
+    for (int q = 0; q < K / 2; ++q) {
+      const double cs = std::cos(P.model.transport_orders[q] * angle), sn = std::sin(P.model.transport_orders[q] * angle);
+      for (int k = 0; k < m; ++k) {
+        double* v = M + static_cast<std::size_t>(k) * K;
+        const double re = v[2 * q] * cs + v[2 * q + 1] * sn, im = v[2 * q + 1] * cs - v[2 * q] * sn;
+        v[2 * q] = re;
+        v[2 * q + 1] = im;
+      }
+    }
+  };
+  // H's values from the current linearization (the held facets' rows: identity).
+  auto assemble = [&]() {
+    double* val = H.valuePtr();
+    std::fill(val, val + H.nonZeros(), 0.0);
+    std::vector<double> Jj(static_cast<std::size_t>(K) * tc);
+    for (std::size_t e = 0; e < P.model.pairs.size(); ++e) {
+      const auto& p = P.model.pairs[e];
+      const double* Ji = JU.data() + static_cast<std::size_t>(p.i) * K * tc;
+      std::copy_n(JU.data() + static_cast<std::size_t>(p.j) * K * tc, K * tc, Jj.data());
+      if (transport && p.angle != 0) turn(p.angle, Jj.data(), tc);
+      // Diagonal blocks: 2 w J^T B J for each side; cross block -2 w Ji^T B Jj.
+      for (int side = 0; side < 2; ++side) {
+        const int t = side == 0 ? p.i : p.j;
+        const double* A = side == 0 ? Ji : Jj.data();
+        int q = facet_pos_start[t];
+        for (int a = 0; a < tc; ++a) {
+          if (col[t * slots + a / td] < 0) continue;
+          for (int b = 0; b < tc; ++b) {
+            if (col[t * slots + b / td] < 0 || b > a) continue;
+            double v = 0;
+            for (int r = 0; r < K; ++r) v += A[a * K + r] * bw[r] * A[b * K + r];
+            val[facet_pos[q++]] += 2 * p.w * v;
+          }
+        }
+      }
+      int q = pair_pos_start[e];
+      for (int a = 0; a < tc; ++a) {
+        if (col[p.i * slots + a / td] < 0) continue;
+        for (int b = 0; b < tc; ++b) {
+          if (col[p.j * slots + b / td] < 0) continue;
+          double v = 0;
+          for (int r = 0; r < K; ++r) v += Ji[a * K + r] * bw[r] * Jj[b * K + r];
+          val[pair_pos[q++]] -= 2 * p.w * v;
+        }
+      }
+    }
+    // Held facets: their columns of JU are zero, so their rows are too; a unit
+    // diagonal decouples them.
+    for (int t = 0; t < nf; ++t) {
+      if (!held[t]) continue;
+      facet_cols(t, ci);
+      for (int r : ci) val[pos(r, r)] = 1.0;
+    }
+  };
+
+  // The Riemannian gradient in tangent coordinates, from the ambient one.
+  auto tangent_gradient = [&](const Eigen::VectorXd& gX, Eigen::VectorXd& gt) {
+    gt.setZero(n);
+    for (int s : P.free_slots) {
+      if (held[s / slots]) continue;
+      const double* u = U.data() + static_cast<std::size_t>(s) * dim * td;
+      for (int k = 0; k < td; ++k) {
+        double v = 0;
+        for (int d = 0; d < dim; ++d) v += gX[dim * s + d] * u[k * dim + d];
+        gt[col[s] + k] = v;
+      }
+    }
+  };
+  auto gradient = [&](const Eigen::VectorXd& X, Eigen::VectorXd& out) {
+    const double e = S(X, &out);
+    out = out.cwiseProduct(mask);
+    descend_detail::project_tangent(X, P, out);
+    return e;
+  };
+
+  Eigen::VectorXd g;
+  double E = gradient(R.X, g);
+  if (!std::isfinite(E) || !g.allFinite()) throw NumericalError("descent: the energy of the field is not finite");
+  double gn = g.norm();
+  R.initial_energy = R.final_energy = E;
+  R.initial_gradient_norm = R.gradient_norm = gn;
+  const double g_stop = opt.gradient_tolerance * std::max(g_ref, gn);
+  auto stop_now = [&]() -> const char* {
+    if (E <= E_zero) return "zero energy";
+    if (gn <= g_stop || gn == 0) return "converged";
+    return nullptr;
+  };
+  if (const char* why = stop_now()) {
+    R.stop_reason = why;
+    R.evaluations = S.evaluations;
+    return R;
+  }
+  if (n == 0) {
+    R.stop_reason = "fully constrained";
+    return R;
+  }
+
+  // The factorization is a preconditioner: it is refreshed only when the conjugate
+  // gradients on the current system need more than kMaxPcg iterations, so most steps
+  // cost a few triangular solves instead of a factorization (on the 36k plate: one
+  // factorization 140 ms, one solve 5 ms).
+  constexpr int kMaxPcg = 8;
+  constexpr double kPcgTolerance = 1e-3;
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  ldlt.analyzePattern(H);
+  bool factored = false, refactor = true;
+  Eigen::SparseMatrix<double> A = H;  // H + mu D, same pattern
+  std::vector<int> diag_pos(n);
+  for (int r = 0; r < n; ++r) diag_pos[r] = pos(r, r);
+  double mu = 1e-3, nu = 2;
+  Eigen::VectorXd gt, d, Hd, Xt, rr, zz, pp, Ap;
+  R.stop_reason = "iteration cap";
+  bool relinearize = true;
+  for (int k = 0; k < opt.max_iterations;) {
+    if (relinearize) {
+      linearize(R.X);
+      assemble();
+      tangent_gradient(g, gt);
+      relinearize = false;
+    }
+    // A = H + mu D (+ a tiny shift: H is only semi-definite where a facet has no pair).
+    double mean_diag = 0;
+    for (int r = 0; r < n; ++r) mean_diag += H.valuePtr()[diag_pos[r]];
+    mean_diag /= n;
+    std::copy_n(H.valuePtr(), H.nonZeros(), A.valuePtr());
+    for (int r = 0; r < n; ++r)
+      A.valuePtr()[diag_pos[r]] += mu * H.valuePtr()[diag_pos[r]] + 1e-9 * mean_diag;
+    auto factor = [&]() {
+      ldlt.factorize(A);
+      factored = ldlt.info() == Eigen::Success;
+      refactor = false;
+      ++R.factorizations;
+    };
+    if (refactor || !factored) factor();
+    if (!factored) {
+      mu *= 10;
+      refactor = true;
+      if (mu > 1e12) { R.stop_reason = "line search failed"; break; }
+      continue;
+    }
+    // A d = -g by conjugate gradients preconditioned with the last factorization.
+    d.setZero(n);
+    rr = -gt;
+    const double r0 = rr.norm();
+    int it_cg = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+      zz = ldlt.solve(rr);
+      pp = zz;
+      double rz = rr.dot(zz);
+      for (it_cg = 0; it_cg < kMaxPcg && rr.norm() > kPcgTolerance * r0; ++it_cg) {
+        Ap = A.selfadjointView<Eigen::Lower>() * pp;
+        const double alpha = rz / pp.dot(Ap);
+        d += alpha * pp;
+        rr -= alpha * Ap;
+        zz = ldlt.solve(rr);
+        const double rz1 = rr.dot(zz);
+        pp = zz + (rz1 / rz) * pp;
+        rz = rz1;
+      }
+      R.cg_iterations += it_cg;
+      if (rr.norm() <= kPcgTolerance * r0 || pass == 1) break;
+      factor();  // the stale factorization no longer preconditions well: refresh it
+      if (!factored) break;
+      d.setZero(n);
+      rr = -gt;
+    }
+    if (!factored) { refactor = true; continue; }
+    // Predicted decrease of the Gauss-Newton model: -(g.d + d.H d / 2).
+    Hd = H.selfadjointView<Eigen::Lower>() * d;
+    const double pred = -(gt.dot(d) + 0.5 * d.dot(Hd));
+    // Trial point: every free slot moved along its tangent and normalized.
+    Xt = R.X;
+    for (int s : P.free_slots) {
+      if (held[s / slots]) continue;
+      const double* u = U.data() + static_cast<std::size_t>(s) * dim * td;
+      auto x = Xt.segment(dim * s, dim);
+      for (int kk = 0; kk < td; ++kk)
+        for (int c2 = 0; c2 < dim; ++c2) x[c2] += d[col[s] + kk] * u[kk * dim + c2];
+      x.normalize();
+    }
+    bool newly_held = false;
+    if (P.degenerate) {
+      for (int t = 0; t < nf; ++t) {
+        if (held[t] || was_degenerate[t] || !degenerate(Xt, t)) continue;
+        held[t] = 1;
+        ++R.held_facets;
+        mask.segment(static_cast<Eigen::Index>(t) * fv, fv).setZero();
+        newly_held = true;
+      }
+    }
+    if (newly_held) {  // the held facets leave the unknowns: again from the same field
+      E = gradient(R.X, g);
+      gn = g.norm();
+      relinearize = refactor = true;
+      continue;
+    }
+    const double Et = S(Xt, nullptr);
+    const double rho = pred > 0 && std::isfinite(Et) ? (E - Et) / pred : -1;
+    if (!(rho > 0) || !std::isfinite(Et)) {
+      refactor = true;  // mu grows: the factorization of the old A preconditions it badly
+      mu *= nu;
+      nu *= 2;
+      if (mu > 1e12) { R.stop_reason = "line search failed"; break; }
+      continue;
+    }
+    mu *= std::max(1.0 / 3, 1 - std::pow(2 * rho - 1, 3));
+    mu = std::max(mu, 1e-12);
+    nu = 2;
+    R.X.swap(Xt);
+    E = gradient(R.X, g);
+    gn = g.norm();
+    relinearize = true;
+    ++k;
+    ++R.iterations;
+    R.energies.push_back(E);
+    R.seconds.push_back(elapsed());
+    R.gradient_norms.push_back(gn);
+    if (opt.on_iteration) opt.on_iteration(R.iterations, E, gn, R.seconds.back());
+    if (opt.should_stop && opt.should_stop()) { R.stop_reason = "interrupted"; break; }
+    if (const char* why = stop_now()) { R.stop_reason = why; break; }
+    const int m = static_cast<int>(R.energies.size());
+    if (m > opt.window) {
+      const double dec = R.energies[m - 1 - opt.window] - E;
+      if (dec <= opt.energy_tolerance * opt.window * E) { R.stop_reason = "stalled"; break; }
+    }
+  }
+  R.final_energy = E;
+  R.gradient_norm = gn;
+  R.evaluations = S.evaluations;
+  return R;
+}
+
+}  // namespace skewframe
