@@ -60,6 +60,22 @@ FieldRun field(const TempDir& dir, const std::string& input, const std::string& 
   return run;
 }
 
+// Every file of two output folders but report.json (which records the thread count
+// and the timings) is byte for byte the same: the writers run in parallel
+// (io/field_files.cpp), each on files of its own.
+void expect_same_outputs(const TempDir& dir, const std::string& a, const std::string& b) {
+  int compared = 0;
+  for (const auto& e : fs::directory_iterator(dir.file(a))) {
+    const std::string name = e.path().filename().string();
+    if (name == "report.json") continue;
+    ASSERT_TRUE(fs::exists(dir.file(b) + "/" + name)) << name;
+    EXPECT_TRUE(skewframe::test::read_bytes(e.path().string()) == skewframe::test::read_bytes(dir.file(b) + "/" + name))
+        << name << " differs between " << a << " and " << b;
+    ++compared;
+  }
+  EXPECT_GE(compared, 11);
+}
+
 // What every report says about the optimization, 2D and 3D.
 void expect_optimizer_record(const json& j, const std::string& what) {
   ASSERT_TRUE(j.contains("optimality")) << what;
@@ -130,6 +146,7 @@ TEST(CliOptimizer, ThreadCountIsTheRequestAndDoesNotChangeTheField2D) {
   EXPECT_EQ(two.report["parameters"]["threads"], 2);
   EXPECT_FALSE(one.field_txt.empty());
   EXPECT_TRUE(one.field_txt == two.field_txt) << "field.txt differs between 1 and 2 threads";
+  expect_same_outputs(dir, "t1", "t2");
   EXPECT_EQ(one.report["energy"]["final"], two.report["energy"]["final"]);
   EXPECT_EQ(one.report["mbo"]["iterations_run"], two.report["mbo"]["iterations_run"]);
 }
@@ -146,6 +163,7 @@ TEST(CliOptimizer, ThreadCountIsTheRequestAndDoesNotChangeTheField3D) {
   EXPECT_EQ(two.report["parameters"]["threads"], 2);
   EXPECT_FALSE(one.field_txt.empty());
   EXPECT_TRUE(one.field_txt == two.field_txt) << "field.txt differs between 1 and 2 threads";
+  expect_same_outputs(dir, "t1", "t2");
   EXPECT_EQ(one.report["energy"]["final"], two.report["energy"]["final"]);
 }
 

@@ -1,7 +1,11 @@
 // The files of a field run (see field_files.h).
 #include "skewframe/io/field_files.h"
 
+#include <exception>
 #include <filesystem>
+#include <functional>
+
+#include <omp.h>
 
 #include "skewframe/io/field_outputs_2d.h"
 #include "skewframe/io/field_outputs_3d.h"
@@ -32,6 +36,25 @@ std::string xml_escaped(const std::string& s) {
   return out;
 }
 
+// Runs the writers on up to `threads` threads (0: the OpenMP default), each task on
+// one thread, and rethrows the error of the first failed task in task order, so the
+// error reported does not depend on the schedule. The files do not depend on it either:
+// every task writes files of its own. gmsh is not thread-safe: its writers share one task.
+void run_writers(const std::vector<std::function<void()>>& tasks, int threads) {
+  std::vector<std::exception_ptr> errors(tasks.size());
+  const int n = static_cast<int>(tasks.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : omp_get_max_threads())
+  for (int k = 0; k < n; ++k) {
+    try {
+      tasks[k]();
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
 }  // namespace
 
 void write_pvd(const std::string& path, const std::vector<std::pair<std::string, std::string>>& datasets) {
@@ -50,21 +73,29 @@ void write_pvd(const std::string& path, const std::vector<std::pair<std::string,
 std::vector<std::string> write_field_files_2d(const std::string& dir, const FieldResult2D& R,
                                               const FieldFileOptions& opt) {
   const FieldView2D view{R.mesh, R.topo, R.field, R.constraints, R.singularities, R.energy_density};
-  write_field_vtu_2d(in(dir, "field.vtu"), view, opt.vtk);
-  write_frames_vtp_2d(in(dir, "frames.vtp"), view, opt.vtk);
-  write_singularities_vtu_2d(in(dir, "singularities.vtu"), view, opt.vtk);
-  write_features_vtu_2d(in(dir, "features.vtu"), view, opt.vtk);
-  write_pvd(in(dir, "result.pvd"), {{"field", "field.vtu"}, {"frames", "frames.vtp"},
-                                    {"singularities", "singularities.vtu"}, {"features", "features.vtu"}});
-  write_mesh_msh_2d(in(dir, "mesh.msh"), R.mesh);
-  write_field_msh_2d(in(dir, "field.msh"), view);
-  detail::write_frames_opt(in(dir, "field.msh.opt"), /*msh_views=*/3, /*vector_views=*/2, /*directions=*/2,
-                           "frames.pos");
-  write_frames_pos_2d(in(dir, "frames.pos"), view);
-  write_field_txt_2d(in(dir, "field.txt"), view);
-  RenderOptions2D ropt;
-  ropt.long_side_px = opt.png_px;
-  render_field_png_2d(in(dir, "field.png"), view, ropt);
+  // Largest first (the PNG, the frames), so that two threads finish together.
+  run_writers({[&] {
+                 RenderOptions2D ropt;
+                 ropt.long_side_px = opt.png_px;
+                 render_field_png_2d(in(dir, "field.png"), view, ropt);
+               },
+               [&] { write_frames_vtp_2d(in(dir, "frames.vtp"), view, opt.vtk); },
+               [&] {  // gmsh's writers, one after the other
+                 write_mesh_msh_2d(in(dir, "mesh.msh"), R.mesh);
+                 write_field_msh_2d(in(dir, "field.msh"), view);
+               },
+               [&] { write_frames_pos_2d(in(dir, "frames.pos"), view); },
+               [&] { write_field_txt_2d(in(dir, "field.txt"), view); },
+               [&] { write_field_vtu_2d(in(dir, "field.vtu"), view, opt.vtk); },
+               [&] {
+                 write_singularities_vtu_2d(in(dir, "singularities.vtu"), view, opt.vtk);
+                 write_features_vtu_2d(in(dir, "features.vtu"), view, opt.vtk);
+                 write_pvd(in(dir, "result.pvd"), {{"field", "field.vtu"}, {"frames", "frames.vtp"},
+                                                   {"singularities", "singularities.vtu"}, {"features", "features.vtu"}});
+                 detail::write_frames_opt(in(dir, "field.msh.opt"), /*msh_views=*/3, /*vector_views=*/2,
+                                          /*directions=*/2, "frames.pos");
+               }},
+              R.threads);
   return {"field.vtu", "frames.vtp", "singularities.vtu", "features.vtu", "result.pvd", "mesh.msh",
           "field.msh", "field.msh.opt", "frames.pos", "field.txt", "field.png"};
 }
@@ -72,21 +103,28 @@ std::vector<std::string> write_field_files_2d(const std::string& dir, const Fiel
 std::vector<std::string> write_field_files_3d(const std::string& dir, const FieldResult3D& R,
                                               const FieldFileOptions& opt) {
   const FieldView3D view{R.mesh, R.topo, R.field, R.constraints, R.singular, R.energy_density};
-  write_field_vtu_3d(in(dir, "field.vtu"), view, opt.vtk);
-  write_frames_vtp_3d(in(dir, "frames.vtp"), view, opt.vtk);
-  write_singular_edges_vtu_3d(in(dir, "singular_edges.vtu"), view, opt.vtk);
-  write_features_vtu_3d(in(dir, "features.vtu"), view, opt.vtk);
-  write_pvd(in(dir, "result.pvd"), {{"field", "field.vtu"}, {"frames", "frames.vtp"},
-                                    {"singular_edges", "singular_edges.vtu"}, {"features", "features.vtu"}});
-  write_mesh_msh_3d(in(dir, "mesh.msh"), R.mesh);
-  write_field_msh_3d(in(dir, "field.msh"), view);
-  detail::write_frames_opt(in(dir, "field.msh.opt"), /*msh_views=*/4, /*vector_views=*/3, /*directions=*/3,
-                           "frames.pos");
-  write_frames_pos_3d(in(dir, "frames.pos"), view);
-  write_field_txt_3d(in(dir, "field.txt"), view);
-  RenderOptions3D ropt;
-  ropt.long_side_px = opt.png_px;
-  render_field_png_3d(in(dir, "field.png"), view, ropt);
+  run_writers({[&] {
+                 RenderOptions3D ropt;
+                 ropt.long_side_px = opt.png_px;
+                 render_field_png_3d(in(dir, "field.png"), view, ropt);
+               },
+               [&] { write_frames_vtp_3d(in(dir, "frames.vtp"), view, opt.vtk); },
+               [&] {  // gmsh's writers, one after the other
+                 write_mesh_msh_3d(in(dir, "mesh.msh"), R.mesh);
+                 write_field_msh_3d(in(dir, "field.msh"), view);
+               },
+               [&] { write_frames_pos_3d(in(dir, "frames.pos"), view); },
+               [&] { write_field_txt_3d(in(dir, "field.txt"), view); },
+               [&] { write_field_vtu_3d(in(dir, "field.vtu"), view, opt.vtk); },
+               [&] {
+                 write_singular_edges_vtu_3d(in(dir, "singular_edges.vtu"), view, opt.vtk);
+                 write_features_vtu_3d(in(dir, "features.vtu"), view, opt.vtk);
+                 write_pvd(in(dir, "result.pvd"), {{"field", "field.vtu"}, {"frames", "frames.vtp"},
+                                                   {"singular_edges", "singular_edges.vtu"}, {"features", "features.vtu"}});
+                 detail::write_frames_opt(in(dir, "field.msh.opt"), /*msh_views=*/4, /*vector_views=*/3,
+                                          /*directions=*/3, "frames.pos");
+               }},
+              R.threads);
   return {"field.vtu", "frames.vtp", "singular_edges.vtu", "features.vtu", "result.pvd", "mesh.msh",
           "field.msh", "field.msh.opt", "frames.pos", "field.txt", "field.png"};
 }
