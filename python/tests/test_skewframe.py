@@ -224,10 +224,24 @@ def test_bad_arrays_raise_value_error(points, elements, message):
     assert message in str(e.value)
 
 
+def test_descent_option_picks_the_descent(geo2d):
+    # The 2D default descends by Gauss-Newton steps (sparse factorizations); lbfgs by
+    # the Riemannian L-BFGS (none). Both stop at a stationary point of the same minimum.
+    gn = skewframe.field(geo2d, threads=1)
+    lb = skewframe.field(geo2d, threads=1, descent="lbfgs")
+    assert gn.report["parameters"]["descent"] == "gauss-newton"
+    assert lb.report["parameters"]["descent"] == "lbfgs"
+    assert gn.report["mbo"]["descent_factorizations"] > 0
+    assert lb.report["mbo"]["descent_factorizations"] == 0
+    assert gn.report["stop_reason"] == lb.report["stop_reason"] == "converged"
+    assert gn.energy == pytest.approx(lb.energy, rel=1e-5)
+
+
 def test_bad_options_raise_value_error(geo2d):
     for kw, message in [(dict(lambda_=-1), "lambda must be a finite number >= 0"),
                         (dict(tau=0), "tau must be a finite number > 0"),
                         (dict(solver="nope"), "unknown solver 'nope'"),
+                        (dict(descent="nope"), "unknown descent 'nope'"),
                         (dict(c4="other"), "unknown c4 form 'other'"),
                         (dict(dim=7), "dim must be 2 or 3"),
                         (dict(size="-3"), "size must be a positive length"),

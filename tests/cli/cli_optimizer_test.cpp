@@ -129,10 +129,26 @@ TEST(CliOptimizer, Report2DRecordsStationarityStopReasonAndIterations) {
   EXPECT_EQ(j["parameters"]["solver"], "manifold");
   EXPECT_EQ(j["parameters"]["init"], "polyvector");
   EXPECT_EQ(j["parameters"]["c4"], "equivariant");
+  EXPECT_EQ(j["parameters"]["descent"], "gauss-newton");
+  EXPECT_GT(j["mbo"]["descent_factorizations"].get<int>(), 0);
   // One component: every iteration that ran is a kept one or a rejected step.
   EXPECT_EQ(j["mbo"]["iterations_run"].get<int>(),
             j["mbo"]["iterations"].get<int>() + j["mbo"]["rejected_steps"].get<int>());
   EXPECT_LE(j["energy"]["final"].get<double>(), j["energy"]["initial"].get<double>());
+}
+
+TEST(CliOptimizer, DescentOptionIsObeyedAndRecorded) {
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "plate.geo", kPlateGeo);
+  const FieldRun lb = field(dir, geo, "lbfgs", "--threads 1 --descent lbfgs");
+  ASSERT_FALSE(lb.report.is_null());
+  EXPECT_EQ(lb.report["parameters"]["descent"], "lbfgs");
+  EXPECT_EQ(lb.report["mbo"]["descent_factorizations"].get<int>(), 0);
+  expect_stationary(lb.report, "2D --descent lbfgs");
+  const CliRun bad = skewframe::test::run_cli(kCli, "field " + geo + " --descent nope -q -o " + dir.file("bad"), dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("descent"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir.file("bad")));
 }
 
 TEST(CliOptimizer, ThreadCountIsTheRequestAndDoesNotChangeTheField2D) {

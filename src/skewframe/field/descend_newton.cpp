@@ -39,6 +39,8 @@ namespace skewframe {
 
 namespace {
 
+constexpr int kMaxJacobian = 16 * 9;  // K x V of one facet: 2D 4 x 4, 3D 14 x 9
+
 // An orthonormal basis of the tangent space of the unit sphere (or circle) at x:
 // dim - 1 columns of length dim, written to U (row-major: column k at U + k * dim).
 void tangent_basis(const double* x, int dim, double* U) {
@@ -71,7 +73,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   SKEWFRAME_CHECK(P.model.coeffs > 0);
   const int dim = P.dim, K = P.model.coeffs, V = P.model.vars, slots = V / dim, td = dim - 1;
   const int fv = dim * dim;
-  SKEWFRAME_CHECK(V == fv);
+  SKEWFRAME_CHECK(V == fv && K * V <= kMaxJacobian);
   descend_detail::Smoothness S(P);
   DescendResult R;
   R.X = X0;
@@ -153,7 +155,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   auto linearize = [&](const Eigen::VectorXd& X) {
 #pragma omp parallel for schedule(static)
     for (int t = 0; t < nf; ++t) {
-      double J[64 * 9];
+      double J[kMaxJacobian];
       P.model.coefficients(X.data() + static_cast<std::size_t>(t) * fv, c.data() + static_cast<std::size_t>(t) * K, J);
       double* ju = JU.data() + static_cast<std::size_t>(t) * K * tc;
       std::fill(ju, ju + K * tc, 0.0);
