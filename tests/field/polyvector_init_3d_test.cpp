@@ -13,6 +13,7 @@
 #include <cmath>
 #include <string>
 
+#include "skewframe/core/threads.h"
 #include "skewframe/field/energy_3d.h"
 #include "skewframe/field/pipeline_3d.h"
 #include "skewframe/field/polyvector_init_3d.h"
@@ -114,6 +115,27 @@ TEST(PolyVectorStart3D, HoldsEveryFixedDirectionOnARoundPart) {
     for (const Vec3& d : P.field.dirs[k]) EXPECT_NEAR(d.norm(), 1.0, 1e-12);
   }
   EXPECT_GT(checked, 0);
+}
+
+TEST(PolyVectorStart3D, DoesNotDependOnTheThreadCount) {
+  // 3,975 tets: above the size from which its loops run on the OpenMP team; the
+  // cylinder's fits fail on part of the tets, so the neighbour-started passes run too.
+  const Problem S = setup(test::cylinder(0.5, 1.0, 0.1));
+  ASSERT_GE(S.mesh.num_facets(), 2000);
+  PolyVectorStart3D one, two;
+  {
+    const ScopedThreads t(1);
+    one = polyvector_start_3d(S.mesh.num_facets(), S.pairs, S.C, S.orthogonal);
+  }
+  {
+    const ScopedThreads t(2);
+    two = polyvector_start_3d(S.mesh.num_facets(), S.pairs, S.C, S.orthogonal);
+  }
+  EXPECT_EQ(one.cg_iterations, two.cg_iterations);
+  EXPECT_EQ(one.cg_relative_residual, two.cg_relative_residual);
+  EXPECT_EQ(one.fallback_facets, two.fallback_facets);
+  for (int k = 0; k < S.mesh.num_facets(); ++k)
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(one.field.dirs[k][i] == two.field.dirs[k][i]) << "tet " << k;
 }
 
 TEST(PolyVectorStart3D, PipelineKeepsTheLowerStartAndSaysWhich) {

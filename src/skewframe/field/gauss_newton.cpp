@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "skewframe/core/chunked_sum.h"
 #include "skewframe/core/errors.h"
 
 namespace skewframe {
@@ -23,34 +24,16 @@ namespace {
 // 19k tets 68 / 70 ms, 55k 232 / 151 ms. Results do not depend on it.
 constexpr long long kParallelWork = 2500000;
 
-// Loops and sums run over kChunks fixed blocks of [0, n), statically scheduled, and
-// partial sums are added in block order, so results do not depend on the number of
-// threads. The conjugate-gradient passes use the same blocks of facets: every pass gives
-// a thread the same facets, so each thread's slice of every vector stays in its own
-// core's cache (serial vector updates between parallel kernels moved the data between
-// cores and made two threads slower than one).
-constexpr int kChunks = 64;
-inline int chunk_begin(int n, int c) { return static_cast<int>(static_cast<long long>(n) * c / kChunks); }
-
-// Sum of f(k) for k in [0, n), over the kChunks blocks added in order.
-template <class F>
-double chunked_sum(int n, bool parallel, F&& f) {
-  double part[kChunks] = {};
-#pragma omp parallel for schedule(static) if (parallel)
-  for (int c = 0; c < kChunks; ++c) {
-    double s = 0;
-    for (int k = chunk_begin(n, c); k < chunk_begin(n, c + 1); ++k) s += f(k);
-    part[c] = s;
-  }
-  double s = 0;
-  for (double p : part) s += p;
-  return s;
-}
+// Loops and sums run over the fixed blocks of core/chunked_sum.h, statically scheduled:
+// results do not depend on the number of threads. The conjugate-gradient passes use
+// the same blocks of facets: every pass gives a thread the same facets, so each
+// thread's slice of every vector stays in its own core's cache (serial vector updates
+// between parallel kernels moved the data between cores and made two threads slower
+// than one).
 
 double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, bool parallel) {
   return chunked_sum(static_cast<int>(a.size()), parallel, [&](int k) { return a[k] * b[k]; });
 }
-
 
 }  // namespace
 

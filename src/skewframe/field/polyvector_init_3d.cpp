@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "skewframe/core/chunked_sum.h"
 #include "skewframe/core/errors.h"
 
 namespace skewframe {
@@ -18,6 +19,7 @@ constexpr int kFitEarlyIterations = 8;  // then a fit still 2x over the toleranc
 constexpr double kFitTolerance = 0.15;  // fit residual relative to |f| (Bombieri norm)
 const double kDegenerate = deg2rad(10.0);
 constexpr int kRetryPasses = 8;  // neighbour-started fits
+constexpr int kParallelTets = 2000;  // below this the loops stay on one thread
 
 using Poly6 = Eigen::Matrix<double, kN, 1>;
 
@@ -275,8 +277,13 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
   const Poly6 mhat = mtil.normalized();
   const Poly6 a_free = mtil / mtil.squaredNorm();
 
+  // Every per-tet loop runs on the OpenMP team (each tet's work is its own; sums are
+  // taken over core/chunked_sum.h's fixed blocks), so the start does not depend on the
+  // number of threads.
+  const bool par = nk >= kParallelTets;
   std::vector<TetSpace> space(nk);
   std::vector<int> count(nk);
+#pragma omp parallel for schedule(dynamic, 256) if (par)
   for (int k = 0; k < nk; ++k) {
     const FacetConstraint3D& fc = C.facets[k];
     count[k] = fc.count;
@@ -309,16 +316,28 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
     }
   }
 
-  // Preconditioned CG on P L x = -P L a, x_k in the direction space of tet k.
+  // Preconditioned CG on P L x = -P L a, x_k in the direction space of tet k. The
+  // neighbours of each tet in the order of `pairs` (a gather per tet, in parallel).
   std::vector<double> W(nk, 0.0);
-  for (const auto& e : pairs) { W[e.i] += e.w; W[e.j] += e.w; }
-  auto apply_L = [&](const std::vector<Poly6>& x, std::vector<Poly6>& out) {
-    for (int k = 0; k < nk; ++k) out[k] = W[k] * x[k];
+  std::vector<int> nb_start(nk + 1, 0);
+  for (const auto& e : pairs) { W[e.i] += e.w; W[e.j] += e.w; ++nb_start[e.i + 1]; ++nb_start[e.j + 1]; }
+  for (int k = 0; k < nk; ++k) nb_start[k + 1] += nb_start[k];
+  std::vector<std::pair<int, double>> nb(nb_start[nk]);
+  {
+    std::vector<int> fill(nb_start.begin(), nb_start.end() - 1);
     for (const auto& e : pairs) {
-      out[e.i] -= e.w * x[e.j];
-      out[e.j] -= e.w * x[e.i];
+      nb[fill[e.i]++] = {e.j, e.w};
+      nb[fill[e.j]++] = {e.i, e.w};
     }
-    for (int k = 0; k < nk; ++k) project(space[k], count[k], mhat, out[k]);
+  }
+  auto apply_L = [&](const std::vector<Poly6>& x, std::vector<Poly6>& out) {
+#pragma omp parallel for schedule(static) if (par)
+    for (int k = 0; k < nk; ++k) {
+      Poly6 o = W[k] * x[k];
+      for (int q = nb_start[k]; q < nb_start[k + 1]; ++q) o -= nb[q].second * x[nb[q].first];
+      project(space[k], count[k], mhat, o);
+      out[k] = o;
+    }
   };
   std::vector<Poly6> x(nk), r(nk), z(nk), p(nk), Ap(nk);
   for (int k = 0; k < nk; ++k) x[k] = space[k].a;  // L a first; x is the solve's unknown after
@@ -326,11 +345,10 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
   for (int k = 0; k < nk; ++k) x[k].setZero();
   for (int k = 0; k < nk; ++k) r[k] = -r[k];
   auto dot = [&](const std::vector<Poly6>& u, const std::vector<Poly6>& v) {
-    double s = 0;
-    for (int k = 0; k < nk; ++k) s += u[k].dot(v[k]);
-    return s;
+    return chunked_sum(nk, par, [&](int k) { return u[k].dot(v[k]); });
   };
   auto precondition = [&]() {
+#pragma omp parallel for schedule(static) if (par)
     for (int k = 0; k < nk; ++k) z[k] = W[k] > 0 ? Poly6(r[k] / W[k]) : Poly6::Zero();
   };
   const double r0 = std::sqrt(dot(r, r));
@@ -347,6 +365,7 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
       const double pAp = dot(p, Ap);
       if (!(pAp > 0)) break;
       const double alpha = rz / pAp;
+#pragma omp parallel for schedule(static) if (par)
       for (int k = 0; k < nk; ++k) {
         x[k] += alpha * p[k];
         r[k] -= alpha * Ap[k];
@@ -356,6 +375,7 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
       const double rz2 = dot(r, z);
       const double beta = rz2 / rz;
       rz = rz2;
+#pragma omp parallel for schedule(static) if (par)
       for (int k = 0; k < nk; ++k) p[k] = z[k] + beta * p[k];
     }
     out.cg_iterations = it;
@@ -371,10 +391,12 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
   std::vector<Poly6>().swap(p);
   std::vector<Poly6>().swap(Ap);
   std::vector<Poly6>& f = x;
+  bool finite = true;
   for (int k = 0; k < nk; ++k) {
     f[k] += space[k].a;
-    if (!f[k].allFinite()) throw NumericalError("3D PolyVector start: the solve produced NaN");
+    finite = finite && f[k].allFinite();
   }
+  if (!finite) throw NumericalError("3D PolyVector start: the solve produced NaN");
   auto start_from = [&](int k, const std::array<Vec3, 3>& d) {
     std::array<Vec3, 3> s = d;
     for (int i = 0; i < count[k]; ++i) s[i] = C.facets[k].dir[i];
@@ -391,6 +413,7 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
   };
   std::vector<char> ok(nk, 0);
   out.field.dirs.resize(nk);
+#pragma omp parallel for schedule(dynamic, 64) if (par)
   for (int k = 0; k < nk; ++k) {
     out.field.dirs[k] = orthogonal.dirs[k];
     if (count[k] == 3) {
@@ -406,7 +429,9 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
   std::vector<std::vector<int>> nbr(nk);
   for (const auto& e : pairs) { nbr[e.i].push_back(e.j); nbr[e.j].push_back(e.i); }
   for (int pass = 0; pass < kRetryPasses; ++pass) {
-    std::vector<std::pair<int, std::array<Vec3, 3>>> fixed_now;
+    std::vector<char> found_now(nk, 0);
+    std::vector<std::array<Vec3, 3>> dirs_now(nk);
+#pragma omp parallel for schedule(dynamic, 64) if (par)
     for (int k = 0; k < nk; ++k) {
       if (ok[k]) continue;
       double best = kFitTolerance;
@@ -421,13 +446,19 @@ PolyVectorStart3D polyvector_start_3d(int nk, const std::vector<TetPair>& pairs,
           found = true;
         }
       }
-      if (found) fixed_now.emplace_back(k, best_dirs);
+      if (found) {
+        found_now[k] = 1;
+        dirs_now[k] = best_dirs;
+      }
     }
-    if (fixed_now.empty()) break;
-    for (const auto& [k, d] : fixed_now) {
-      out.field.dirs[k] = d;
+    bool any = false;
+    for (int k = 0; k < nk; ++k) {
+      if (!found_now[k]) continue;
+      out.field.dirs[k] = dirs_now[k];
       ok[k] = 1;
+      any = true;
     }
+    if (!any) break;
   }
   for (int k = 0; k < nk; ++k) out.fallback_facets += ok[k] ? 0 : 1;
   apply_constraints_3d(out.field, C);
