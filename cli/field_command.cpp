@@ -54,6 +54,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
     p["energy"] = a.energy;
   } else {
     p["printed_lambda"] = kGeometricBand2Weight * lambda;  // the paper's Eq. 9 convention
+    p["continuation_check"] = a.continuation_check;
   }
   return p;
 }
@@ -134,6 +135,7 @@ FieldOptions3D field_options_3d(const FieldArgs& a) {
   o.mbo.b = a.b ? *a.b : defaults.b;
   if (a.lambda) o.lambda = *a.lambda;
   o.continuation = a.continuation;
+  o.continuation_check = a.continuation_check;
   return o;
 }
 
@@ -270,6 +272,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
   cmd->add_option("--lambda", a.lambda, quad ? "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5)"
                                              : "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5 in 2D, 1 in 3D; the paper's 3D convention is 20.25 x this)");
   if (!quad) cmd->add_option("--continuation", a.continuation, "3D: first run the MBO at this fraction of lambda, then at lambda (0: off)")->capture_default_str();
+  if (!quad) cmd->add_option("--continuation-check", a.continuation_check, "3D: after this many continuation iterations, stop the continuation when its field has more faults (degenerate frames, 'other' singular edges) than the initial field, which then would not be kept (0: never)")->capture_default_str();
   cmd->add_option("--tau", a.tau, quad ? "MBO proximal weight, diffusion step 1/tau (default 0.5)" : "MBO proximal weight, diffusion step 1/tau (default 0.5 in 2D, 1 in 3D)");
   cmd->add_option("--boundary-weight", a.b, quad ? "Weight b of the unit-norm term on boundary facets (default 10)" : "Weight b of the unit-norm term on boundary facets (default 10 in 2D, 100 in 3D)");
   if (!hex) cmd->add_option("--c4", a.c4, quad ? "c4 coefficient form: equivariant | paper (Eq. 5)" : "2D: c4 coefficient form: equivariant | paper (Eq. 5)")->capture_default_str();
@@ -329,6 +332,7 @@ FieldOptions2D field_options_2d(FieldArgs& a) {
 
 int run_field(FieldArgs a) {
   if (!(a.continuation >= 0 && a.continuation < 1)) throw UsageError("--continuation must be in [0, 1)");
+  if (a.continuation_check < 0) throw UsageError("--continuation-check must be >= 0");
   try {
     return run_field_impl(a);
   } catch (const NumericalError& e) {

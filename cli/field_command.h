@@ -36,6 +36,7 @@ struct FieldArgs {
   // Unset: the dimension's default (2D: lambda 1.5, tau 0.5, b 10; 3D: 1, 1, 100).
   std::optional<double> lambda, tau, b;
   double continuation = 0.3;
+  int continuation_check = 100;
   FieldOptions2D opt;
 };
 

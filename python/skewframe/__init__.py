@@ -40,6 +40,7 @@ def read_mesh(path, *, dim=None, size=None):
 
 
 def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=None, continuation=None,
+          continuation_check=None,
           tau=None, boundary_weight=None, c4=None, energy=None, weights=None, init=None,
           seed=None, feature_angle=None, constraints=None, solver=None, descent=None,
           settle_tolerance=None, threads=None, max_iterations=None, tolerance=None,
@@ -64,7 +65,8 @@ def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=N
     the input's order; point_ids: each mesh point's index in the input), ``report``
     (the dict report.json holds) and ``save(outdir, png_size=1600, vtu_ascii=False)``.
     """
-    options = dict(dim=dim, surface=surface, size=size, lambda_=lambda_, continuation=continuation, tau=tau,
+    options = dict(dim=dim, surface=surface, size=size, lambda_=lambda_, continuation=continuation,
+                   continuation_check=continuation_check, tau=tau,
                    boundary_weight=boundary_weight, c4=c4, energy=energy, weights=weights,
                    init=init, seed=seed, feature_angle=feature_angle, constraints=constraints,
                    solver=solver, descent=descent, settle_tolerance=settle_tolerance, threads=threads,

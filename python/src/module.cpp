@@ -71,6 +71,7 @@ struct Options {
   std::string size;  // "" default, an absolute length, or "P%"
   std::optional<double> lambda, tau, b;
   double continuation = 0.3;
+  int continuation_check = 100;
   std::string c4 = "equivariant", energy = "ours", weights = "uniform", init, solver, descent;
   std::uint64_t seed = 1;
   std::optional<double> feature_angle, tolerance, settle_tolerance;
@@ -113,6 +114,7 @@ FieldOptions2D common_options(const Options& a) {
   if (!(o.mbo.settle_tolerance >= 0)) throw UsageError("settle_tolerance must be >= 0");
   if (o.mbo.inner_max_iterations < 1) throw UsageError("inner_iterations must be >= 1");
   if (!(a.continuation >= 0 && a.continuation < 1)) throw UsageError("continuation must be in [0, 1)");
+  if (a.continuation_check < 0) throw UsageError("continuation_check must be >= 0");
   if (a.dim && *a.dim != 2 && *a.dim != 3) throw UsageError("dim must be 2 or 3");
   return o;
 }
@@ -145,6 +147,7 @@ FieldOptions3D options_3d(const Options& a) {
   o.mbo.b = a.b ? *a.b : defaults.b;
   if (a.lambda) o.lambda = *a.lambda;
   o.continuation = a.continuation;
+  o.continuation_check = a.continuation_check;
   return o;
 }
 
@@ -165,6 +168,7 @@ nlohmann::json parameters_json(const Options& a, const std::string& input, int d
     p["energy"] = a.energy;
   } else {
     p["printed_lambda"] = kGeometricBand2Weight * lambda;
+    p["continuation_check"] = a.continuation_check;
   }
   return p;
 }
@@ -491,6 +495,7 @@ Options options_from(const py::kwargs& kw) {
     else if (k == "tau") a.tau = num();
     else if (k == "boundary_weight") a.b = num();
     else if (k == "continuation") a.continuation = num();
+    else if (k == "continuation_check") a.continuation_check = static_cast<int>(integer());
     else if (k == "c4") a.c4 = text();
     else if (k == "energy") a.energy = text();
     else if (k == "weights") a.weights = text();

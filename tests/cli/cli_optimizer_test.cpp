@@ -233,6 +233,7 @@ TEST(CliOptimizer, IterationsRun3DCountsTheContinuation) {
   EXPECT_DOUBLE_EQ(j["continuation"]["lambda"].get<double>(), 0.3);  // 0.3 x lambda 1
   const int cont_run = j["continuation"]["iterations_run"].get<int>();
   EXPECT_GT(cont_run, 0);
+  EXPECT_EQ(j["parameters"]["continuation_check"].get<int>(), 100);
   EXPECT_GE(cont_run, static_cast<int>(j["continuation"]["iterations"].size()));
   // One component: the continuation stage, then the final stage's kept and rejected steps.
   EXPECT_EQ(j["mbo"]["iterations_run"].get<int>(),
@@ -247,6 +248,25 @@ TEST(CliOptimizer, IterationsRun3DCountsTheContinuation) {
   if (j["stop_reason"] != "converged" && j["stop_reason"] != "zero energy")
     GTEST_SKIP() << "3D default stops on '" << j["stop_reason"].get<std::string>() << "', not at a stationary point (known open)";
   expect_stationary(j, "3D default");
+}
+
+TEST(CliOptimizer, ContinuationIsAbandonedWhenItMakesFaults) {
+  // A ball at the defaults: the low-lambda stage makes "other" singular edges the
+  // orthogonal start does not have (docs/design-3d.md), so after --continuation-check
+  // iterations it stops, and the final stage runs from the initial field.
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "ball.geo", "SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, 1};\n");
+  const FieldRun r = field(dir, geo, "out", "--size 0.3 --threads 1 --continuation-check 20");
+  const json& j = r.report;
+  ASSERT_FALSE(j.is_null());
+  EXPECT_EQ(j["parameters"]["continuation_check"].get<int>(), 20);
+  EXPECT_EQ(j["continuation"]["stop_reason"], "abandoned");
+  EXPECT_EQ(j["continuation"]["iterations"].size(), 20u);
+  EXPECT_FALSE(j["continuation"]["accepted"].get<bool>());
+  EXPECT_TRUE(j["continuation"]["final_stage_from_initial_field_run"].get<bool>());
+  EXPECT_EQ(j["continuation"]["iterations_run"].get<int>(), 20 + j["continuation"]["rejected_steps"].get<int>());
+  const CliRun bad = skewframe::test::run_cli(kCli, "field " + geo + " --continuation-check -1 -q -o " + dir.file("bad"), dir);
+  EXPECT_EQ(bad.code, 2);
 }
 
 TEST(CliOptimizer, IterationsRun3DSumsTheComponents) {

@@ -153,6 +153,13 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   };
   auto stop_requested = [&] { return opt.should_stop && opt.should_stop(); };
   auto stage = [&](const char* name) { if (opt.on_stage) opt.on_stage(name); };
+  // The checkpoint (MboOptions::abandon): after iteration checkpoint_iteration, with the
+  // field the run would return there.
+  auto checkpoint = [&](int iteration, const Eigen::VectorXd& Xr) {
+    if (iteration != opt.checkpoint_iteration || !opt.abandon || !opt.abandon(Xr)) return false;
+    R.stop_reason = "abandoned";
+    return true;
+  };
   // Mean decrease over the last `window` entries of h is below the tolerance.
   auto stalled = [&](const std::vector<double>& h, double tolerance) {
     const int n = static_cast<int>(h.size()) - 1;
@@ -213,11 +220,14 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     hist.push_back(E);
     if (E < Ebest) { Ebest = E; Xbest = X; }
     if (E <= E_zero) { R.stop_reason = "zero energy"; break; }
+    if (checkpoint(it, Xbest)) break;
     if (stalled(hist, opt.tolerance)) break;
   }
   X = Xbest;
   E = Ebest;
-  if (R.stop_reason == "zero energy" || R.stop_reason == "interrupted" || it >= opt.max_iterations) return finish(X, E);
+  if (R.stop_reason == "zero energy" || R.stop_reason == "interrupted" || R.stop_reason == "abandoned" ||
+      it >= opt.max_iterations)
+    return finish(X, E);
   // Phase 2, descend (two-phase MBO solvers): steps that raise the energy are undone
   // and retried with tau doubled; after a run of accepted steps tau is halved back
   // toward the nominal value. Its stop rule is the window rule ("stalled").
@@ -244,9 +254,11 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     hist.push_back(E);
     if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
     if (E <= E_zero) { R.stop_reason = "zero energy"; break; }
+    if (checkpoint(it, X)) break;
     if (stalled(hist, manifold ? opt.settle_tolerance : opt.tolerance)) { R.stop_reason = "stalled"; break; }
   }
-  if (manifold && R.stop_reason != "zero energy" && R.stop_reason != "interrupted" && it < opt.max_iterations) {
+  if (manifold && R.stop_reason != "zero energy" && R.stop_reason != "interrupted" && R.stop_reason != "abandoned" &&
+      it < opt.max_iterations) {
     // Phase 2: the Riemannian L-BFGS on the true E_s (descend.h), to a stationary point.
     DescendOptions d = opt.descend;
     d.max_iterations = std::min(d.max_iterations, opt.max_iterations - it);

@@ -76,6 +76,11 @@ struct MboOptions {
   // Polled after every iteration: true ends the optimization with the best field so far
   // and stop_reason "interrupted".
   std::function<bool()> should_stop;
+  // Called once, after MBO iteration `checkpoint_iteration` (0: never), with the field
+  // the run would return if it ended there; true ends it there with stop_reason
+  // "abandoned" (the 3D continuation stage, field/pipeline_3d.cpp).
+  int checkpoint_iteration = 0;
+  std::function<bool(const Eigen::VectorXd& X)> abandon;
 };
 
 struct MboIteration {
@@ -129,7 +134,8 @@ struct MboResult {
   double initial_gradient_norm = 0, gradient_norm = 0;
   // "converged" (the projected-gradient test held), "zero energy", "stalled" (relative
   // decrease below the tolerance: not a stationarity check), "iteration cap",
-  // "no descent", "line search failed", "fully constrained".
+  // "no descent", "line search failed", "fully constrained", "abandoned" (see
+  // MboOptions::abandon).
   std::string stop_reason;
   int iterations_run() const { return static_cast<int>(iterations.size()) + rejected_steps; }
 };

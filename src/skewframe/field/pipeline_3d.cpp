@@ -74,7 +74,14 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     P.model = relaxed.model();
     auto run = [&](const char* name) { if (opt.mbo.on_run) opt.mbo.on_run(name); };
     run("continuation 1/2");
-    S.continuation = optimize_mbo(X0, P, opt.mbo);
+    auto faults = [&](const Eigen::VectorXd& X) {
+      return degenerate_frames(X) + singular_edges_3d(mesh, topo, unpack_field_3d(X)).other;
+    };
+    const int initial_faults = faults(X0);
+    MboOptions stage = opt.mbo;
+    stage.checkpoint_iteration = opt.continuation_check;
+    stage.abandon = [&](const Eigen::VectorXd& X) { return faults(X) > initial_faults; };
+    S.continuation = optimize_mbo(X0, P, stage);
     at_target();
     // Which final stage to run, and whether both: the one valid for hex meshing (no
     // degenerate frame, no singular edge of another kind than valence 3 and 5) is kept,
@@ -90,10 +97,7 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     //    (measured without faults: a sheared box ties, the twisted bar of 18.8k tets ends
     //    at 240.542 against 240.558 from the initial field).
     // The iterations of a run not kept still count.
-    auto faults = [&](const Eigen::VectorXd& X) {
-      return degenerate_frames(X) + singular_edges_3d(mesh, topo, unpack_field_3d(X)).other;
-    };
-    const int initial_faults = faults(X0);
+    // An abandoned continuation (MboOptions::abandon) has more faults than the initial field.
     S.direct_run = faults(S.continuation.X) > initial_faults;
     if (S.direct_run) {
       run("final stage from the initial field");

@@ -50,6 +50,12 @@ struct FieldOptions3D {
   // docs/design-3d.md): on the extruded 30 deg rhombus the direct run stalls at E = 353
   // with 7 singular edges, the continued one reaches the constant skewed field.
   double continuation = 0.3;
+  // After this many iterations (0: never) the continuation stage is abandoned when its
+  // field has more faults (degenerate frames, "other" singular edges) than the initial
+  // field: such a field is not kept (pipeline_3d.cpp), so running the stage to its end
+  // only costs time. Measured (docs/design-3d.md): i10o_simp ran 1,186 continuation
+  // iterations of 1,477 and then dropped them.
+  int continuation_check = 100;
 };
 
 // Which start the MBO ran from. A requested PolyVector start (polyvector_init_3d.h) is

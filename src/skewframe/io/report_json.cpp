@@ -164,6 +164,7 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
                        {"final_stage_from_initial_field_run", R.direct_stage_run},
                        {"discarded_final_iterations", R.discarded_iterations},
                        {"iterations_run", R.continuation_mbo.iterations_run()},
+                       {"stop_reason", R.continuation_mbo.stop_reason},
                        {"rejected_steps", R.continuation_mbo.rejected_steps},
                        {"iterations", iterations_json(R.continuation_mbo.iterations)},
                        {"final_energy_at_its_lambda", R.continuation_mbo.final_energy}};
