@@ -138,6 +138,26 @@ int repair_degenerate(Eigen::VectorXd& X, const MboProblem& P, const Eigen::Vect
   return repaired;
 }
 
+const char* stationary(double E, double E_zero, double gn, double g_stop) {
+  if (E <= E_zero) return "zero energy";
+  if (gn <= g_stop || gn == 0) return "converged";
+  return nullptr;
+}
+
+const char* record_iteration(DescendResult& R, double E, double gn, double seconds, const DescendOptions& opt,
+                             double E_zero, double g_stop) {
+  ++R.iterations;
+  R.energies.push_back(E);
+  R.seconds.push_back(seconds);
+  R.gradient_norms.push_back(gn);
+  if (opt.on_iteration) opt.on_iteration(R.iterations, E, gn, seconds);
+  if (opt.should_stop && opt.should_stop()) return "interrupted";
+  if (const char* why = stationary(E, E_zero, gn, g_stop)) return why;
+  const int n = static_cast<int>(R.energies.size());
+  if (n > opt.window && R.energies[n - 1 - opt.window] - E <= opt.energy_tolerance * opt.window * E) return "stalled";
+  return nullptr;
+}
+
 }  // namespace descend_detail
 
 using descend_detail::project_tangent;
@@ -182,13 +202,7 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   R.initial_energy = R.final_energy = E;
   R.initial_gradient_norm = R.gradient_norm = gn;
   const double g_stop = opt.gradient_tolerance * std::max(g_ref, gn);
-  const double e_zero = E_zero;
-  auto stop_now = [&]() -> const char* {
-    if (E <= e_zero) return "zero energy";
-    if (gn <= g_stop || gn == 0) return "converged";
-    return nullptr;
-  };
-  if (const char* why = stop_now()) {
+  if (const char* why = descend_detail::stationary(E, E_zero, gn, g_stop)) {
     R.stop_reason = why;
     return R;
   }
@@ -291,17 +305,9 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     g.swap(gt);
     E = Et;
     gn = g.norm();
-    ++R.iterations;
-    R.energies.push_back(E);
-    R.seconds.push_back(elapsed());
-    R.gradient_norms.push_back(gn);
-    if (opt.on_iteration) opt.on_iteration(R.iterations, E, gn, R.seconds.back());
-    if (opt.should_stop && opt.should_stop()) { R.stop_reason = "interrupted"; break; }
-    if (const char* why = stop_now()) { R.stop_reason = why; break; }
-    const int n = static_cast<int>(R.energies.size());
-    if (n > opt.window) {
-      const double dec = R.energies[n - 1 - opt.window] - E;
-      if (dec <= opt.energy_tolerance * opt.window * E) { R.stop_reason = "stalled"; break; }
+    if (const char* why = descend_detail::record_iteration(R, E, gn, elapsed(), opt, E_zero, g_stop)) {
+      R.stop_reason = why;
+      break;
     }
   }
   R.final_energy = E;

@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "skewframe/field/descend.h"
 #include "skewframe/field/gauss_newton.h"
 #include "skewframe/field/mbo.h"
 
@@ -34,5 +35,16 @@ void retract(Eigen::VectorXd& X, const MboProblem& P);
 // unrepairable: left alone). Returns the number repaired.
 int repair_degenerate(Eigen::VectorXd& X, const MboProblem& P, const Eigen::VectorXd& mask,
                       std::vector<char>& was_degenerate);
+
+// The stop test on the stationarity measure: "zero energy" (E <= E_zero), "converged"
+// (|g| <= g_stop), else nullptr.
+const char* stationary(double E, double E_zero, double gn, double g_stop);
+
+// Records an accepted iteration in R (energy, time, projected gradient norm), calls
+// opt.on_iteration and returns the stop reason that holds after it: "interrupted"
+// (opt.should_stop), stationary(), "stalled" (the window rule of DescendOptions), or
+// nullptr to go on.
+const char* record_iteration(DescendResult& R, double E, double gn, double seconds, const DescendOptions& opt,
+                             double E_zero, double g_stop);
 
 }  // namespace skewframe::descend_detail

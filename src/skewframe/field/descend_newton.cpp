@@ -257,12 +257,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   R.initial_energy = R.final_energy = E;
   R.initial_gradient_norm = R.gradient_norm = gn;
   const double g_stop = opt.gradient_tolerance * std::max(g_ref, gn);
-  auto stop_now = [&]() -> const char* {
-    if (E <= E_zero) return "zero energy";
-    if (gn <= g_stop || gn == 0) return "converged";
-    return nullptr;
-  };
-  if (const char* why = stop_now()) {
+  if (const char* why = descend_detail::stationary(E, E_zero, gn, g_stop)) {
     R.stop_reason = why;
     R.evaluations = S.evaluations;
     return R;
@@ -388,17 +383,9 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
     gn = g.norm();
     relinearize = true;
     ++k;
-    ++R.iterations;
-    R.energies.push_back(E);
-    R.seconds.push_back(elapsed());
-    R.gradient_norms.push_back(gn);
-    if (opt.on_iteration) opt.on_iteration(R.iterations, E, gn, R.seconds.back());
-    if (opt.should_stop && opt.should_stop()) { R.stop_reason = "interrupted"; break; }
-    if (const char* why = stop_now()) { R.stop_reason = why; break; }
-    const int m = static_cast<int>(R.energies.size());
-    if (m > opt.window) {
-      const double dec = R.energies[m - 1 - opt.window] - E;
-      if (dec <= opt.energy_tolerance * opt.window * E) { R.stop_reason = "stalled"; break; }
+    if (const char* why = descend_detail::record_iteration(R, E, gn, elapsed(), opt, E_zero, g_stop)) {
+      R.stop_reason = why;
+      break;
     }
   }
   R.final_energy = E;
