@@ -113,11 +113,17 @@ int run_quad(QuadArgs q) {
   const QuadResult2D Q = quad_mesh_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo);
   const auto& qq = Q.quality;
   if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) {
-    char msg[300];
+    // The fit to the boundary; on a closed surface any quad boundary is a hole.
+    char fit[120];
+    if (R.topo.boundary_edges.empty())
+      std::snprintf(fit, sizeof fit, "%d quad vertices on open edges of the closed surface", qq.boundary_vertices);
+    else
+      std::snprintf(fit, sizeof fit, "boundary vertex %.3g off the boundary", qq.boundary_distance);
+    char msg[400];
     std::snprintf(msg, sizeof msg,
                   "no valid quad mesh at edge length %.4g (best of %d sizes: %d faces not quads, smallest scaled Jacobian %.3g, "
-                  "boundary vertex %.3g off the boundary): the parametrization collapses; try another --edge-length",
-                  Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, qq.boundary_distance);
+                  "%s): the parametrization collapses; try another --edge-length",
+                  Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, fit);
     throw NumericalError(msg);
   }
   if (Q.attempts > 1) {
