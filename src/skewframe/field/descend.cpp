@@ -138,6 +138,37 @@ int repair_degenerate(Eigen::VectorXd& X, const MboProblem& P, const Eigen::Vect
   return repaired;
 }
 
+ActiveSet::ActiveSet(const MboProblem& p, Eigen::VectorXd& X, DescendResult& R) : P(p) {
+  retract(X, P);
+  const int nf = static_cast<int>(X.size() / (P.dim * P.dim));
+  mask.setZero(X.size());
+  for (int s : P.free_slots) mask.segment(P.dim * s, P.dim).setOnes();
+  held.assign(nf, 0);
+  was_degenerate.assign(nf, 0);
+  R.repaired_facets = repair_degenerate(X, P, mask, was_degenerate);
+}
+
+double ActiveSet::gradient(Smoothness& S, const Eigen::VectorXd& X, Eigen::VectorXd& out) const {
+  const double e = S(X, &out);
+  out = out.cwiseProduct(mask);
+  project_tangent(X, P, out);
+  return e;
+}
+
+bool ActiveSet::hold_new_degenerate(const Eigen::VectorXd& X, DescendResult& R) {
+  if (!P.degenerate) return false;
+  const int fv = P.dim * P.dim;
+  bool any = false;
+  for (int t = 0; t < static_cast<int>(held.size()); ++t) {
+    if (held[t] || was_degenerate[t] || !P.degenerate(X.data() + static_cast<std::size_t>(t) * fv)) continue;
+    held[t] = 1;
+    ++R.held_facets;
+    mask.segment(static_cast<Eigen::Index>(t) * fv, fv).setZero();
+    any = true;
+  }
+  return any;
+}
+
 const char* stationary(double E, double E_zero, double gn, double g_stop) {
   if (E <= E_zero) return "zero energy";
   if (gn <= g_stop || gn == 0) return "converged";
@@ -180,21 +211,9 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   Smoothness S(P);
   DescendResult R;
   R.X = X0;
-  retract(R.X, P);
-  // Active set: mask is 1 on the entries still free (not fixed, not held).
-  const int fv = P.dim * P.dim;  // values per facet: dim directions of dim components
-  const int nf = static_cast<int>(R.X.size() / fv);
-  Eigen::VectorXd mask = Eigen::VectorXd::Zero(R.X.size());
-  for (int s : P.free_slots) mask.segment(P.dim * s, P.dim).setOnes();
-  std::vector<char> held(nf, 0), was_degenerate(nf, 0);
-  auto degenerate = [&](const Eigen::VectorXd& X, int t) { return P.degenerate(X.data() + static_cast<std::size_t>(t) * fv); };
-  R.repaired_facets = descend_detail::repair_degenerate(R.X, P, mask, was_degenerate);
-  auto gradient = [&](const Eigen::VectorXd& X, Eigen::VectorXd& out) {
-    const double e = S(X, &out);
-    out = out.cwiseProduct(mask);
-    project_tangent(X, P, out);
-    return e;
-  };
+  descend_detail::ActiveSet active(P, R.X, R);
+  const Eigen::VectorXd& mask = active.mask;
+  auto gradient = [&](const Eigen::VectorXd& X, Eigen::VectorXd& out) { return active.gradient(S, X, out); };
   Eigen::VectorXd g;
   double E = gradient(R.X, g);
   if (!std::isfinite(E) || !g.allFinite()) throw NumericalError("descent: the energy of the field is not finite");
@@ -255,16 +274,8 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     for (int ls = 0; ls < 30; ++ls) {
       Xt = R.X + a * p;
       retract(Xt, P);
-      if (P.degenerate) {
-        for (int t = 0; t < nf; ++t) {
-          if (held[t] || was_degenerate[t] || !degenerate(Xt, t)) continue;
-          held[t] = 1;
-          ++R.held_facets;
-          mask.segment(static_cast<Eigen::Index>(t) * fv, fv).setZero();
-          newly_held = true;
-        }
-        if (newly_held) break;
-      }
+      newly_held = active.hold_new_degenerate(Xt, R);
+      if (newly_held) break;
       Et = S(Xt, nullptr);
       if (std::isfinite(Et) && Et <= E + 1e-4 * a * slope) { accepted = true; break; }
       const double a_q = std::isfinite(Et) ? -slope * a * a / (2 * (Et - E - slope * a)) : 0.1 * a;

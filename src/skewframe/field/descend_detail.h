@@ -36,6 +36,22 @@ void retract(Eigen::VectorXd& X, const MboProblem& P);
 int repair_degenerate(Eigen::VectorXd& X, const MboProblem& P, const Eigen::VectorXd& mask,
                       std::vector<char>& was_degenerate);
 
+// The unknowns both descents move: the free slots of X minus the facets held at the
+// edge of degeneracy (descend.h). The constructor retracts X and repairs the frames
+// degenerate at the start (R.repaired_facets).
+struct ActiveSet {
+  const MboProblem& P;
+  Eigen::VectorXd mask;  // 1 on the entries still free (not fixed, not held)
+  std::vector<char> held, was_degenerate;
+
+  ActiveSet(const MboProblem& p, Eigen::VectorXd& X, DescendResult& R);
+  // E_s at X; out = its Riemannian gradient over the active entries.
+  double gradient(Smoothness& S, const Eigen::VectorXd& X, Eigen::VectorXd& out) const;
+  // Holds every facet whose frame X makes degenerate (not held yet, not degenerate at
+  // the start; R.held_facets counts them); true when any was.
+  bool hold_new_degenerate(const Eigen::VectorXd& X, DescendResult& R);
+};
+
 // The stop test on the stationarity measure: "zero energy" (E <= E_zero), "converged"
 // (|g| <= g_stop), else nullptr.
 const char* stationary(double E, double E_zero, double gn, double g_stop);

@@ -77,13 +77,9 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   descend_detail::Smoothness S(P);
   DescendResult R;
   R.X = X0;
-  descend_detail::retract(R.X, P);
+  descend_detail::ActiveSet active(P, R.X, R);
+  const std::vector<char>& held = active.held;
   const int nf = static_cast<int>(R.X.size() / fv);
-  Eigen::VectorXd mask = Eigen::VectorXd::Zero(R.X.size());
-  for (int s : P.free_slots) mask.segment(dim * s, dim).setOnes();
-  std::vector<char> held(nf, 0), was_degenerate(nf, 0);
-  R.repaired_facets = descend_detail::repair_degenerate(R.X, P, mask, was_degenerate);
-  auto degenerate = [&](const Eigen::VectorXd& X, int t) { return P.degenerate(X.data() + static_cast<std::size_t>(t) * fv); };
 
   // Unknowns: td per free slot, in slot order.
   const int nslots = nf * slots;
@@ -243,12 +239,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
       }
     }
   };
-  auto gradient = [&](const Eigen::VectorXd& X, Eigen::VectorXd& out) {
-    const double e = S(X, &out);
-    out = out.cwiseProduct(mask);
-    descend_detail::project_tangent(X, P, out);
-    return e;
-  };
+  auto gradient = [&](const Eigen::VectorXd& X, Eigen::VectorXd& out) { return active.gradient(S, X, out); };
 
   Eigen::VectorXd g;
   double E = gradient(R.X, g);
@@ -350,17 +341,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
         for (int c2 = 0; c2 < dim; ++c2) x[c2] += d[col[s] + kk] * u[kk * dim + c2];
       x.normalize();
     }
-    bool newly_held = false;
-    if (P.degenerate) {
-      for (int t = 0; t < nf; ++t) {
-        if (held[t] || was_degenerate[t] || !degenerate(Xt, t)) continue;
-        held[t] = 1;
-        ++R.held_facets;
-        mask.segment(static_cast<Eigen::Index>(t) * fv, fv).setZero();
-        newly_held = true;
-      }
-    }
-    if (newly_held) {  // the held facets leave the unknowns: again from the same field
+    if (active.hold_new_degenerate(Xt, R)) {  // the held facets leave the unknowns: again from the same field
       E = gradient(R.X, g);
       gn = g.norm();
       relinearize = refactor = true;
