@@ -7,9 +7,12 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
+#include <tuple>
 
 #include "skewframe/core/errors.h"
 #include "skewframe/field/pipeline_2d.h"
+#include "skewframe/io/read_mesh.h"
 #include "support/surface_meshes.h"
 #include "support/test_domains.h"
 
@@ -156,6 +159,34 @@ TEST(SurfaceField, TorusAndOpenCylinderHaveNoSingularity) {
     // Boundary-aligned and smooth on a developable surface: the constant field of
     // rulings and circles, E ~ 0.
     EXPECT_LT(R.mbo.final_energy, 1e-8);
+  }
+}
+
+// An unstructured torus (gmsh's OpenCASCADE torus, moved off the axes): the connection
+// Laplacian's smallest eigenvector, normalized, keeps six +-1/4 pairs there (E about 2.5x
+// the principal directions' field) and the optimizer cannot remove them; the
+// curvature-aligned start has none. Swept over sizes and a thinner ring. A fat torus
+// (R 1.2, r 1) is not asserted: there the energy's minimum has singularities (the
+// principal field ends about twice as high as the field with pairs).
+TEST(SurfaceField, GmshTorusHasNoSingularityAtEverySize) {
+  for (const auto& [R, r, h] : {std::tuple{2.0, 0.7, 0.35}, std::tuple{2.0, 0.7, 0.25}, std::tuple{2.0, 0.7, 0.2},
+                                std::tuple{3.0, 0.5, 0.2}}) {
+    char geo[400];
+    std::snprintf(geo, sizeof geo,
+                  "SetFactory(\"OpenCASCADE\");\nTorus(1) = {0.3, -0.2, 0.1, %g, %g};\n"
+                  "Rotate {{1, 2, 3}, {0, 0, 0}, 0.7} { Volume{1}; }\nMesh.MeshSizeMax = %g;\n",
+                  R, r, h);
+    const RawMesh raw = mesh_geo_source(geo, ReadOptions{0, 2, 0}, "torus.geo");
+    const FieldResult2D F = compute_field_2d(build_tri_mesh(raw), {});
+    SCOPED_TRACE(::testing::Message() << "R " << R << " r " << r << " h " << h << ", " << F.mesh.num_facets() << " triangles");
+    EXPECT_EQ(F.topo.euler_characteristic(), 0);
+    EXPECT_TRUE(F.singularities.empty()) << F.singularities.size() << " singularities";
+    expect_poincare_hopf(F);
+    // The same mesh scaled: the start and the result do not depend on the scale.
+    const FieldResult2D S = compute_field_2d(build_tri_mesh(transformed(raw, some_rotation(), 40.0, Vec3(1, 2, 3))), {});
+    EXPECT_TRUE(S.singularities.empty()) << S.singularities.size() << " singularities, scaled";
+    EXPECT_NEAR(S.mbo.initial_energy, F.mbo.initial_energy, 1e-6 * F.mbo.initial_energy);
+    EXPECT_NEAR(S.mbo.final_energy, F.mbo.final_energy, 1e-6 * F.mbo.final_energy);
   }
 }
 

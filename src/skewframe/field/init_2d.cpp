@@ -4,6 +4,7 @@
 // terms compare z_i with e^{-4it} z_j (MATH.md sec. 9), a complex Hermitian solve.
 #include "skewframe/field/init_2d.h"
 
+#include <algorithm>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <cmath>
@@ -30,11 +31,15 @@ void apply_constraints_2d(FrameField2D& F, const Constraints2D& C) {
 
 namespace {
 
+// eps of the curvature-aligned candidate, relative to each facet's total pair weight.
+constexpr double kCurvatureShift = 0.1;
+
 // The unit-norm minimizer of sum w |z_i - e^{-4it} z_j|^2 over the facets with fidx >= 0
 // (whole components without constraints), per component: inverse iteration on the
 // connection Laplacian with a small shift.
 void free_component_cross_field(int nf, const std::vector<FacetPair>& pairs, const std::vector<int>& fidx,
-                                int nfree, std::vector<std::complex<double>>& z) {
+                                int nfree, const std::vector<std::complex<double>>& curvature,
+                                std::vector<std::complex<double>>& z) {
   using Cx = std::complex<double>;
   std::vector<Eigen::Triplet<Cx>> trip;
   double diag = 0;
@@ -69,12 +74,62 @@ void free_component_cross_field(int nf, const std::vector<FacetPair>& pairs, con
     for (int k = 0; k < nfree; ++k) norm2[root(k)] += std::norm(x[k]);
     for (int k = 0; k < nfree; ++k) x[k] /= std::sqrt(norm2[root(k)]);
   }
+  if (!curvature.empty()) {
+    // The curvature-aligned candidate (Knoeppel et al. 2013, Sec. 6, "curvature
+    // alignment"): (L + eps D) y = D q, D the facets' total pair weights, q the principal
+    // cross (mesh/curvature.h). The eigenvector is the smoothest field of unit L2 norm;
+    // once normalized per facet it can keep singularity pairs where its magnitude dips
+    // (an OpenCASCADE torus of radii 2 and 0.7: E 764 with six pairs, against 265 for the
+    // principal directions, which have none). Both are normalized and the one of lower
+    // energy is kept, so a surface whose principal directions are noise (a sphere) keeps
+    // the eigenvector.
+    std::vector<double> d(nfree, 0.0);
+    for (const auto& p : pairs) {
+      const int a = fidx[p.i], b = fidx[p.j];
+      if (a < 0 || b < 0) continue;
+      d[a] += p.w;
+      d[b] += p.w;
+    }
+    std::vector<Eigen::Triplet<Cx>> trip2;
+    trip2.reserve(trip.size());
+    for (const auto& e : trip) trip2.push_back(e);
+    trip2.resize(trip2.size() - nfree);  // drop the inverse iteration's shift
+    Eigen::VectorXcd rhs(nfree);
+    double qmax = 0;
+    for (int t = 0; t < nf; ++t) if (fidx[t] >= 0) qmax = std::max(qmax, std::abs(curvature[t]));
+    for (int t = 0; t < nf; ++t) {
+      const int k = fidx[t];
+      if (k < 0) continue;
+      trip2.emplace_back(k, k, kCurvatureShift * d[k]);
+      rhs[k] = qmax > 0 ? d[k] * curvature[t] / qmax : 0.0;
+    }
+    if (qmax > 0) {
+      Eigen::SparseMatrix<Cx> A(nfree, nfree);
+      A.setFromTriplets(trip2.begin(), trip2.end());
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cx>> aligned(A);
+      if (aligned.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
+      const Eigen::VectorXcd y = aligned.solve(rhs);
+      if (!y.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
+      // Unit-modulus energies of the two candidates, per component.
+      auto unit = [](Cx c) { return std::abs(c) > 0 ? c / std::abs(c) : Cx(1.0); };
+      std::vector<double> ex(nfree, 0.0), ey(nfree, 0.0);
+      for (const auto& p : pairs) {
+        const int a = fidx[p.i], b = fidx[p.j];
+        if (a < 0 || b < 0) continue;
+        const Cx r = std::polar(1.0, -4 * p.angle);
+        ex[root(a)] += p.w * std::norm(unit(x[a]) - r * unit(x[b]));
+        ey[root(a)] += p.w * std::norm(unit(y[a]) - r * unit(y[b]));
+      }
+      for (int k = 0; k < nfree; ++k) if (ey[root(k)] < ex[root(k)]) x[k] = y[k];
+    }
+  }
   for (int t = 0; t < nf; ++t) if (fidx[t] >= 0) z[t] = x[fidx[t]];
 }
 
 }  // namespace
 
-FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C) {
+FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C,
+                                   const std::vector<std::complex<double>>& curvature) {
   // Dirichlet data: z = e^{4ia} of the first fixed direction.
   std::vector<std::complex<double>> z(nf, 0.0);
   std::vector<char> fixed(nf, 0);
@@ -101,7 +156,7 @@ FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, 
     std::vector<int> fidx(nf, -1);
     int nfree = 0;
     for (int t = 0; t < nf; ++t) if (!has_fixed[root(t)]) fidx[t] = nfree++;
-    if (nfree > 0) free_component_cross_field(nf, pairs, fidx, nfree, z);
+    if (nfree > 0) free_component_cross_field(nf, pairs, fidx, nfree, curvature, z);
     for (int t = 0; t < nf; ++t) if (fidx[t] >= 0) { has_fixed[root(t)] = 1; fixed[t] = 1; }
   }
   for (int t = 0; t < nf; ++t) {
@@ -174,13 +229,13 @@ FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, 
 }
 
 FrameField2D init_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C,
-                           const InitOptions2D& opt) {
+                           const InitOptions2D& opt, const std::vector<std::complex<double>>& curvature) {
   if (opt.kind == InitKind::PolyVector) {
-    return polyvector_start_2d(nf, pairs, C).field;  // constraints already imposed
+    return polyvector_start_2d(nf, pairs, C, curvature).field;  // constraints already imposed
   }
   FrameField2D F;
   if (opt.kind == InitKind::Smooth) {
-    F = smooth_cross_field_2d(nf, pairs, C);
+    F = smooth_cross_field_2d(nf, pairs, C, curvature);
   } else {
     F.resize(nf);
     std::mt19937_64 rng(opt.seed);

@@ -12,6 +12,7 @@
 //    with the Smooth cross field where its roots degenerate (3D: polyvector_init_3d.h).
 // Fixed directions are then imposed exactly (apply_constraints_2d).
 #pragma once
+#include <complex>
 #include <cstdint>
 #include <vector>
 
@@ -28,13 +29,20 @@ struct InitOptions2D {
   std::uint64_t seed = 1;
 };
 
+// `curvature` (optional, mesh/curvature.h principal_cross_4): per-facet principal
+// crosses of a curved surface, offered to components without constraints as a second
+// candidate start beside the smoothest eigenvector field (the lower energy is kept).
 FrameField2D init_field_2d(int num_facets, const std::vector<FacetPair>& pairs,
-                           const Constraints2D& constraints, const InitOptions2D& opt);
+                           const Constraints2D& constraints, const InitOptions2D& opt,
+                           const std::vector<std::complex<double>>& curvature = {});
 
 // The Smooth start before the constraints are imposed: frames {a, a + pi/2} from the
 // smoothest z = e^{4ia} with z = dir^4 on constrained facets (their first fixed
-// direction); a component without constraints is pinned to the x axis at one facet.
-FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C);
+// direction); a component without constraints is pinned to the x axis at one facet on a
+// planar domain, and on a curved surface takes the smoother (after normalization) of the
+// connection Laplacian's smallest eigenvector and the curvature-aligned field.
+FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C,
+                                   const std::vector<std::complex<double>>& curvature = {});
 
 // Sets the fixed directions of every constrained facet; a facet with one fixed
 // direction keeps its other direction unless it would coincide with the fixed one

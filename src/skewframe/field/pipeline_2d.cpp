@@ -9,6 +9,7 @@
 #include "skewframe/core/errors.h"
 #include "skewframe/core/threads.h"
 #include "skewframe/mesh/components.h"
+#include "skewframe/mesh/curvature.h"
 
 namespace skewframe {
 
@@ -96,7 +97,8 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& options) {
 
   const auto pairs = facet_pairs_2d(R.mesh, R.topo, opt.weights);
   SmoothnessEnergy2D energy(pairs, R.mesh.num_facets(), opt.lambda, opt.fourier);
-  R.initial = init_field_2d(R.mesh.num_facets(), pairs, R.constraints, opt.init);
+  R.initial = init_field_2d(R.mesh.num_facets(), pairs, R.constraints, opt.init,
+                            R.mesh.is_surface() ? principal_cross_4(R.mesh) : std::vector<std::complex<double>>{});
   R.initial_bands = energy.bands(pack_field_2d(R.initial));
   R.timings_s["init"] = sw.lap();
 

@@ -38,7 +38,8 @@ constexpr double kMinFrameAngleDeg = 10.0;
 
 }  // namespace
 
-PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C) {
+PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pairs, const Constraints2D& C,
+                                      const std::vector<std::complex<double>>& curvature) {
   SKEWFRAME_CHECK(static_cast<int>(C.facets.size()) == nf);
 
   // Components, and which of them need a pinned facet: those where a constant shift
@@ -201,7 +202,7 @@ PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pair
 
   for (int t = 0; t < nf; ++t) R.fallback_facets += fallback[t];
   if (R.fallback_facets > 0) {
-    const FrameField2D cross = smooth_cross_field_2d(nf, pairs, C);
+    const FrameField2D cross = smooth_cross_field_2d(nf, pairs, C, curvature);
     for (int t = 0; t < nf; ++t) {
       if (!fallback[t]) continue;
       R.field.ub[t] = cross.ub[t];

@@ -32,6 +32,7 @@
 // fell back to the cross field. Deterministic. Throws NumericalError when the
 // factorization fails or the solve is not finite.
 #pragma once
+#include <complex>
 #include <vector>
 
 #include "skewframe/field/constraints_2d.h"
@@ -45,7 +46,10 @@ struct PolyVectorStart2D {
   int fallback_facets = 0;  // facets holding the cross field's frame instead
 };
 
+// `curvature`: passed on to the cross field of components without constraints
+// (smooth_cross_field_2d).
 PolyVectorStart2D polyvector_start_2d(int num_facets, const std::vector<FacetPair>& pairs,
-                                      const Constraints2D& constraints);
+                                      const Constraints2D& constraints,
+                                      const std::vector<std::complex<double>>& curvature = {});
 
 }  // namespace skewframe
