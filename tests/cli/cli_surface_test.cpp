@@ -157,52 +157,56 @@ TEST(CliSurface, StlSurfaceFieldAndQuads) {
 TEST(CliSurface, CadPartSurfaceQuadMesh) {
   TempDir dir;
   const std::string geo = write_temp_file(dir, "part.geo", kPartGeo);
-  const std::string out = dir.file("quad");
-  // H 0.12: since the hole's seam is no feature curve (SeamOfACadSphereIsNoFeature), the
-  // map collapses on the hole's wall at H 0.15 and 0.2 (known open, docs/quad-meshing.md).
-  const CliRun r = run_cli(SKEWFRAME_CLI, "quad " + geo + " --surface --edge-length 0.12 -o " + out + " -q --threads 1", dir);
-  ASSERT_EQ(r.code, 0) << r.err;
-  const nlohmann::json j = report_of(out);
-  const nlohmann::json& q = j["quad"];
-  EXPECT_EQ(q["surface"], true);
-  EXPECT_EQ(j["parameters"]["surface"], true);
-  EXPECT_EQ(q["extraction"]["non_quad_faces"], 0);
-  EXPECT_EQ(q["scaled_jacobian"]["inverted"], 0);
-  EXPECT_GT(q["scaled_jacobian"]["min"].get<double>(), 0.05);
-  EXPECT_EQ(q["boundary_vertices"], 0);  // a closed surface
-  EXPECT_NEAR(q["area"].get<double>(), q["domain_area"].get<double>(), 0.01 * q["domain_area"].get<double>());
-  EXPECT_EQ(q["sharp_corners"]["kept"], q["sharp_corners"]["count"]);
-  // Poincare-Hopf on the quad mesh: sum over vertices of (4 - valence) = 4 chi = 0 here,
-  // and every irregular vertex is the field's: the box corners (valence 3) and the
-  // field's singularities (one each, -1/4: valence 5).
-  const int sing = j["singularity_summary"]["count"];
-  const int v3 = q["irregular_vertices"]["interior_by_valence"].value("3", 0);
-  const int v5 = q["irregular_vertices"]["interior_by_valence"].value("5", 0);
-  EXPECT_EQ(v3, 8);
-  EXPECT_EQ(v5, sing);
-  EXPECT_EQ(q["irregular_vertices"]["interior"].get<int>(), v3 + v5);
-  for (const char* f : {"quad.obj", "quad.msh", "quad.vtu", "quad.png", "report.json", "field.txt", "mesh.msh"})
-    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
-  // quad.obj: a closed, consistently oriented quad mesh (every edge in two quads, once in
-  // each direction) whose quads face outward (the block's centre is inside; no quad of
-  // the hole's wall faces away from the hole's axis).
-  std::vector<Vec3> v;
-  std::vector<std::array<int, 4>> quads;
-  read_quad_obj(out + "/quad.obj", v, quads);
-  ASSERT_EQ(static_cast<int>(quads.size()), q["quads"].get<int>());
-  std::set<std::pair<int, int>> directed;
-  int outward = 0;
-  for (const auto& f : quads) {
-    for (int i = 0; i < 4; ++i) EXPECT_TRUE(directed.insert({f[i], f[(i + 1) % 4]}).second);
-    const Vec3 c = 0.25 * (v[f[0]] + v[f[1]] + v[f[2]] + v[f[3]]);
-    const Vec3 n = (v[f[2]] - v[f[0]]).cross(v[f[3]] - v[f[1]]);
-    const Vec3 axis_off(c.x() - 1, c.y() - 0.5, 0);
-    const bool on_wall = std::abs(axis_off.norm() - 0.25) < 0.02 && c.z() > 0.01 && c.z() < 0.59;
-    outward += on_wall ? n.dot(axis_off) < 0 : n.dot(c - Vec3(1, 0.5, 0.3)) > 0;
+  // Several quad sizes: the field's singularities next to the hole's rims (feature
+  // curves) are moved off them before rounding, as next to a boundary; without that the
+  // map collapsed on the hole's wall at H 0.15 and 0.2 (exit 4).
+  for (const char* H : {"0.2", "0.15", "0.12"}) {
+    SCOPED_TRACE(std::string("H ") + H);
+    const std::string out = dir.file(std::string("quad") + H);
+    const CliRun r = run_cli(SKEWFRAME_CLI, "quad " + geo + " --surface --edge-length " + H + " -o " + out + " -q --threads 1", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = report_of(out);
+    const nlohmann::json& q = j["quad"];
+    EXPECT_EQ(q["surface"], true);
+    EXPECT_EQ(j["parameters"]["surface"], true);
+    EXPECT_EQ(q["extraction"]["non_quad_faces"], 0);
+    EXPECT_EQ(q["scaled_jacobian"]["inverted"], 0);
+    EXPECT_GT(q["scaled_jacobian"]["min"].get<double>(), 0.05);
+    EXPECT_EQ(q["boundary_vertices"], 0);  // a closed surface
+    EXPECT_NEAR(q["area"].get<double>(), q["domain_area"].get<double>(), 0.01 * q["domain_area"].get<double>());
+    EXPECT_EQ(q["sharp_corners"]["kept"], q["sharp_corners"]["count"]);
+    // Poincare-Hopf on the quad mesh: sum over vertices of (4 - valence) = 4 chi = 0 here,
+    // and every irregular vertex is the field's: the box corners (valence 3) and the
+    // field's singularities (one each, -1/4: valence 5).
+    const int sing = j["singularity_summary"]["count"];
+    const int v3 = q["irregular_vertices"]["interior_by_valence"].value("3", 0);
+    const int v5 = q["irregular_vertices"]["interior_by_valence"].value("5", 0);
+    EXPECT_EQ(v3, 8);
+    EXPECT_EQ(v5, sing);
+    EXPECT_EQ(q["irregular_vertices"]["interior"].get<int>(), v3 + v5);
+    for (const char* f : {"quad.obj", "quad.msh", "quad.vtu", "quad.png", "report.json", "field.txt", "mesh.msh"})
+      EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
+    // quad.obj: a closed, consistently oriented quad mesh (every edge in two quads, once in
+    // each direction) whose quads face outward (the block's centre is inside; no quad of
+    // the hole's wall faces away from the hole's axis).
+    std::vector<Vec3> v;
+    std::vector<std::array<int, 4>> quads;
+    read_quad_obj(out + "/quad.obj", v, quads);
+    ASSERT_EQ(static_cast<int>(quads.size()), q["quads"].get<int>());
+    std::set<std::pair<int, int>> directed;
+    int outward = 0;
+    for (const auto& f : quads) {
+      for (int i = 0; i < 4; ++i) EXPECT_TRUE(directed.insert({f[i], f[(i + 1) % 4]}).second);
+      const Vec3 c = 0.25 * (v[f[0]] + v[f[1]] + v[f[2]] + v[f[3]]);
+      const Vec3 n = (v[f[2]] - v[f[0]]).cross(v[f[3]] - v[f[1]]);
+      const Vec3 axis_off(c.x() - 1, c.y() - 0.5, 0);
+      const bool on_wall = std::abs(axis_off.norm() - 0.25) < 0.02 && c.z() > 0.01 && c.z() < 0.59;
+      outward += on_wall ? n.dot(axis_off) < 0 : n.dot(c - Vec3(1, 0.5, 0.3)) > 0;
+    }
+    for (const auto& [a, b] : directed) EXPECT_TRUE(directed.count({b, a})) << a << " " << b;
+    EXPECT_EQ(outward, static_cast<int>(quads.size()));
+    const std::string png = read_bytes(out + "/quad.png");
+    ASSERT_GT(png.size(), 1000u);
+    EXPECT_EQ(png.substr(1, 3), "PNG");
   }
-  for (const auto& [a, b] : directed) EXPECT_TRUE(directed.count({b, a})) << a << " " << b;
-  EXPECT_EQ(outward, static_cast<int>(quads.size()));
-  const std::string png = read_bytes(out + "/quad.png");
-  ASSERT_GT(png.size(), 1000u);
-  EXPECT_EQ(png.substr(1, 3), "PNG");
 }

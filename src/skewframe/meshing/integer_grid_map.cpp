@@ -138,10 +138,19 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   //  - A pair of opposite singular vertices (holonomies adding to 0 mod 4, a +1/4 and a
   //    -1/4) closer than `singularity_merge_distance` H is merged: one moved onto the
   //    other, both vanish (a dipole smaller than a quad has no quad mesh).
-  //  - A singular vertex within `singularity_boundary_distance` H of the boundary is
-  //    moved to the nearest interior vertex at least that far from the boundary and from
-  //    every other singular vertex (within 3 H; else it stays).
+  //  - A singular vertex within `singularity_boundary_distance` H of the boundary or of
+  //    a feature curve (and not on one) is moved to the nearest vertex off both at least
+  //    that far from them and from every other singular vertex (within 3 H; else it
+  //    stays).
   auto P3 = [&](int v) { return mesh.point3d(v); };
+  // Where the map's iso-lines are held: the boundary and, on a surface, its feature
+  // curves (their edges are integer iso-lines on both sides, so a cone next to one folds
+  // the map as next to the boundary). Paths never run through them.
+  std::vector<int> barrier_edges(topo.boundary_edges.begin(), topo.boundary_edges.end());
+  barrier_edges.insert(barrier_edges.end(), opt.feature_edges.begin(), opt.feature_edges.end());
+  std::vector<char> barrier_vertex(nv, 0);
+  for (int v = 0; v < nv; ++v) barrier_vertex[v] = topo.boundary_vertex[v];
+  for (int e : opt.feature_edges) for (int p : topo.edges[e]) barrier_vertex[p] = 1;
   std::vector<std::vector<std::pair<int, int>>> nbr(nv);  // (vertex, edge)
   for (int e : topo.pairs) {
     nbr[topo.edges[e][0]].push_back({topo.edges[e][1], e});
@@ -165,7 +174,7 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
       if (v != p && accept(v)) { target = v; break; }
       if (v != p && singular[v]) continue;  // never through another singularity
       for (const auto& [w, e] : nbr[v]) {
-        if (topo.boundary_vertex[w]) continue;
+        if (barrier_vertex[w]) continue;
         const double nd = d + (P3(w) - P3(v)).norm();
         if (nd < dist[w]) { dist[w] = nd; via[w] = e; pq.push({nd, w}); }
       }
@@ -213,20 +222,21 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
       ++G.merged_singularity_pairs;
     }
   }
-  if (opt.singularity_boundary_distance > 0 && !topo.boundary_edges.empty() &&
+  if (opt.singularity_boundary_distance > 0 && !barrier_edges.empty() &&
       std::count(singular.begin(), singular.end(), 1) > 0) {
     const double dmin = opt.singularity_boundary_distance * H;
     std::vector<double> bdist(nv, 1e300);
     for (int v = 0; v < nv; ++v) {
       const Vec3 x = P3(v);
-      for (int e : topo.boundary_edges) {
+      for (int e : barrier_edges) {
         const Vec3 a = P3(topo.edges[e][0]), d = P3(topo.edges[e][1]) - a;
         const double s = std::clamp((x - a).dot(d) / std::max(d.squaredNorm(), 1e-300), 0.0, 1.0);
         bdist[v] = std::min(bdist[v], (a + s * d - x).norm());
       }
     }
     for (int p = 0; p < nv; ++p) {
-      if (!singular[p] || bdist[p] >= dmin) continue;
+      // Cones on a feature curve (a cube's corners) stay where the geometry puts them.
+      if (!singular[p] || barrier_vertex[p] || bdist[p] >= dmin) continue;
       auto far_from_singular = [&](int q) {
         for (int r = 0; r < nv; ++r)
           if (singular[r] && r != p && (P3(r) - P3(q)).norm() < dmin) return false;

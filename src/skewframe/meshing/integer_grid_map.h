@@ -26,7 +26,8 @@
 //    both sides), integer translations, singular vertices
 //    (interior ones by holonomy, boundary ones by the field's boundary term,
 //    analysis/singularities_2d.h) and sharp corners integer in both coordinates;
-//  - singular vertices nearer the boundary than about a quad are moved inward first, and
+//  - singular vertices nearer the boundary (or a surface's feature curve) than about a
+//    quad are moved away from it first, and
 //    opposite ones nearer each other than half a quad merged, by changing the rotations
 //    k along a path (the period jumps of MIQ Sec. 4.2): rounded where they are, they fold
 //    the map between them and the boundary or each other;
@@ -52,7 +53,8 @@ struct GridMapOptions2D {
   double edge_length = 0;           // H > 0: the quad edge length (parametric unit)
   std::vector<int> corner_vertices; // sharp corners: integer in both coordinates
   std::vector<int> feature_edges;   // interior feature edges (surfaces): on integer iso-lines
-  // Interior singular vertices nearer the boundary than this (x H) are moved inward
+  // Interior singular vertices nearer the boundary or a feature curve than this (x H),
+  // and not on one, are moved away
   // before rounding (GridMap2D::moved_singularities); 0: never.
   // One quad edge: measured on the demo plate (H 0.435, its six -1/4 singularities 0.12
   // to 0.36 from the hole and the chamfer) 6 valence-5 vertices and no other irregular

@@ -3,6 +3,7 @@
 
 #include <chrono>
 #include <string>
+#include <tuple>
 
 #include "skewframe/core/errors.h"
 #include "skewframe/meshing/smooth_quads.h"
@@ -65,19 +66,37 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
   // Rounding is discrete: where the requested size leaves a degenerate element (typically
   // a strip collapsed at an acute reflex tip) a slightly different size usually does not.
   static constexpr double kFactors[] = {1.0, 0.95, 1.05, 0.9, 1.1, 0.85, 1.15};
+  // A size whose constrained solve breaks down (a singular penalty system: the rounded
+  // constraints of that size conflict) is a failed attempt like a folded one; only when
+  // every size fails so is the first such error raised.
   QuadResult2D best;
+  bool have = false;
+  std::string first_error;
   std::map<std::string, double> total;
   int tries = 0;
   for (double f : kFactors) {
     if (tries >= std::max(1, opt.attempts)) break;
-    QuadResult2D r = attempt(mesh, topo, field, corners, opt, f * H);
     ++tries;
+    QuadResult2D r;
+    try {
+      r = attempt(mesh, topo, field, corners, opt, f * H);
+    } catch (const NumericalError& e) {
+      if (first_error.empty()) first_error = e.what();
+      continue;
+    }
     for (const auto& [k, v] : r.timings_s) total[k] += v;
-    const bool better = tries == 1 || (quad_mesh_is_valid(r, 0) && !quad_mesh_is_valid(best, 0)) ||
-                        (quad_mesh_is_valid(r, 0) == quad_mesh_is_valid(best, 0) && r.quality.sj_min > best.quality.sj_min);
-    if (better) best = std::move(r);
-    if (quad_mesh_is_valid(best, opt.min_scaled_jacobian)) break;
+    // Valid first; among valid meshes, one whose map has no folded triangle (each fold
+    // the extraction repairs leaves a spurious valence 3 / 5 pair: parity_fixes), then
+    // the fewest folds; then the larger smallest scaled Jacobian. The sizes are tried
+    // until a valid mesh without folds is found.
+    auto rank = [](const QuadResult2D& q) {
+      return std::make_tuple(quad_mesh_is_valid(q, 0), -q.map.flipped_triangles, q.quality.sj_min);
+    };
+    if (!have || rank(r) > rank(best)) best = std::move(r);
+    have = true;
+    if (quad_mesh_is_valid(best, opt.min_scaled_jacobian) && best.map.flipped_triangles == 0) break;
   }
+  if (!have) throw NumericalError(first_error);
   best.requested_edge_length = H;
   best.attempts = tries;
   best.timings_s = total;
