@@ -108,7 +108,7 @@ int main(int argc, char** argv) {
       "  skewframe batch models/ -o results --jobs 2 --timeout 300 --lambda 1\n"
       "  skewframe batch plates/ -o quads --command quad");
   cli::QuadArgs quad_args;
-  auto* quad = app.add_subcommand("quad", "Compute the 2D field (or read it, --field) and an all-quad mesh aligned with it; write quad.obj, quad.msh, quad.vtu, quad.png and report.json (planar 2D domains only)");
+  auto* quad = app.add_subcommand("quad", "Compute the 2D field (or read it, --field) and an all-quad mesh aligned with it; write quad.obj, quad.msh, quad.vtu, quad.png and report.json (planar domains and curved surfaces; a volume model with --surface)");
   cli::add_quad_options(quad, quad_args);
   quad->footer(
       "Examples:\n"

@@ -118,6 +118,29 @@ TEST(CliSurface, SeamOfACadSphereIsNoFeature) {
   EXPECT_NEAR(j["index_sum"].get<double>(), 2.0, 1e-9);  // Poincare-Hopf, no corner terms
 }
 
+TEST(CliSurface, SurfaceOfAModelWithVolumesIsTheVolumesBoundary) {
+  // A surface that bounds no volume (here a square lying on the box's bottom face, as
+  // the unsewn face copies and construction surfaces of some STEP files) is not part of
+  // the part's surface: without removing it, its triangles duplicated the box's nodes.
+  TempDir dir;
+  const std::string geo = write_temp_file(
+      dir, "box.geo",
+      "SetFactory(\"OpenCASCADE\");\nBox(1) = {0, 0, 0, 1, 1, 1};\nRectangle(100) = {0, 0, 0, 1, 1};\n"
+      "Rectangle(101) = {3, 0, 0, 1, 1};\nMesh.MeshSizeMax = 0.25;\n");
+  const std::string out = dir.file("out");
+  const CliRun r = run_cli(SKEWFRAME_CLI, "field " + geo + " --surface -o " + out + " -q --threads 1", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = report_of(out);
+  EXPECT_EQ(j["euler_characteristic"], 2);
+  EXPECT_EQ(j["components"], 1);  // the far square is gone too
+  EXPECT_EQ(j["constraints"]["sharp_corners"], 8);
+  EXPECT_EQ(j["constraints"]["feature_edges"].get<int>() % 12, 0);  // the box's 12 edges, each split alike
+  // The same file in 3D still meshes the box.
+  const CliRun r3 = run_cli(SKEWFRAME_CLI, "field " + geo + " --max-iterations 2 -o " + dir.file("out3") + " -q --threads 1", dir);
+  ASSERT_EQ(r3.code, 0) << r3.err;
+  EXPECT_EQ(report_of(dir.file("out3"))["dim"], 3);
+}
+
 TEST(CliSurface, StlSurfaceFieldAndQuads) {
   TempDir dir;
   // The torus as ASCII STL.

@@ -24,6 +24,7 @@
 #include <map>
 #include <new>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <unordered_map>
 
@@ -1048,6 +1049,36 @@ std::pair<double, double> cad_measures(int dim) {
   return {measure, shortest};
 }
 
+// The surface of a model with volumes is the boundary of its volumes: surfaces,
+// curves and points that bound no volume (a STEP file's construction surfaces or a
+// second, unsewn copy of the faces, as in s09o_bridge of the HexMe set: 15 copies of
+// each corner) are removed before meshing, or their triangles would overlap the solid's.
+// A model without volumes keeps everything.
+void keep_only_volume_boundaries() {
+  gmsh::vectorpair volumes;
+  gmsh::model::getEntities(volumes, 3);
+  if (volumes.empty()) return;
+  std::set<std::pair<int, int>> keep(volumes.begin(), volumes.end());
+  gmsh::vectorpair level = volumes;
+  for (int d = 2; d >= 0 && !level.empty(); --d) {
+    gmsh::vectorpair below;
+    gmsh::model::getBoundary(level, below, false, false, false);
+    level.clear();
+    for (auto e : below) {
+      e.second = std::abs(e.second);
+      if (keep.insert(e).second) level.push_back(e);
+    }
+  }
+  gmsh::vectorpair all, stray;
+  gmsh::model::getEntities(all);
+  for (const auto& e : all)
+    if (!keep.count(e)) stray.push_back(e);
+  if (stray.empty()) return;
+  // Higher dimensions first: an entity is removed only once nothing uses it.
+  std::stable_sort(stray.begin(), stray.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  gmsh::model::removeEntities(stray, false);
+}
+
 // The elements of the mesh's own dimension (a model without volumes meshed at dim 3
 // yields triangles only): their count and that dimension.
 std::pair<long, int> element_count(const RawMesh& m) {
@@ -1079,6 +1110,7 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
   });
   RawMesh mesh;
   run_gmsh(session, path, "mesh", [&] {
+    if (opt.dim == 2) keep_only_volume_boundaries();
     const ScopedOptions sizes;
     double size = opt.size;
     const double relative = opt.size_relative;
