@@ -190,6 +190,22 @@ TEST(SurfaceField, GmshTorusHasNoSingularityAtEverySize) {
   }
 }
 
+// A box fused onto a cylinder with one face tangent to it: on the box's end faces the
+// cylinder's circle meets the tangent face's edge at a cusp. The two curves' lines
+// there are a few degrees apart, so holding both made degenerate frames (2, down to
+// 2.8 deg); the cusp sector holds their mean line and the other is counted as dropped.
+TEST(SurfaceField, CuspBetweenTangentFeatureCurvesLeavesNoDegenerateFrame) {
+  const char* geo =
+      "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 2, 0, 0, 1};\nBox(2) = {0.5, 0, 0, 1, 1, 2};\n"
+      "BooleanUnion{ Volume{1}; Delete; }{ Volume{2}; Delete; }\nMesh.MeshSizeMax = 0.12;\n";
+  const FieldResult2D F = compute_field_2d(build_tri_mesh(mesh_geo_source(geo, ReadOptions{0, 2, 0}, "cusp.geo")), {});
+  EXPECT_EQ(F.stats.degenerate, 0) << "smallest frame angle " << F.stats.min_angle_deg;
+  EXPECT_GT(F.stats.min_angle_deg, 10.0);
+  ASSERT_GT(F.constraints.dropped.count(), 0);
+  EXPECT_EQ(F.constraints.dropped.by_reason.count("a cusp sector narrower than 10 deg"), 1u);
+  expect_poincare_hopf(F);
+}
+
 TEST(SurfaceField, BentParallelogramGetsTheConstantSkewedField) {
   const TriMesh2D mesh = build_tri_mesh(bent_parallelogram(16, 12, 1.0));
   ASSERT_TRUE(mesh.is_surface());

@@ -182,6 +182,10 @@ std::vector<int> detect_corners_2d(const TriMesh2D& mesh, const TriTopology& top
   return corners;
 }
 
+// Corner sectors of a surface narrower than this hold one direction (a frame of two
+// lines closer than this is degenerate: analysis/frame_stats_2d.h).
+constexpr double kCuspSectorDeg = 10.0;
+
 Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& topo,
                                       const ConstraintOptions2D& opt) {
   Constraints2D C;
@@ -329,6 +333,12 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
             // A curve running on almost straight through the vertex (another curve, a
             // seam say, ends on it): one direction, its mean tangent.
             fc.dir[0] = (d2 - d1).normalized();
+          } else if (line_gap(d1, d2) < deg2rad(kCuspSectorDeg)) {
+            // A cusp: two curves leaving the vertex almost tangent to each other (a
+            // fillet's edge meeting a straight one). Both lines would make a degenerate
+            // frame, which no quad can follow: the mean line is held, the other dropped.
+            fc.dir[0] = (d1.dot(d2) >= 0 ? Vec2(d1 + d2) : Vec2(d1 - d2)).normalized();
+            C.dropped.add(s, "a cusp sector narrower than 10 deg");
           } else {
             fc.dir[0] = d1;
             if (line_gap(d1, d2) >= deg2rad(1.0)) fc.dir[fc.count++] = d2;
