@@ -345,6 +345,24 @@ TEST(Constraints3D, AcuteWedgesKeepBothFaceNormals) {
   }
 }
 
+// Below 10 deg the wedge's two normals would make a degenerate frame (a pair under
+// 10 deg): the tets at the acute edge hold one of them and count the other as dropped,
+// with its reason, and no tet holds two lines closer than 9.5 deg.
+TEST(Constraints3D, WedgesThinnerThanAFrameHoldOneNormalAndCountTheOther) {
+  for (double wedge : {5.0, 8.0}) {
+    const Solid s = make(test::extruded_rhombus(wedge, 0.12, 0.5));
+    const std::string what = "wedge " + std::to_string(wedge);
+    EXPECT_GT(s.C.dropped.count(), 0) << what;
+    EXPECT_EQ(s.C.dropped.by_reason.count("within 9.5 deg of a fixed line (a wedge or slab thinner than that)"), 1u)
+        << what;
+    for (std::size_t k = 0; k < s.C.facets.size(); ++k) {
+      const auto& c = s.C.facets[k];
+      for (int a = 0; a < c.count; ++a)
+        for (int b = a + 1; b < c.count; ++b) EXPECT_GE(gap_deg(c.dir[a], c.dir[b]), 9.5) << what << " tet " << k;
+    }
+  }
+}
+
 // A tet touching two sharp corners takes the normals of both when they fit, and counts
 // the ones that do not (a frame has three directions) instead of dropping them.
 TEST(Constraints3D, TetsAtTwoCornersKeepBothOrCountTheDropped) {

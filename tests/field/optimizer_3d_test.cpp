@@ -16,6 +16,7 @@
 #include <string>
 
 #include "skewframe/field/pipeline_3d.h"
+#include "skewframe/io/read_mesh.h"
 #include "support/tet_domains.h"
 
 using namespace skewframe;
@@ -117,4 +118,40 @@ TEST(Optimizer3D, BallHasNoDegenerateFrameNorInvalidSingularEdge) {
   GTEST_SKIP() << "known open: 2 'other' singular edges on the ball at h = 0.2";
   const std::string what = "ball r 1";
   expect_valid_round_field(run(test::ball(1.0, 0.2), what), what);
+}
+
+// A wedge whose apex angle turns from 80 to 150 deg along its length (the transition
+// prism of the HexMe set), coarse (its file's own size: about 140 tets). The MBO steps
+// leave free directions within a few degrees of a fixed one on some tets; the repair
+// descent at the end of the final stage (MboOptions::repair_degenerate, the 3D default)
+// leaves none, at an energy within 2% of the unrepaired one. The test first checks that
+// without the repair there are degenerate frames to repair.
+TEST(Optimizer3D, TransitionPrismEndsWithoutDegenerateFrames) {
+  const char* geo = R"(SetFactory("OpenCASCADE");
+L = 5.; h = 1.; t1 = 80.; t2 = 150.;
+Point(1) = {0, 0, 0}; Point(2) = {0, 0, L};
+Point(3) = {h, h * Tan(t1 / 2 * Pi / 180), 0}; Point(4) = {h, -h * Tan(t1 / 2 * Pi / 180), 0};
+Point(5) = {h, h * Tan(t2 / 2 * Pi / 180), L}; Point(6) = {h, -h * Tan(t2 / 2 * Pi / 180), L};
+Line(1) = {1, 2}; Line(2) = {3, 4}; Line(3) = {1, 3}; Line(4) = {1, 4};
+Line(5) = {5, 6}; Line(6) = {2, 5}; Line(7) = {2, 6}; Line(8) = {3, 5}; Line(9) = {4, 6};
+Curve Loop(1) = {7, -9, -4, 1}; Surface(1) = {1};
+Curve Loop(3) = {6, -8, -3, 1}; Surface(2) = {3};
+Curve Loop(5) = {3, 2, -4}; Surface(3) = {5};
+Curve Loop(7) = {8, 5, -9, -2}; Surface(4) = {7};
+Curve Loop(9) = {6, 5, -7}; Surface(5) = {9};
+Surface Loop(1) = {5, 2, 4, 1, 3}; Volume(1) = {1};
+)";
+  const RawMesh raw = mesh_geo_source(geo, ReadOptions{0, 3, 0}, "transition_prism.geo");
+  FieldOptions3D plain = defaults();
+  plain.mbo.repair_degenerate = false;
+  const FieldResult3D P = run(raw, "transition prism, no repair", plain);
+  ASSERT_GT(P.stats.degenerate, 0) << "nothing to repair: the test checks nothing";
+  EXPECT_FALSE(P.mbo.repaired_run);
+  const FieldResult3D R = run(raw, "transition prism");
+  EXPECT_TRUE(R.mbo.repaired_run);
+  EXPECT_EQ(R.stats.degenerate, 0) << "smallest frame angle " << R.stats.min_angle_deg;
+  EXPECT_GT(R.stats.min_angle_deg, 10.0);
+  EXPECT_EQ(R.singular.other, 0);
+  EXPECT_LT(R.stats.max_residual, 1e-12);
+  EXPECT_LE(R.mbo.final_energy, 1.02 * P.mbo.final_energy);
 }

@@ -13,7 +13,9 @@
 // order), the two face normals of each sharp edge it contains, its own boundary normals
 // (merged as vectors when closer than the feature angle, area-weighted). A candidate
 // within the feature angle (at least 1 deg) of an accepted direction, as vectors, or on
-// its line within 1 deg, is absorbed; at most three are kept, and a third that is
+// its line within 1 deg, is absorbed; one on its line within 9.5 deg (the faces of a
+// wedge or slab too thin for a non-degenerate frame) is dropped; at most three are kept,
+// and a third that is
 // nearly coplanar with the first two (|det| < sin 5 deg) is dropped: boundary data
 // never make a tet's constraints linearly dependent. Every candidate that is neither
 // absorbed nor kept is counted in Constraints3D::dropped. Tets taking corner or sharp-edge
@@ -32,6 +34,10 @@
 #include "skewframe/field/frame_field_3d.h"
 
 namespace skewframe {
+
+namespace {
+constexpr double kThinWedgeDeg = 9.5;
+}  // namespace
 
 int Constraints3D::fixed_directions() const {
   int n = 0;
@@ -102,6 +108,11 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
   const double merge_angle = std::max(fa - 1e-9, deg2rad(1.0));
   const double min_det = std::sin(deg2rad(5.0));
   const double same_line = deg2rad(1.0);
+  // Two fixed directions closer than this as lines would make a degenerate frame (a pair
+  // under 10 deg, analysis/frame_stats_3d.h): the faces of a wedge or slab thinner than
+  // that. The first is kept and the other dropped. Just under 10 deg, so that a 10 deg
+  // wedge keeps both of its normals.
+  const double thin_line = deg2rad(kThinWedgeDeg);
   const int nb = static_cast<int>(topo.boundary_faces.size());
 
   std::vector<double> area(nb);
@@ -263,6 +274,9 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
       for (int i = 0; i < fc.count && !absorbed; ++i)
         absorbed = vec_angle(fc.dir[i], c.dir) < merge_angle || line_angle_3d(fc.dir[i], c.dir) < same_line;
       if (absorbed) continue;
+      bool thin = false;
+      for (int i = 0; i < fc.count && !thin; ++i) thin = line_angle_3d(fc.dir[i], c.dir) < thin_line;
+      if (thin) { C.dropped.add(k, "within 9.5 deg of a fixed line (a wedge or slab thinner than that)"); continue; }
       if (fc.count == 3) { C.dropped.add(k, "more than three distinct normals"); continue; }
       if (fc.count == 2 && abs_det(fc.dir[0], fc.dir[1], c.dir) < min_det) {
         C.dropped.add(k, "coplanar with two fixed directions");

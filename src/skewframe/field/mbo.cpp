@@ -257,11 +257,25 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     if (checkpoint(it, X)) break;
     if (stalled(hist, manifold ? opt.settle_tolerance : opt.tolerance)) { R.stop_reason = "stalled"; break; }
   }
-  if (manifold && R.stop_reason != "zero energy" && R.stop_reason != "interrupted" && R.stop_reason != "abandoned" &&
-      it < opt.max_iterations) {
+  // Two-phase solvers with repair_degenerate: MBO steps renormalize each direction on
+  // its own, so a free direction can end within a few degrees of another; the same
+  // descent then repairs those frames first and holds every frame it would make
+  // degenerate (descend.h), for at most repair_iterations iterations.
+  bool repair = false;
+  if (!manifold && opt.repair_degenerate && P.degenerate && R.stop_reason != "zero energy" &&
+      R.stop_reason != "interrupted" && R.stop_reason != "abandoned" && it < opt.max_iterations) {
+    const int facet_size = P.dim * P.dim, nfacets = static_cast<int>(X.size()) / facet_size;
+    for (int f = 0; f < nfacets && !repair; ++f) repair = P.degenerate(X.data() + f * facet_size);
+  }
+  if ((manifold || repair) && R.stop_reason != "zero energy" && R.stop_reason != "interrupted" &&
+      R.stop_reason != "abandoned" && it < opt.max_iterations) {
     // Phase 2: the Riemannian L-BFGS on the true E_s (descend.h), to a stationary point.
     DescendOptions d = opt.descend;
     d.max_iterations = std::min(d.max_iterations, opt.max_iterations - it);
+    if (repair) {
+      d.max_iterations = std::min(d.max_iterations, opt.repair_iterations);
+      R.repaired_run = true;
+    }
     d.should_stop = opt.should_stop;
     stage("descend");
     const double t_explore = elapsed();
@@ -282,6 +296,8 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     R.held_facets = D.held_facets;
     R.repaired_facets = D.repaired_facets;
     R.stop_reason = D.stop_reason;
+    // The repair's own cap, not the run's: frames valid, not yet stationary.
+    if (repair && D.stop_reason == "iteration cap" && it0 + D.iterations < opt.max_iterations) R.stop_reason = "repair cap";
     R.X = std::move(D.X);
     R.final_energy = D.final_energy;
     R.gradient_norm = D.gradient_norm;  // over the facets not held (the stationarity measure)

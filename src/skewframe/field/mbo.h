@@ -81,6 +81,12 @@ struct MboOptions {
   // "abandoned" (the 3D continuation stage, field/pipeline_3d.cpp).
   int checkpoint_iteration = 0;
   std::function<bool(const Eigen::VectorXd& X)> abandon;
+  // Two-phase solvers: when the result has a degenerate frame (MboProblem::degenerate),
+  // run the Riemannian L-BFGS of `descend` from it (it repairs such frames first and never
+  // makes one, descend.h), for at most repair_iterations iterations; its iterations are
+  // descend iterations and its stop reason the run's (MboResult::repaired_run).
+  bool repair_degenerate = false;
+  int repair_iterations = 300;
 };
 
 struct MboIteration {
@@ -127,6 +133,7 @@ struct MboResult {
   int evaluations = 0;      // energy evaluations of the Riemannian descent
   int factorizations = 0;   // sparse factorizations of the Gauss-Newton descent
   int cg_iterations = 0;    // preconditioned CG iterations of the Gauss-Newton descent
+  bool repaired_run = false;  // a two-phase run ended with the repair descent (repair_degenerate)
   int held_facets = 0;      // facets the descent held at the edge of degeneracy
   int repaired_facets = 0;  // degenerate frames the descent found and made orthogonal
   // The Riemannian gradient norm of E_s (over the free directions, at unit vectors) at
@@ -135,7 +142,8 @@ struct MboResult {
   // "converged" (the projected-gradient test held), "zero energy", "stalled" (relative
   // decrease below the tolerance: not a stationarity check), "iteration cap",
   // "no descent", "line search failed", "fully constrained", "abandoned" (see
-  // MboOptions::abandon).
+  // MboOptions::abandon), "repair cap" (the repair descent ran its repair_iterations: no
+  // degenerate frame left, not yet stationary).
   std::string stop_reason;
   int iterations_run() const { return static_cast<int>(iterations.size()) + rejected_steps; }
 };

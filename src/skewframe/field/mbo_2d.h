@@ -22,6 +22,7 @@ struct MboResult2D {
   int evaluations = 0;
   int factorizations = 0, cg_iterations = 0;  // see MboResult
   int held_facets = 0, repaired_facets = 0;
+  bool repaired_run = false;  // ended with the repair descent (MboOptions::repair_degenerate)
   double initial_gradient_norm = 0, gradient_norm = 0;  // see MboResult
   std::string stop_reason;  // see MboResult
 };

@@ -80,6 +80,7 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     const int initial_faults = faults(X0);
     MboOptions stage = opt.mbo;
     stage.checkpoint_iteration = opt.continuation_check;
+    stage.repair_degenerate = false;  // its faults decide which final stage runs
     stage.abandon = [&](const Eigen::VectorXd& X) { return faults(X) > initial_faults; };
     S.continuation = optimize_mbo(X0, P, stage);
     at_target();
@@ -231,6 +232,7 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
       R.mbo.cg_iterations += s.final.cg_iterations;
       R.mbo.held_facets += s.final.held_facets;
       R.mbo.repaired_facets += s.final.repaired_facets;
+      R.mbo.repaired_run = R.mbo.repaired_run || s.final.repaired_run;
       g0 += s.final.initial_gradient_norm * s.final.initial_gradient_norm;
       g1 += s.final.gradient_norm * s.final.gradient_norm;
       R.continuation_accepted = R.continuation_accepted && s.continuation_accepted;

@@ -32,6 +32,10 @@ inline MboOptions default_mbo_options_3d() {
   // factorizations fill in (notched block, 4.3k tets: 12.9 s against 5.8 s, the same
   // energy).
   o.descend.method = DescendMethod::Lbfgs;
+  // Free directions the MBO steps leave within a few degrees of another (i01o_m1 of the
+  // HexMe set: 57 frames down to 0.7 deg) are repaired by a short descent at the end of
+  // each final stage (docs/design-3d.md).
+  o.repair_degenerate = true;
   return o;
 }
 
