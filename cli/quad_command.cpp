@@ -119,11 +119,17 @@ int run_quad(QuadArgs q) {
       std::snprintf(fit, sizeof fit, "%d quad vertices on open edges of the closed surface", qq.boundary_vertices);
     else
       std::snprintf(fit, sizeof fit, "boundary vertex %.3g off the boundary", qq.boundary_distance);
-    char msg[400];
+    // A mesh too coarse for its field (a singularity needs interior vertices around it)
+    // is the likelier cause than the size: say so.
+    const int nf = R.mesh.num_facets();
+    char hint[160] = "try another --edge-length";
+    if (nf < 1000)
+      std::snprintf(hint, sizeof hint, "the mesh has only %d triangles: mesh it finer (--size for .geo and CAD input)", nf);
+    char msg[480];
     std::snprintf(msg, sizeof msg,
                   "no valid quad mesh at edge length %.4g (best of %d sizes: %d faces not quads, smallest scaled Jacobian %.3g, "
-                  "%s): the parametrization collapses; try another --edge-length",
-                  Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, fit);
+                  "%s): the parametrization collapses; %s",
+                  Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, fit, hint);
     throw NumericalError(msg);
   }
   if (Q.attempts > 1) {

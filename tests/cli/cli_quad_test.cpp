@@ -137,3 +137,28 @@ TEST(CliQuad, BadUsageAndBadInputGiveOneLineErrorsAndNoOutput) {
     EXPECT_FALSE(fs::exists(out)) << c.args;
   }
 }
+
+// A model meshed far too coarsely for a quad mesh (a triangular prism's surface in 14
+// triangles: its triangular faces have no interior vertex for their +1/4 singularity)
+// fails with exit 4, one line that says the mesh is the problem, and no output; finer
+// (--size) it meshes.
+TEST(CliQuad, TooCoarseAMeshIsNamedInTheFailure) {
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "prism.geo", R"(SetFactory("OpenCASCADE");
+Point(1) = {-0.5, 0, 0, 1.0}; Point(2) = {0.5, 0, 0, 1.0}; Point(3) = {0, 0.8660254, 0, 1.0};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 1};
+Curve Loop(1) = {1, 2, 3}; Plane Surface(1) = {1};
+Extrude {0, 0, 0.5} { Surface{1}; }
+)");
+  const std::string out = dir.file("out");
+  const CliRun r = run_cli("quad " + geo + " --surface -o " + out + " -q --threads 1", dir);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_EQ(count_lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("the mesh has only "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("mesh it finer (--size"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(out));
+  const CliRun fine = run_cli("quad " + geo + " --surface --size 0.05 -o " + out + " -q --threads 1", dir);
+  ASSERT_EQ(fine.code, 0) << fine.err;
+  const auto j = nlohmann::json::parse(read_all(out + "/report.json"));
+  EXPECT_EQ(j["quad"]["irregular_vertices"]["interior_by_valence"].value("3", 0), 8);  // 6 corners, 2 face centres
+}
