@@ -146,12 +146,31 @@ Surface Loop(1) = {5, 2, 4, 1, 3}; Volume(1) = {1};
   plain.mbo.repair_degenerate = false;
   const FieldResult3D P = run(raw, "transition prism, no repair", plain);
   ASSERT_GT(P.stats.degenerate, 0) << "nothing to repair: the test checks nothing";
-  EXPECT_FALSE(P.mbo.repaired_run);
+  EXPECT_EQ(P.mbo.repair, "none");
   const FieldResult3D R = run(raw, "transition prism");
-  EXPECT_TRUE(R.mbo.repaired_run);
+  EXPECT_EQ(R.mbo.repair, "kept");
   EXPECT_EQ(R.stats.degenerate, 0) << "smallest frame angle " << R.stats.min_angle_deg;
   EXPECT_GT(R.stats.min_angle_deg, 10.0);
   EXPECT_EQ(R.singular.other, 0);
   EXPECT_LT(R.stats.max_residual, 1e-12);
   EXPECT_LE(R.mbo.final_energy, 1.02 * P.mbo.final_energy);
+}
+
+// A 10 deg sector of a cylinder (the acute line of the HexMe set): its frames rightly
+// skew to about 10 deg across the whole wedge, and some fall under the 10 deg of the
+// degenerate count. Repairing those orthogonalizes them and raises E several-fold, so the
+// repair is rejected: the result is the unrepaired one and the descent's iterations count
+// as rejected steps.
+TEST(Optimizer3D, RepairIsRejectedWhereTheModelAsksForNarrowFrames) {
+  const char* geo = "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 1, 0, 0, 1, 10 * Pi / 180};\n";
+  const RawMesh raw = mesh_geo_source(geo, ReadOptions{0.1, 3, 0}, "acute_line.geo");
+  FieldOptions3D plain = defaults();
+  plain.mbo.repair_degenerate = false;
+  const FieldResult3D P = run(raw, "10 deg sector, no repair", plain);
+  ASSERT_GT(P.stats.degenerate, 0) << "nothing to repair: the test checks nothing";
+  const FieldResult3D R = run(raw, "10 deg sector");
+  EXPECT_EQ(R.mbo.repair, "rejected");
+  EXPECT_EQ(R.mbo.final_energy, P.mbo.final_energy);
+  EXPECT_EQ(R.stats.degenerate, P.stats.degenerate);
+  EXPECT_GT(R.mbo.rejected_steps, P.mbo.rejected_steps);
 }

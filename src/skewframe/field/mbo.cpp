@@ -261,21 +261,28 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   // its own, so a free direction can end within a few degrees of another; the same
   // descent then repairs those frames first and holds every frame it would make
   // degenerate (descend.h), for at most repair_iterations iterations.
+  // The repaired field is kept only when it has fewer degenerate frames and an energy
+  // at most repair_energy_slack above the MBO result's: where the model asks for frames
+  // that narrow, orthogonalizing them is no repair (MboResult::repair).
+  auto count_degenerate = [&](const Eigen::VectorXd& Y) {
+    const int facet_size = P.dim * P.dim, nfacets = static_cast<int>(Y.size()) / facet_size;
+    int n = 0;
+    for (int f = 0; f < nfacets; ++f) n += P.degenerate(Y.data() + f * facet_size);
+    return n;
+  };
   bool repair = false;
+  int degenerate_before = 0;
   if (!manifold && opt.repair_degenerate && P.degenerate && R.stop_reason != "zero energy" &&
       R.stop_reason != "interrupted" && R.stop_reason != "abandoned" && it < opt.max_iterations) {
-    const int facet_size = P.dim * P.dim, nfacets = static_cast<int>(X.size()) / facet_size;
-    for (int f = 0; f < nfacets && !repair; ++f) repair = P.degenerate(X.data() + f * facet_size);
+    degenerate_before = count_degenerate(X);
+    repair = degenerate_before > 0;
   }
   if ((manifold || repair) && R.stop_reason != "zero energy" && R.stop_reason != "interrupted" &&
       R.stop_reason != "abandoned" && it < opt.max_iterations) {
     // Phase 2: the Riemannian L-BFGS on the true E_s (descend.h), to a stationary point.
     DescendOptions d = opt.descend;
     d.max_iterations = std::min(d.max_iterations, opt.max_iterations - it);
-    if (repair) {
-      d.max_iterations = std::min(d.max_iterations, opt.repair_iterations);
-      R.repaired_run = true;
-    }
+    if (repair) d.max_iterations = std::min(d.max_iterations, opt.repair_iterations);
     d.should_stop = opt.should_stop;
     stage("descend");
     const double t_explore = elapsed();
@@ -288,6 +295,14 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
       };
     }
     DescendResult D = descend(X, P, d, E_zero, R.initial_gradient_norm);
+    if (repair && !(count_degenerate(D.X) < degenerate_before && D.final_energy <= (1 + opt.repair_energy_slack) * E)) {
+      // Not kept: the MBO result stands; the descent's iterations ran and count as
+      // rejected steps.
+      R.repair = "rejected";
+      R.rejected_steps += D.iterations;
+      return finish(X, E);
+    }
+    if (repair) R.repair = "kept";
     for (int k = 0; k < D.iterations; ++k)
       R.iterations.push_back({it0 + k + 1, D.energies[k], 0.0, 0, true, t_explore + D.seconds[k], D.gradient_norms[k]});
     R.evaluations = D.evaluations;

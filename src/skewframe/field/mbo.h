@@ -84,9 +84,10 @@ struct MboOptions {
   // Two-phase solvers: when the result has a degenerate frame (MboProblem::degenerate),
   // run the Riemannian L-BFGS of `descend` from it (it repairs such frames first and never
   // makes one, descend.h), for at most repair_iterations iterations; its iterations are
-  // descend iterations and its stop reason the run's (MboResult::repaired_run).
+  // descend iterations and its stop reason the run's, when it is kept (MboResult::repair).
   bool repair_degenerate = false;
   int repair_iterations = 300;
+  double repair_energy_slack = 0.05;
 };
 
 struct MboIteration {
@@ -133,7 +134,11 @@ struct MboResult {
   int evaluations = 0;      // energy evaluations of the Riemannian descent
   int factorizations = 0;   // sparse factorizations of the Gauss-Newton descent
   int cg_iterations = 0;    // preconditioned CG iterations of the Gauss-Newton descent
-  bool repaired_run = false;  // a two-phase run ended with the repair descent (repair_degenerate)
+  // The repair descent of a two-phase run (MboOptions::repair_degenerate): "none" (not
+  // needed or not enabled), "kept", "rejected" (it did not lower the count of degenerate
+  // frames, or raised E by more than repair_energy_slack: the MBO result was kept and the
+  // descent's iterations count as rejected steps).
+  std::string repair = "none";
   int held_facets = 0;      // facets the descent held at the edge of degeneracy
   int repaired_facets = 0;  // degenerate frames the descent found and made orthogonal
   // The Riemannian gradient norm of E_s (over the free directions, at unit vectors) at

@@ -31,7 +31,7 @@ MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D&
   R.factorizations = r.factorizations;
   R.cg_iterations = r.cg_iterations;
   R.held_facets = r.held_facets;
-  R.repaired_run = r.repaired_run;
+  R.repair = r.repair;
   R.repaired_facets = r.repaired_facets;
   R.initial_gradient_norm = r.initial_gradient_norm;
   R.gradient_norm = r.gradient_norm;

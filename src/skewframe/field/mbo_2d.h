@@ -22,7 +22,7 @@ struct MboResult2D {
   int evaluations = 0;
   int factorizations = 0, cg_iterations = 0;  // see MboResult
   int held_facets = 0, repaired_facets = 0;
-  bool repaired_run = false;  // ended with the repair descent (MboOptions::repair_degenerate)
+  std::string repair = "none";  // the 3D repair descent (MboResult::repair); 2D: always "none"
   double initial_gradient_norm = 0, gradient_norm = 0;  // see MboResult
   std::string stop_reason;  // see MboResult
 };

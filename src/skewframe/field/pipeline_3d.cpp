@@ -232,7 +232,7 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
       R.mbo.cg_iterations += s.final.cg_iterations;
       R.mbo.held_facets += s.final.held_facets;
       R.mbo.repaired_facets += s.final.repaired_facets;
-      R.mbo.repaired_run = R.mbo.repaired_run || s.final.repaired_run;
+      if (s.final.repair != "none" && R.mbo.repair != "kept") R.mbo.repair = s.final.repair;  // "kept" if any component kept it
       g0 += s.final.initial_gradient_norm * s.final.initial_gradient_norm;
       g1 += s.final.gradient_norm * s.final.gradient_norm;
       R.continuation_accepted = R.continuation_accepted && s.continuation_accepted;

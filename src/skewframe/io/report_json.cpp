@@ -62,7 +62,7 @@ void add_run(nlohmann::json& j, const Mbo& mbo, const std::vector<ComponentSolve
   j["mbo"] = {{"iterations", mbo.iterations.size()}, {"iterations_run", run},
               {"rejected_steps", mbo.rejected_steps}, {"descent_evaluations", mbo.evaluations},
               {"descent_factorizations", mbo.factorizations}, {"descent_cg_iterations", mbo.cg_iterations},
-              {"repair_descent", mbo.repaired_run}, {"stop_reason", mbo.stop_reason}};
+              {"repair_descent", mbo.repair}, {"stop_reason", mbo.stop_reason}};
   j["stop_reason"] = mbo.stop_reason;
   // The Riemannian gradient norm of E_s over the free directions (at unit vectors).
   j["optimality"] = {{"projected_gradient_norm", mbo.gradient_norm},
