@@ -233,3 +233,30 @@ TEST(CliSurface, CadPartSurfaceQuadMesh) {
     EXPECT_EQ(png.substr(1, 3), "PNG");
   }
 }
+
+// gmsh's OpenCASCADE torus (unstructured, radii 2 and 0.7, moved off the axes) end to
+// end: no singularity and a quad mesh with no irregular vertex, at two quad sizes; at
+// H 0.25 the flat quads keep the area within 1% (at H 0.5 they lose about 3% of a tube
+// of radius 0.7 to their chords).
+TEST(CliSurface, GmshTorusQuadMeshIsARegularGrid) {
+  TempDir dir;
+  const std::string geo = write_temp_file(dir, "torus.geo",
+                                          "SetFactory(\"OpenCASCADE\");\nTorus(1) = {0.3, -0.2, 0.1, 2, 0.7};\n"
+                                          "Rotate {{1, 2, 3}, {0, 0, 0}, 0.7} { Volume{1}; }\nMesh.MeshSizeMax = 0.12;\n");
+  for (const char* H : {"0.25", "0.5"}) {
+    SCOPED_TRACE(std::string("H ") + H);
+    const std::string out = dir.file(std::string("quad") + H);
+    const CliRun r = run_cli(SKEWFRAME_CLI, "quad " + geo + " --surface --edge-length " + H + " -o " + out + " -q --threads 1", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json j = report_of(out);
+    EXPECT_EQ(j["euler_characteristic"], 0);
+    EXPECT_EQ(j["singularity_summary"]["count"], 0);
+    EXPECT_EQ(j["quad"]["irregular_vertices"]["interior"], 0);
+    EXPECT_EQ(j["quad"]["scaled_jacobian"]["inverted"], 0);
+    EXPECT_GT(j["quad"]["scaled_jacobian"]["min"].get<double>(), 0.9);
+    if (std::string(H) == "0.25") {
+      EXPECT_NEAR(j["quad"]["area"].get<double>(), j["quad"]["domain_area"].get<double>(),
+                  0.01 * j["quad"]["domain_area"].get<double>());
+    }
+  }
+}
