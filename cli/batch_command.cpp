@@ -337,7 +337,15 @@ int run_batch(const BatchArgs& a) {
     }
   };
 
+  // Once a signal has arrived, the abort path (another thread) stops the models and ends
+  // the process: this thread must neither count the stopped models as failed nor write a
+  // summary in the meantime.
+  auto park_if_interrupted = [] {
+    if (interrupt_exit_code() == 0) return;
+    for (;;) ::usleep(100000);
+  };
   while (finished < models.size()) {
+    park_if_interrupted();
     // Start models while slots are free.
     while (!usage_failure && next < models.size() && static_cast<int>(running.size()) < a.jobs) {
       const std::size_t i = next++;
@@ -399,6 +407,7 @@ int run_batch(const BatchArgs& a) {
         ++k;
         continue;
       }
+      park_if_interrupted();  // a model the abort path stopped is no failed model
       any = true;
       {
         std::lock_guard<std::mutex> l(g_jobs_mutex);
@@ -437,6 +446,7 @@ int run_batch(const BatchArgs& a) {
     }
     if (!any && !running.empty()) ::usleep(20000);
   }
+  park_if_interrupted();
   set_abort_hook({});
   if (usage_failure) {
     // A bad option fails every model the same way: stop (exit 2), leaving no empty OUT.
