@@ -294,6 +294,9 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
         prev = e;
       };
     }
+    // The MBO steps are over: their Gauss-Newton buffers (Jacobians, CG vectors: about
+    // 0.8 KB per triangle) are freed before the descent allocates its own.
+    newton.reset();
     DescendResult D = descend(X, P, d, E_zero, R.initial_gradient_norm);
     if (repair && !(count_degenerate(D.X) < degenerate_before && D.final_energy <= (1 + opt.repair_energy_slack) * E)) {
       // Not kept: the MBO result stands; the descent's iterations ran and count as
