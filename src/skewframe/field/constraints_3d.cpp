@@ -271,12 +271,13 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
       // Absorbed by a kept direction: the same face orientation within the feature
       // angle (as vectors), or the same line within 1 deg (opposite faces of a slab).
       bool absorbed = false;
-      for (int i = 0; i < fc.count && !absorbed; ++i)
-        absorbed = vec_angle(fc.dir[i], c.dir) < merge_angle || line_angle_3d(fc.dir[i], c.dir) < same_line;
-      if (absorbed) continue;
-      bool thin = false;
-      for (int i = 0; i < fc.count && !thin; ++i) thin = line_angle_3d(fc.dir[i], c.dir) < thin_line;
-      if (thin) { C.dropped.add(k, "within 9.5 deg of a fixed line (a wedge or slab thinner than that)"); continue; }
+      double nearest_line = kPi;  // the smallest line angle to a kept direction
+      for (int i = 0; i < fc.count; ++i) {
+        absorbed = absorbed || vec_angle(fc.dir[i], c.dir) < merge_angle;
+        nearest_line = std::min(nearest_line, line_angle_3d(fc.dir[i], c.dir));
+      }
+      if (absorbed || nearest_line < same_line) continue;
+      if (nearest_line < thin_line) { C.dropped.add(k, "within 9.5 deg of a fixed line (a wedge or slab thinner than that)"); continue; }
       if (fc.count == 3) { C.dropped.add(k, "more than three distinct normals"); continue; }
       if (fc.count == 2 && abs_det(fc.dir[0], fc.dir[1], c.dir) < min_det) {
         C.dropped.add(k, "coplanar with two fixed directions");

@@ -34,6 +34,19 @@ namespace {
 // eps of the curvature-aligned candidate, relative to each facet's total pair weight.
 constexpr double kCurvatureShift = 0.1;
 
+// One sparse LDLT solve of the n x n system given by its triplets (real or complex), with
+// the start's errors.
+template <class Scalar, class Rhs>
+Rhs solve_ldlt(int n, const std::vector<Eigen::Triplet<Scalar>>& trip, const Rhs& rhs) {
+  Eigen::SparseMatrix<Scalar> A(n, n);
+  A.setFromTriplets(trip.begin(), trip.end());
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Scalar>> solver(A);
+  if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
+  Rhs x = solver.solve(rhs);
+  if (!x.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
+  return x;
+}
+
 // The unit-norm minimizer of sum w |z_i - e^{-4it} z_j|^2 over the facets with fidx >= 0
 // (whole components without constraints), per component: inverse iteration on the
 // connection Laplacian with a small shift.
@@ -90,10 +103,8 @@ void free_component_cross_field(int nf, const std::vector<FacetPair>& pairs, con
       d[a] += p.w;
       d[b] += p.w;
     }
-    std::vector<Eigen::Triplet<Cx>> trip2;
-    trip2.reserve(trip.size());
-    for (const auto& e : trip) trip2.push_back(e);
-    trip2.resize(trip2.size() - nfree);  // drop the inverse iteration's shift
+    // The connection Laplacian without the inverse iteration's shift (its last nfree entries).
+    std::vector<Eigen::Triplet<Cx>> trip2(trip.begin(), trip.end() - nfree);
     Eigen::VectorXcd rhs(nfree);
     double qmax = 0;
     for (int t = 0; t < nf; ++t) if (fidx[t] >= 0) qmax = std::max(qmax, std::abs(curvature[t]));
@@ -104,12 +115,7 @@ void free_component_cross_field(int nf, const std::vector<FacetPair>& pairs, con
       rhs[k] = qmax > 0 ? d[k] * curvature[t] / qmax : 0.0;
     }
     if (qmax > 0) {
-      Eigen::SparseMatrix<Cx> A(nfree, nfree);
-      A.setFromTriplets(trip2.begin(), trip2.end());
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cx>> aligned(A);
-      if (aligned.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
-      const Eigen::VectorXcd y = aligned.solve(rhs);
-      if (!y.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
+      const Eigen::VectorXcd y = solve_ldlt(nfree, trip2, rhs);
       // Unit-modulus energies of the two candidates, per component.
       auto unit = [](Cx c) { return std::abs(c) > 0 ? c / std::abs(c) : Cx(1.0); };
       std::vector<double> ex(nfree, 0.0), ey(nfree, 0.0);
@@ -185,12 +191,7 @@ FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, 
         rhs[b] += p.w * std::conj(r) * z[p.i];
       }
     }
-    Eigen::SparseMatrix<Cx> L(nfree, nfree);
-    L.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(L);
-    if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
-    const Eigen::VectorXcd sol = solver.solve(rhs);
-    if (!sol.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
+    const Eigen::VectorXcd sol = solve_ldlt(nfree, trip, rhs);
     for (int t = 0; t < nf; ++t) if (idx[t] >= 0) z[t] = sol[idx[t]];
   } else if (nfree > 0) {
     std::vector<Eigen::Triplet<double>> trip;
@@ -210,12 +211,7 @@ FrameField2D smooth_cross_field_2d(int nf, const std::vector<FacetPair>& pairs, 
         rhs(b, 1) += p.w * z[p.i].imag();
       }
     }
-    Eigen::SparseMatrix<double> L(nfree, nfree);
-    L.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(L);
-    if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
-    const Eigen::MatrixXd sol = solver.solve(rhs);
-    if (!sol.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
+    const Eigen::MatrixXd sol = solve_ldlt(nfree, trip, rhs);
     for (int t = 0; t < nf; ++t) if (idx[t] >= 0) z[t] = {sol(idx[t], 0), sol(idx[t], 1)};
   }
   FrameField2D F;

@@ -270,15 +270,12 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     for (int f = 0; f < nfacets; ++f) n += P.degenerate(Y.data() + f * facet_size);
     return n;
   };
-  bool repair = false;
-  int degenerate_before = 0;
-  if (!manifold && opt.repair_degenerate && P.degenerate && R.stop_reason != "zero energy" &&
-      R.stop_reason != "interrupted" && R.stop_reason != "abandoned" && it < opt.max_iterations) {
-    degenerate_before = count_degenerate(X);
-    repair = degenerate_before > 0;
-  }
-  if ((manifold || repair) && R.stop_reason != "zero energy" && R.stop_reason != "interrupted" &&
-      R.stop_reason != "abandoned" && it < opt.max_iterations) {
+  const bool may_go_on = R.stop_reason != "zero energy" && R.stop_reason != "interrupted" &&
+                         R.stop_reason != "abandoned" && it < opt.max_iterations;
+  const int degenerate_before =
+      may_go_on && !manifold && opt.repair_degenerate && P.degenerate ? count_degenerate(X) : 0;
+  const bool repair = degenerate_before > 0;
+  if (may_go_on && (manifold || repair)) {
     // Phase 2: the Riemannian L-BFGS on the true E_s (descend.h), to a stationary point.
     DescendOptions d = opt.descend;
     d.max_iterations = std::min(d.max_iterations, opt.max_iterations - it);

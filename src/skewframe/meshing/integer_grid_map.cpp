@@ -148,8 +148,7 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   // the map as next to the boundary). Paths never run through them.
   std::vector<int> barrier_edges(topo.boundary_edges.begin(), topo.boundary_edges.end());
   barrier_edges.insert(barrier_edges.end(), opt.feature_edges.begin(), opt.feature_edges.end());
-  std::vector<char> barrier_vertex(nv, 0);
-  for (int v = 0; v < nv; ++v) barrier_vertex[v] = topo.boundary_vertex[v];
+  std::vector<char> barrier_vertex(topo.boundary_vertex.begin(), topo.boundary_vertex.end());
   for (int e : opt.feature_edges) for (int p : topo.edges[e]) barrier_vertex[p] = 1;
   std::vector<std::vector<std::pair<int, int>>> nbr(nv);  // (vertex, edge)
   for (int e : topo.pairs) {

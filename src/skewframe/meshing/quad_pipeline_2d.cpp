@@ -69,6 +69,13 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
   // A size whose constrained solve breaks down (a singular penalty system: the rounded
   // constraints of that size conflict) is a failed attempt like a folded one; only when
   // every size fails so is the first such error raised.
+  // Valid first; among valid meshes, one whose map has no folded triangle (each fold the
+  // extraction repairs leaves a spurious valence 3 / 5 pair: parity_fixes), then the
+  // fewest folds; then the larger smallest scaled Jacobian. The sizes are tried until a
+  // valid mesh without folds is found.
+  auto rank = [](const QuadResult2D& q) {
+    return std::make_tuple(quad_mesh_is_valid(q, 0), -q.map.flipped_triangles, q.quality.sj_min);
+  };
   QuadResult2D best;
   bool have = false;
   std::string first_error;
@@ -85,13 +92,6 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
       continue;
     }
     for (const auto& [k, v] : r.timings_s) total[k] += v;
-    // Valid first; among valid meshes, one whose map has no folded triangle (each fold
-    // the extraction repairs leaves a spurious valence 3 / 5 pair: parity_fixes), then
-    // the fewest folds; then the larger smallest scaled Jacobian. The sizes are tried
-    // until a valid mesh without folds is found.
-    auto rank = [](const QuadResult2D& q) {
-      return std::make_tuple(quad_mesh_is_valid(q, 0), -q.map.flipped_triangles, q.quality.sj_min);
-    };
     if (!have || rank(r) > rank(best)) best = std::move(r);
     have = true;
     if (quad_mesh_is_valid(best, opt.min_scaled_jacobian) && best.map.flipped_triangles == 0) break;
