@@ -130,7 +130,7 @@ DescendResult check_descent(const Case& c, DescendMethod method, bool far_start 
   const DescendResult D = descend(c.X, c.P, o, 0.0);
   if (far_start) EXPECT_LT(D.final_energy, 0.8 * D.initial_energy);
   EXPECT_EQ(D.stop_reason, "converged");
-  EXPECT_LE(D.gradient_norm, o.gradient_tolerance * D.initial_gradient_norm);
+  EXPECT_LE(D.gradient_norm, o.gradient_tolerance * D.initial_gradient_norm);  // Newton: tighter still
   // Energies recorded per iteration never rise (Armijo line search), the last is the result.
   EXPECT_EQ(static_cast<int>(D.energies.size()), D.iterations);
   if (D.energies.empty()) return D;
@@ -229,3 +229,51 @@ TEST(Descend, ResultDoesNotDependOnTheThreadCount) {
     EXPECT_TRUE(a.X == b.X) << descent_name(m);
   }
 }
+
+namespace {
+
+// From near a minimum (the Gauss-Newton result turned by up to 0.05 rad per direction),
+// the Newton steps (DescendOptions::exact_hessian: the Gauss-Newton matrix plus the
+// residuals' second-order term) reach |g| <= 1e-9 |g_0| and the gradient norm falls
+// superlinearly at the end (the last ratio under 1e-2); Gauss-Newton alone converges
+// only linearly at these non-zero residual minima, so under the same test it needs
+// more iterations. A wrong second-order term (sign, transport, a missing curvature
+// term) leaves the ratio near a constant.
+void check_newton_converges_quadratically(const Case& c) {
+  DescendOptions o = with_method(DescendMethod::GaussNewton);
+  const DescendResult a = descend(c.X, c.P, o, 0.0);
+  Case near = c;
+  near.X = a.X;
+  std::uint32_t state = 777;
+  for (int s : c.P.free_slots) {
+    state = state * 1664525u + 1013904223u;
+    const double t = 0.05 * (static_cast<double>(state) / 4294967296.0 * 2 - 1);
+    auto x = near.X.segment(c.P.dim * s, c.P.dim);
+    if (c.P.dim == 2) {
+      const Eigen::Vector2d v = x;
+      x << std::cos(t) * v[0] - std::sin(t) * v[1], std::sin(t) * v[0] + std::cos(t) * v[1];
+    } else {
+      const Eigen::Vector3d v = x, axis = v.unitOrthogonal();
+      x = std::cos(t) * v + std::sin(t) * axis.cross(v);
+    }
+  }
+  o.gradient_tolerance = o.newton_gradient_tolerance = 1e-9;
+  o.energy_tolerance = 0;  // no "stalled" stop: only the gradient test ends the descent
+  o.max_iterations = 200;
+  const DescendResult newton = descend(near.X, near.P, o, 0.0);
+  ASSERT_EQ(newton.stop_reason, "converged");
+  ASSERT_GE(newton.gradient_norms.size(), 2u);
+  const auto& gn = newton.gradient_norms;
+  EXPECT_LT(gn.back() / gn[gn.size() - 2], 1e-2);
+  EXPECT_LE(newton.iterations, 30);
+  o.exact_hessian = false;
+  const DescendResult gauss = descend(near.X, near.P, o, 0.0);
+  EXPECT_GT(gauss.iterations, newton.iterations);
+  if (gauss.stop_reason == "converged") EXPECT_NEAR(gauss.final_energy, newton.final_energy, 1e-8 * newton.final_energy);
+}
+
+}  // namespace
+
+TEST(Descend, NewtonStepsConvergeQuadratically2D) { check_newton_converges_quadratically(plate_case(0.4, InitKind::PolyVector)); }
+TEST(Descend, NewtonStepsConvergeQuadraticallyOnACurvedSurface) { check_newton_converges_quadratically(sphere_case(InitKind::Smooth)); }
+TEST(Descend, NewtonStepsConvergeQuadratically3D) { check_newton_converges_quadratically(bar_case(InitKind::Smooth)); }

@@ -1,5 +1,7 @@
 // The Gauss-Newton descent of the field optimizer (descend.h, DescendMethod::GaussNewton):
-// a Levenberg-Marquardt method on the manifold of unit directions.
+// a Levenberg-Marquardt method on the manifold of unit directions, by default with the
+// residuals' second-order term added (DescendOptions::exact_hessian: Newton steps in the
+// Levenberg-Marquardt trust region; see add_second_order below).
 //
 // E_s (Desobry et al. Eq. 2; MATH.md sec. 4) is a sum of squares,
 //   E_s = sum_(i,j) w_ij r_ij^T B r_ij,   r_ij = c_i - T_ij c_j,
@@ -63,6 +65,21 @@ void tangent_basis(const double* x, int dim, double* U) {
   U[4] = x[2] * a[0] - x[0] * a[2];
   U[5] = x[0] * a[1] - x[1] * a[0];
 }
+
+// CHOLMOD's simplicial LDL^T with its pivots readable: by Sylvester's law of inertia
+// the factored matrix is positive definite exactly when every pivot D_jj is positive.
+class InertiaLdlt : public Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> {
+ public:
+  bool positive_definite() const {
+    const cholmod_factor* L = m_cholmodFactor;
+    if (L == nullptr || L->is_super || L->is_ll) return false;
+    const auto* p = static_cast<const int*>(L->p);
+    const auto* x = static_cast<const double*>(L->x);
+    for (std::size_t j = 0; j < L->n; ++j)
+      if (!(x[p[j]] > 0)) return false;  // simplicial LDL^T: D_jj leads column j
+    return true;
+  }
+};
 
 }  // namespace
 
@@ -226,6 +243,78 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
     }
   };
 
+  // The residuals' second-order term (opt.exact_hessian), added to H after assemble():
+  // the Hessian of E_s(c(gamma(d))) along the retraction curves gamma_s(d) =
+  // normalize(x_s + U_s d) is the Gauss-Newton matrix plus, per free slot s of facet t,
+  //   S_kl = sum_r G_t[r] d^2 c_t,r(gamma_s(d)) / dd_k dd_l,   G_t = dE_s / dc_t.
+  // A facet's coefficients are a sum of one term per direction (Eq. 1: sum_i <u_i,
+  // s>^4; in 2D the ub and vb parts), so no term couples two slots. The normalization
+  // is a second-order retraction, so at a critical point this is the Riemannian Hessian
+  // (Absil, Mahony and Sepulchre, Sec. 5.5); with it each step is a Newton step in the
+  // Levenberg-Marquardt trust region, which converges quadratically where Gauss-Newton
+  // alone (E_s keeps a non-zero residual at its minima) converges linearly. S_kl comes
+  // from central differences of c along the curve (step kSecondOrderStep in the tangent
+  // coordinates: truncation and rounding both near 1e-7 of |G| |c|).
+  constexpr double kSecondOrderStep = 5e-4;
+  std::vector<double> G(static_cast<std::size_t>(nf) * K), Hdiag_gn(n);
+  std::vector<double> S2(static_cast<std::size_t>(nslots) * td * td, 0.0);
+  auto add_second_order = [&](const Eigen::VectorXd& X) {
+    std::fill(G.begin(), G.end(), 0.0);
+    std::vector<double> Tc(K), Br(K);
+    for (const auto& p : P.model.pairs) {
+      std::copy_n(c.data() + static_cast<std::size_t>(p.j) * K, K, Tc.data());
+      if (transport && p.angle != 0) turn(p.angle, Tc.data(), 1);
+      for (int r = 0; r < K; ++r) Br[r] = 2 * p.w * bw[r] * (c[static_cast<std::size_t>(p.i) * K + r] - Tc[r]);
+      for (int r = 0; r < K; ++r) G[static_cast<std::size_t>(p.i) * K + r] += Br[r];
+      if (transport && p.angle != 0) turn(-p.angle, Br.data(), 1);  // T^T
+      for (int r = 0; r < K; ++r) G[static_cast<std::size_t>(p.j) * K + r] -= Br[r];
+    }
+#pragma omp parallel for schedule(static)
+    for (int t = 0; t < nf; ++t) {
+      if (held[t]) continue;
+      double xt[9], ct[16];
+      const double* xf = X.data() + static_cast<std::size_t>(t) * fv;
+      std::copy_n(xf, fv, xt);
+      const double* gt_ = G.data() + static_cast<std::size_t>(t) * K;
+      double phi0 = 0;
+      for (int r = 0; r < K; ++r) phi0 += gt_[r] * c[static_cast<std::size_t>(t) * K + r];
+      for (int a = 0; a < slots; ++a) {
+        const int s = t * slots + a;
+        if (col[s] < 0) continue;
+        const double* u = U.data() + static_cast<std::size_t>(s) * dim * td;
+        const double* x = xf + a * dim;
+        auto phi = [&](double d0, double d1) {
+          double nn = 0;
+          for (int q = 0; q < dim; ++q) {
+            xt[a * dim + q] = x[q] + d0 * u[q] + (td > 1 ? d1 * u[dim + q] : 0.0);
+            nn += xt[a * dim + q] * xt[a * dim + q];
+          }
+          nn = std::sqrt(nn);
+          for (int q = 0; q < dim; ++q) xt[a * dim + q] /= nn;
+          P.model.coefficients(xt, ct, nullptr);
+          double v = 0;
+          for (int r = 0; r < K; ++r) v += gt_[r] * ct[r];
+          return v;
+        };
+        const double h = kSecondOrderStep;
+        double* out = S2.data() + static_cast<std::size_t>(s) * td * td;
+        out[0] = (phi(h, 0) + phi(-h, 0) - 2 * phi0) / (h * h);
+        if (td > 1) {
+          out[3] = (phi(0, h) + phi(0, -h) - 2 * phi0) / (h * h);
+          out[1] = out[2] = (phi(h, h) - phi(h, -h) - phi(-h, h) + phi(-h, -h)) / (4 * h * h);
+        }
+        std::copy_n(x, dim, xt + a * dim);
+      }
+    }
+    double* val = H.valuePtr();
+    for (int s : P.free_slots) {
+      if (held[s / slots]) continue;
+      const double* blk = S2.data() + static_cast<std::size_t>(s) * td * td;
+      for (int k = 0; k < td; ++k)
+        for (int l = 0; l <= k; ++l) val[pos(col[s] + k, col[s] + l)] += blk[k * td + l];
+    }
+  };
+
   // The Riemannian gradient in tangent coordinates, from the ambient one.
   auto tangent_gradient = [&](const Eigen::VectorXd& gX, Eigen::VectorXd& gt) {
     gt.setZero(n);
@@ -247,7 +336,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   double gn = g.norm();
   R.initial_energy = R.final_energy = E;
   R.initial_gradient_norm = R.gradient_norm = gn;
-  const double g_stop = opt.gradient_tolerance * std::max(g_ref, gn);
+  const double g_stop = (opt.exact_hessian ? opt.newton_gradient_tolerance : opt.gradient_tolerance) * std::max(g_ref, gn);
   if (const char* why = descend_detail::stationary(E, E_zero, gn, g_stop)) {
     R.stop_reason = why;
     R.evaluations = S.evaluations;
@@ -264,7 +353,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   // factorization 140 ms, one solve 5 ms).
   constexpr int kMaxPcg = 8;
   constexpr double kPcgTolerance = 1e-3;
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> ldlt;
+  InertiaLdlt ldlt;
   ldlt.analyzePattern(H);
   bool factored = false, refactor = true;
   Eigen::SparseMatrix<double> A = H;  // H + mu D, same pattern
@@ -274,29 +363,38 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   Eigen::VectorXd gt, d, Hd, Xt, rr, zz, pp, Ap;
   R.stop_reason = "iteration cap";
   bool relinearize = true;
+  // Gauss-Newton steps while they still gain much (their model is definite, so each costs
+  // about one CG solve on a stale factorization), Newton steps from the first step that
+  // lowers E by less than kNewtonFrom of it: the linear tail.
+  constexpr double kNewtonFrom = 1e-4;
+  bool newton = false;
   for (int k = 0; k < opt.max_iterations;) {
     if (relinearize) {
       linearize(R.X);
       assemble();
+      for (int r = 0; r < n; ++r) Hdiag_gn[r] = H.valuePtr()[diag_pos[r]];
+      if (newton) add_second_order(R.X);
       tangent_gradient(g, gt);
       relinearize = false;
     }
-    // A = H + mu D (+ a tiny shift: H is only semi-definite where a facet has no pair).
+    // A = H + mu D, D the Gauss-Newton diagonal (+ a tiny shift: H is only semi-definite
+    // where a facet has no pair).
     double mean_diag = 0;
-    for (int r = 0; r < n; ++r) mean_diag += H.valuePtr()[diag_pos[r]];
+    for (int r = 0; r < n; ++r) mean_diag += Hdiag_gn[r];
     mean_diag /= n;
     std::copy_n(H.valuePtr(), H.nonZeros(), A.valuePtr());
-    for (int r = 0; r < n; ++r)
-      A.valuePtr()[diag_pos[r]] += mu * H.valuePtr()[diag_pos[r]] + 1e-9 * mean_diag;
+    for (int r = 0; r < n; ++r) A.valuePtr()[diag_pos[r]] += mu * Hdiag_gn[r] + 1e-9 * mean_diag;
     auto factor = [&]() {
       ldlt.factorize(A);
-      factored = ldlt.info() == Eigen::Success;
+      // With the second-order term A can be indefinite: such a factorization is no
+      // trust-region step (it may head for a saddle), so mu grows until A is definite.
+      factored = ldlt.info() == Eigen::Success && (!newton || ldlt.positive_definite());
       refactor = false;
       ++R.factorizations;
     };
     if (refactor || !factored) factor();
     if (!factored) {
-      mu *= 10;
+      mu = std::max(mu * 10, 1e-2);
       refactor = true;
       if (mu > 1e12) { R.stop_reason = "line search failed"; break; }
       continue;
@@ -306,21 +404,27 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
     rr = -gt;
     const double r0 = rr.norm();
     int it_cg = 0;
-    for (int pass = 0; pass < 2; ++pass) {
+    bool indefinite = false;  // the second-order term left A indefinite: mu must grow
+    for (int pass = 0; pass < 2 && !indefinite; ++pass) {
       zz = ldlt.solve(rr);
       pp = zz;
       double rz = rr.dot(zz);
+      if (!(rz > 0)) { indefinite = true; break; }
       for (it_cg = 0; it_cg < kMaxPcg && rr.norm() > kPcgTolerance * r0; ++it_cg) {
         Ap = A.selfadjointView<Eigen::Lower>() * pp;
-        const double alpha = rz / pp.dot(Ap);
+        const double pAp = pp.dot(Ap);
+        if (!(pAp > 0)) { indefinite = true; break; }
+        const double alpha = rz / pAp;
         d += alpha * pp;
         rr -= alpha * Ap;
         zz = ldlt.solve(rr);
         const double rz1 = rr.dot(zz);
+        if (!(rz1 > 0) && rr.norm() > kPcgTolerance * r0) { indefinite = true; break; }
         pp = zz + (rz1 / rz) * pp;
         rz = rz1;
       }
       R.cg_iterations += it_cg;
+      if (indefinite) break;
       if (rr.norm() <= kPcgTolerance * r0 || pass == 1) break;
       factor();  // the stale factorization no longer preconditions well: refresh it
       if (!factored) break;
@@ -328,6 +432,13 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
       rr = -gt;
     }
     if (!factored) { refactor = true; continue; }
+    if (indefinite) {
+      refactor = true;
+      mu = std::max(mu * nu, 1e-3);
+      nu *= 2;
+      if (mu > 1e12) { R.stop_reason = "line search failed"; break; }
+      continue;
+    }
     // Predicted decrease of the Gauss-Newton model: -(g.d + d.H d / 2).
     Hd = H.selfadjointView<Eigen::Lower>() * d;
     const double pred = -(gt.dot(d) + 0.5 * d.dot(Hd));
@@ -360,9 +471,14 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
     mu = std::max(mu, 1e-12);
     nu = 2;
     R.X.swap(Xt);
+    const double E_before = E;
     E = gradient(R.X, g);
     gn = g.norm();
     relinearize = true;
+    if (opt.exact_hessian && !newton && E_before - E <= kNewtonFrom * E) {
+      newton = true;
+      refactor = true;
+    }
     ++k;
     if (const char* why = descend_detail::record_iteration(R, E, gn, elapsed(), opt, E_zero, g_stop)) {
       R.stop_reason = why;

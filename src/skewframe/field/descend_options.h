@@ -20,8 +20,16 @@ struct DescendOptions {
   // "converged": |g| <= this * |g_ref| (projected gradients; g_ref: at the start of the
   // optimization). At 1e-4 the energy is within about 1e-6 of its limit on the plate.
   double gradient_tolerance = 1e-4;
+  // The same test for the Newton steps (GaussNewton with exact_hessian). They converge
+  // quadratically, so the tighter test costs one or two steps; at 1e-4 they stopped
+  // 2e-4 above the limit on the 36k plate (a flat valley: a singularity's position).
+  double newton_gradient_tolerance = 1e-6;
   double energy_tolerance = 1e-10;    // "stalled": E_{k-window} - E_k <= this * window * E_k
   int window = 20;
+  // GaussNewton: add the residuals' second-order term to the Gauss-Newton matrix (a
+  // Riemannian Newton step in a trust region; descend_newton.cpp). E_s keeps a
+  // non-zero residual at its minima, where Gauss-Newton alone converges only linearly.
+  bool exact_hessian = true;
   // Per iteration: index (1-based, within the phase), E_s, |g|, seconds since the phase began.
   std::function<void(int, double, double, double)> on_iteration;
   // Polled after every iteration: true stops with stop_reason "interrupted".
