@@ -46,7 +46,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
       {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init.empty() ? (dim == 3 && mbo.solver == MboSolver::Paper ? "smooth" : "polyvector") : a.init},
       {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
       {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
-      {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"inner_iterations", mbo.inner_max_iterations},
+      {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"momentum", mbo.momentum}, {"inner_iterations", mbo.inner_max_iterations},
       {"solver", solver_name(mbo.solver)}, {"descent", descent_name(mbo.descend.method)}};
   if (dim == 2) {
     p["surface"] = a.surface;
@@ -55,6 +55,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
   } else {
     p["printed_lambda"] = kGeometricBand2Weight * lambda;  // the paper's Eq. 9 convention
     p["continuation_check"] = a.continuation_check;
+    p["continuation_tolerance"] = a.continuation_tolerance;
   }
   return p;
 }
@@ -137,6 +138,7 @@ FieldOptions3D field_options_3d(const FieldArgs& a) {
   if (a.lambda) o.lambda = *a.lambda;
   o.continuation = a.continuation;
   o.continuation_check = a.continuation_check;
+  o.continuation_tolerance = a.continuation_tolerance;
   return o;
 }
 
@@ -274,6 +276,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
                                              : "Band-2 weight: 1 is the geometric L2 distance, lower allows more skew (default 1.5 in 2D, 1 in 3D; the paper's 3D convention is 20.25 x this)");
   if (!quad) cmd->add_option("--continuation", a.continuation, "3D: first run the MBO at this fraction of lambda, then at lambda (0: off)")->capture_default_str();
   if (!quad) cmd->add_option("--continuation-check", a.continuation_check, "3D: after this many continuation iterations, stop the continuation when its field has more faults (degenerate frames, 'other' singular edges) than the initial field, which then would not be kept (0: never)")->capture_default_str();
+  if (!quad) cmd->add_option("--continuation-tolerance", a.continuation_tolerance, "3D: window tolerance of the continuation stage (its field is only the final stage's start)")->capture_default_str();
   cmd->add_option("--tau", a.tau, quad ? "MBO proximal weight, diffusion step 1/tau (default 0.5)" : "MBO proximal weight, diffusion step 1/tau (default 0.5 in 2D, 1 in 3D)");
   cmd->add_option("--boundary-weight", a.b, quad ? "Weight b of the unit-norm term on boundary facets (default 10)" : "Weight b of the unit-norm term on boundary facets (default 10 in 2D, 100 in 3D)");
   if (!hex) cmd->add_option("--c4", a.c4, quad ? "c4 coefficient form: equivariant | paper (Eq. 5)" : "2D: c4 coefficient form: equivariant | paper (Eq. 5)")->capture_default_str();
@@ -290,6 +293,7 @@ void add_field_options(CLI::App* cmd, FieldArgs& a, OptionSet set) {
   cmd->add_option("--window", a.opt.mbo.window, "Iterations the stop rule averages over")->capture_default_str();
   cmd->add_option("--explore-iterations", a.opt.mbo.explore_iterations, "Cap of the explore phase (plain MBO steps, may raise the energy); 0: descend only")->capture_default_str();
   cmd->add_option("--settle-tolerance", a.opt.mbo.settle_tolerance, "Window tolerance of the monotone MBO steps between the explore phase and the Riemannian L-BFGS of the manifold solver (1: none)")->capture_default_str();
+  cmd->add_option("--momentum", a.opt.mbo.momentum, "Manifold solver: each settle step starts from the last one extrapolated by this factor, X + m (X - X_prev); a step that raises the energy is retried from X (0: off)")->capture_default_str();
   cmd->add_option("--solver", a.solver, quad ? "Optimizer (default: manifold): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step; the reference)"
                                              : "Optimizer (default: manifold in 2D, gauss-newton in 3D): manifold (MBO explore steps, then a Riemannian L-BFGS to a stationary point) | gauss-newton, lbfgs (the former two-phase MBO with Gauss-Newton or truncated L-BFGS diffusion steps) | paper (the paper's scheme as printed: Eq. 5 c4, plain MBO, L-BFGS to convergence in every step, no continuation; the reference)")->capture_default_str();
   cmd->add_option("--descent", a.descent, std::string("Descent of the manifold solver after its MBO steps (default: ") + (quad ? "gauss-newton" : "gauss-newton in 2D, lbfgs in 3D") + "): gauss-newton (Levenberg-Marquardt steps on the direction angles, one sparse factorization reused as the preconditioner) | lbfgs (Riemannian L-BFGS)");
@@ -318,6 +322,7 @@ void apply_common_field_options(FieldArgs& a) {
   if (o.mbo.window < 1) throw UsageError("--window must be >= 1");
   if (o.mbo.explore_iterations < 0) throw UsageError("--explore-iterations must be >= 0");
   if (!(o.mbo.settle_tolerance >= 0)) throw UsageError("--settle-tolerance must be >= 0");
+  if (!(o.mbo.momentum >= 0 && o.mbo.momentum <= 10)) throw UsageError("--momentum must be in [0, 10]");
   if (o.mbo.inner_max_iterations < 1) throw UsageError("--inner-iterations must be >= 1");
 }
 
@@ -334,6 +339,7 @@ FieldOptions2D field_options_2d(FieldArgs& a) {
 int run_field(FieldArgs a) {
   if (!(a.continuation >= 0 && a.continuation < 1)) throw UsageError("--continuation must be in [0, 1)");
   if (a.continuation_check < 0) throw UsageError("--continuation-check must be >= 0");
+  if (!(a.continuation_tolerance >= 0)) throw UsageError("--continuation-tolerance must be >= 0");
   try {
     return run_field_impl(a);
   } catch (const NumericalError& e) {

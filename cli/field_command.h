@@ -37,6 +37,7 @@ struct FieldArgs {
   std::optional<double> lambda, tau, b;
   double continuation = 0.3;
   int continuation_check = 100;
+  double continuation_tolerance = 1e-4;
   FieldOptions2D opt;
 };
 

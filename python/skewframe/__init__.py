@@ -40,10 +40,10 @@ def read_mesh(path, *, dim=None, size=None):
 
 
 def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=None, continuation=None,
-          continuation_check=None,
+          continuation_check=None, continuation_tolerance=None,
           tau=None, boundary_weight=None, c4=None, energy=None, weights=None, init=None,
           seed=None, feature_angle=None, constraints=None, solver=None, descent=None,
-          settle_tolerance=None, threads=None, max_iterations=None, tolerance=None,
+          settle_tolerance=None, momentum=None, threads=None, max_iterations=None, tolerance=None,
           window=None, explore_iterations=None, inner_iterations=None, progress=None):
     """Computes the frame field of a mesh: ``skewframe field`` without the files.
 
@@ -66,10 +66,10 @@ def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=N
     (the dict report.json holds) and ``save(outdir, png_size=1600, vtu_ascii=False)``.
     """
     options = dict(dim=dim, surface=surface, size=size, lambda_=lambda_, continuation=continuation,
-                   continuation_check=continuation_check, tau=tau,
+                   continuation_check=continuation_check, continuation_tolerance=continuation_tolerance, tau=tau,
                    boundary_weight=boundary_weight, c4=c4, energy=energy, weights=weights,
                    init=init, seed=seed, feature_angle=feature_angle, constraints=constraints,
-                   solver=solver, descent=descent, settle_tolerance=settle_tolerance, threads=threads,
+                   solver=solver, descent=descent, settle_tolerance=settle_tolerance, momentum=momentum, threads=threads,
                    max_iterations=max_iterations, tolerance=tolerance, window=window,
                    explore_iterations=explore_iterations, inner_iterations=inner_iterations)
     options = {k: v for k, v in options.items() if v is not None}

@@ -72,9 +72,10 @@ struct Options {
   std::optional<double> lambda, tau, b;
   double continuation = 0.3;
   int continuation_check = 100;
+  double continuation_tolerance = 1e-4;
   std::string c4 = "equivariant", energy = "ours", weights = "uniform", init, solver, descent;
   std::uint64_t seed = 1;
-  std::optional<double> feature_angle, tolerance, settle_tolerance;
+  std::optional<double> feature_angle, tolerance, settle_tolerance, momentum;
   std::string constraints;
   std::optional<int> max_iterations, window, explore_iterations, inner_iterations;
   int threads = 0;
@@ -106,15 +107,18 @@ FieldOptions2D common_options(const Options& a) {
   if (a.window) o.mbo.window = *a.window;
   if (a.explore_iterations) o.mbo.explore_iterations = *a.explore_iterations;
   if (a.settle_tolerance) o.mbo.settle_tolerance = *a.settle_tolerance;
+  if (a.momentum) o.mbo.momentum = *a.momentum;
   if (a.inner_iterations) o.mbo.inner_max_iterations = *a.inner_iterations;
   if (o.mbo.max_iterations < 0) throw UsageError("max_iterations must be >= 0");
   if (!(o.mbo.tolerance >= 0)) throw UsageError("tolerance must be >= 0");
   if (o.mbo.window < 1) throw UsageError("window must be >= 1");
   if (o.mbo.explore_iterations < 0) throw UsageError("explore_iterations must be >= 0");
   if (!(o.mbo.settle_tolerance >= 0)) throw UsageError("settle_tolerance must be >= 0");
+  if (!(o.mbo.momentum >= 0 && o.mbo.momentum <= 10)) throw UsageError("momentum must be in [0, 10]");
   if (o.mbo.inner_max_iterations < 1) throw UsageError("inner_iterations must be >= 1");
   if (!(a.continuation >= 0 && a.continuation < 1)) throw UsageError("continuation must be in [0, 1)");
   if (a.continuation_check < 0) throw UsageError("continuation_check must be >= 0");
+  if (!(a.continuation_tolerance >= 0)) throw UsageError("continuation_tolerance must be >= 0");
   if (a.dim && *a.dim != 2 && *a.dim != 3) throw UsageError("dim must be 2 or 3");
   return o;
 }
@@ -149,6 +153,7 @@ FieldOptions3D options_3d(const Options& a) {
   if (a.lambda) o.lambda = *a.lambda;
   o.continuation = a.continuation;
   o.continuation_check = a.continuation_check;
+  o.continuation_tolerance = a.continuation_tolerance;
   return o;
 }
 
@@ -161,7 +166,7 @@ nlohmann::json parameters_json(const Options& a, const std::string& input, int d
       {"init", a.init.empty() ? init : a.init}, {"seed", a.seed}, {"feature_angle_deg", feature_angle},
       {"constraints", a.constraints}, {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance},
       {"window", mbo.window}, {"explore_iterations", mbo.explore_iterations},
-      {"settle_tolerance", mbo.settle_tolerance}, {"inner_iterations", mbo.inner_max_iterations},
+      {"settle_tolerance", mbo.settle_tolerance}, {"momentum", mbo.momentum}, {"inner_iterations", mbo.inner_max_iterations},
       {"solver", solver_name(mbo.solver)}, {"descent", descent_name(mbo.descend.method)}};
   if (dim == 2) {
     p["surface"] = a.surface;
@@ -170,6 +175,7 @@ nlohmann::json parameters_json(const Options& a, const std::string& input, int d
   } else {
     p["printed_lambda"] = kGeometricBand2Weight * lambda;
     p["continuation_check"] = a.continuation_check;
+    p["continuation_tolerance"] = a.continuation_tolerance;
   }
   return p;
 }
@@ -497,6 +503,7 @@ Options options_from(const py::kwargs& kw) {
     else if (k == "boundary_weight") a.b = num();
     else if (k == "continuation") a.continuation = num();
     else if (k == "continuation_check") a.continuation_check = static_cast<int>(integer());
+    else if (k == "continuation_tolerance") a.continuation_tolerance = num();
     else if (k == "c4") a.c4 = text();
     else if (k == "energy") a.energy = text();
     else if (k == "weights") a.weights = text();
@@ -515,6 +522,7 @@ Options options_from(const py::kwargs& kw) {
     else if (k == "window") a.window = static_cast<int>(integer());
     else if (k == "explore_iterations") a.explore_iterations = static_cast<int>(integer());
     else if (k == "settle_tolerance") a.settle_tolerance = num();
+    else if (k == "momentum") a.momentum = num();
     else if (k == "inner_iterations") a.inner_iterations = static_cast<int>(integer());
     else if (k == "progress") {
       if (!value.is_none() && !PyCallable_Check(value.ptr())) throw UsageError("progress must be callable");

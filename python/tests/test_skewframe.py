@@ -426,3 +426,21 @@ def test_surface_quad():
     p = q.points
     rho = np.hypot(p[:, 0], p[:, 1])
     assert np.abs(np.hypot(rho - R, p[:, 2]) - r).max() < 0.05
+
+
+@needs_cli
+def test_momentum_and_continuation_tolerance_are_the_commands(geo2d, geo3d, tmp_path):
+    # momentum= is --momentum (0: plain settle steps), continuation_tolerance= is
+    # --continuation-tolerance; both land in the parameters and give the command's field.
+    report = cli_field(geo2d, tmp_path / "cli2", "--momentum", "0")
+    f = skewframe.field(geo2d, threads=1, momentum=0)
+    assert f.report["parameters"] == report["parameters"]
+    assert f.report["parameters"]["momentum"] == 0
+    assert f.energy == pytest.approx(report["energy"]["final"], rel=1e-12, abs=1e-12)
+    report = cli_field(geo3d, tmp_path / "cli3", "--continuation-tolerance", "1e-3")
+    f = skewframe.field(geo3d, threads=1, continuation_tolerance=1e-3)
+    assert f.report["parameters"] == report["parameters"]
+    assert f.report["parameters"]["continuation_tolerance"] == 1e-3
+    assert f.energy == pytest.approx(report["energy"]["final"], rel=1e-12, abs=1e-12)
+    with pytest.raises(ValueError):
+        skewframe.field(geo2d, momentum=-1)

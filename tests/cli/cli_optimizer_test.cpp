@@ -289,3 +289,40 @@ TEST(CliOptimizer, IterationsRun3DSumsTheComponents) {
   EXPECT_GE(j["mbo"]["iterations_run"].get<int>(),
             j["mbo"]["iterations"].get<int>() + j["continuation"]["iterations_run"].get<int>());
 }
+
+TEST(CliOptimizer, ContinuationStageStopsAtItsOwnTolerance) {
+  // --continuation-tolerance (default 1e-4) is the window rule of the continuation
+  // stage alone: where that stage stalls, its last window decreased E by at most the
+  // tolerance per iteration, and a tighter tolerance runs at least as many iterations.
+  // An equilateral triangle prism from the orthogonal start (bench/hex/domains): its
+  // continuation stalls, before the fault check at 100 iterations.
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "prism.geo", R"(SetFactory("OpenCASCADE");
+Point(1) = {0, 0, 0}; Point(2) = {1, 0, 0}; Point(3) = {0.5, Sqrt(3) / 2, 0};
+Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 1};
+Curve Loop(1) = {1, 2, 3}; Plane Surface(1) = {1};
+Extrude {0, 0, 0.5} { Surface{1}; }
+)");
+  const FieldRun loose = field(dir, geo, "loose", "--threads 1 --init smooth");
+  const FieldRun tight = field(dir, geo, "tight", "--threads 1 --init smooth --continuation-tolerance 1e-7");
+  ASSERT_FALSE(loose.report.is_null());
+  ASSERT_FALSE(tight.report.is_null());
+  EXPECT_DOUBLE_EQ(loose.report["parameters"]["continuation_tolerance"].get<double>(), 1e-4);
+  EXPECT_DOUBLE_EQ(tight.report["parameters"]["continuation_tolerance"].get<double>(), 1e-7);
+  EXPECT_DOUBLE_EQ(loose.report["parameters"]["tolerance"].get<double>(), 1e-5);  // the final stage's
+  const json& c = loose.report["continuation"];
+  EXPECT_GE(tight.report["continuation"]["iterations_run"].get<int>(), c["iterations_run"].get<int>());
+  EXPECT_GT(tight.report["continuation"]["iterations_run"].get<int>(), c["iterations_run"].get<int>());
+  ASSERT_EQ(c["stop_reason"], "stalled");
+  {
+    const json& its = c["iterations"];
+    const int window = loose.report["parameters"]["window"].get<int>();
+    ASSERT_GT(static_cast<int>(its.size()), window);
+    const double last = its.back()["energy"].get<double>();
+    const double before = its[its.size() - 1 - window]["energy"].get<double>();
+    EXPECT_LE((before - last) / window, 1e-4 * last * (1 + 1e-9) + 1e-9);
+  }
+  const CliRun bad = skewframe::test::run_cli(kCli, "field " + geo + " --continuation-tolerance -1 -q -o " + dir.file("bad"), dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir.file("bad")));
+}

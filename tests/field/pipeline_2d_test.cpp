@@ -297,3 +297,19 @@ TEST(Pipeline2D, DeterministicForTheSameInputAndOptions) {
   EXPECT_EQ(a.mbo.final_energy, b.mbo.final_energy);
   EXPECT_EQ(a.mbo.iterations.size(), b.mbo.iterations.size());
 }
+
+TEST(Pipeline2D, SettleMomentumEndsAtOrBelowThePlainSettleSteps) {
+  // MboOptions::momentum (the 2D default, 1): each settle step starts from the last
+  // one extrapolated. It moves the slow modes (a singularity drifting) faster, so the
+  // settle phase reaches the same or a lower basin; a momentum step that raises E is
+  // retried from X. Swept over three mesh sizes of the plate.
+  for (double h : {0.3, 0.15, 0.08}) {
+    FieldOptions2D plain;
+    plain.mbo.momentum = 0;
+    const auto R0 = run(test::cad_plate(h), plain);
+    const auto R1 = run(test::cad_plate(h));
+    expect_common_facts(R1);
+    EXPECT_EQ(R1.stats.degenerate, 0) << "h " << h;
+    EXPECT_LE(R1.mbo.final_energy, R0.mbo.final_energy * (1 + 1e-6)) << "h " << h;
+  }
+}

@@ -234,6 +234,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   hist.assign(1, E);
   double tau = opt.tau;
   int accepted_run = 0;
+  Eigen::VectorXd X_prev;  // the field before the last accepted step (MboOptions::momentum)
   if (it < opt.max_iterations) stage(manifold ? "settle" : "descend");
   while (it < opt.max_iterations) {
     if (stop_requested()) { R.stop_reason = "interrupted"; break; }
@@ -241,6 +242,13 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     Eigen::VectorXd Xn;
     double En = E;
     bool accepted = false;
+    if (manifold && opt.momentum > 0 && X_prev.size() == X.size()) {
+      Eigen::VectorXd Xm = X + opt.momentum * (X - X_prev);
+      renormalize(Xm, P);
+      std::tie(Xn, En) = mbo_step(Xm, tau, it);
+      accepted = En <= E * (1 + 1e-12);
+      if (!accepted) ++R.rejected_steps;
+    }
     for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
       std::tie(Xn, En) = mbo_step(X, tau, it);
       accepted = En <= E * (1 + 1e-12);
@@ -248,6 +256,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     }
     if (!accepted) { R.stop_reason = "no descent"; break; }
     report(it, En, E);
+    X_prev = std::move(X);
     X = std::move(Xn);
     E = En;
     R.iterations.push_back({it, E, tau, inner, true, elapsed()});

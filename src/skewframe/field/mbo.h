@@ -61,6 +61,12 @@ struct MboOptions {
   // Manifold: the window tolerance of its MBO descend steps, after which the Riemannian
   // L-BFGS (when `polish`) takes over. 3e-4 was chosen by measurement (docs/design-2d.md).
   double settle_tolerance = 3e-4;
+  // Manifold: each settle step starts from the last accepted one extrapolated, X +
+  // momentum (X - X_prev) renormalized (the heavy ball of Polyak 1964 on the MBO map);
+  // when that step raises E it counts as rejected and the step is taken from X. The
+  // slow modes (a singularity drifting) move about twice as far per step; measured in
+  // docs/design-2d.md (fewer steps, energies equal or lower). 0: off.
+  double momentum = 1.0;
   GaussNewtonOptions gauss_newton;  // Gauss-Newton steps, CG iterations and tolerance
   int inner_max_iterations = 50;    // L-BFGS iterations per diffusion step (Lbfgs)
   double inner_tolerance = 1e-8;    // L-BFGS relative gradient tolerance (Lbfgs, Paper)

@@ -60,6 +60,11 @@ struct FieldOptions3D {
   // only costs time. Measured (docs/design-3d.md): i10o_simp ran 1,186 continuation
   // iterations of 1,477 and then dropped them.
   int continuation_check = 100;
+  // The window tolerance of the continuation stage (the final stage keeps
+  // mbo.tolerance): its field is only a start, so it need not creep to 1e-5. Measured
+  // (docs/design-3d.md): s09o_bridge 527 -> 188 continuation iterations, 127 -> 83 s on
+  // one thread, at a lower final energy.
+  double continuation_tolerance = 1e-4;
 };
 
 // Which start the MBO ran from. A requested PolyVector start (polyvector_init_3d.h) is
