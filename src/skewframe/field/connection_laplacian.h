@@ -13,6 +13,7 @@
 // (other entries 0).
 #pragma once
 #include <Eigen/Sparse>
+#include <Eigen/CholmodSupport>
 #include <Eigen/SparseCholesky>
 #include <complex>
 #include <vector>
@@ -33,7 +34,7 @@ class ConnectionLaplacian2D {
  private:
   bool ok_ = false;
   std::vector<int> row_, slot_;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<std::complex<double>>> ldlt_;
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<std::complex<double>>> ldlt_;  // CHOLMOD: faster than Eigen's own
 };
 
 }  // namespace skewframe

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 #include <cmath>
 #include <complex>
 #include <random>
@@ -40,7 +41,7 @@ template <class Scalar, class Rhs>
 Rhs solve_ldlt(int n, const std::vector<Eigen::Triplet<Scalar>>& trip, const Rhs& rhs) {
   Eigen::SparseMatrix<Scalar> A(n, n);
   A.setFromTriplets(trip.begin(), trip.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Scalar>> solver(A);
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Scalar>> solver(A);
   if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
   Rhs x = solver.solve(rhs);
   if (!x.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
@@ -70,7 +71,7 @@ void free_component_cross_field(int nf, const std::vector<FacetPair>& pairs, con
   for (int k = 0; k < nfree; ++k) trip.emplace_back(k, k, shift);
   Eigen::SparseMatrix<Cx> L(nfree, nfree);
   L.setFromTriplets(trip.begin(), trip.end());
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(L);
+  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(L);
   if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
   // Components among the free facets, to normalize each on its own.
   std::vector<int> parent(nfree);

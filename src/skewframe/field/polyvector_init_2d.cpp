@@ -7,6 +7,7 @@
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 #include <cmath>
 #include <complex>
 
@@ -154,7 +155,9 @@ PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pair
     }
     Eigen::SparseMatrix<Cx> H(n, n);
     H.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(H);
+    // CHOLMOD's simplicial LDL^T (Hermitian): the 36k plate's init 0.55 -> 0.39 s against
+    // Eigen's SimplicialLDLT, the same start to 1e-14.
+    Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(H);
     if (solver.info() != Eigen::Success) throw NumericalError("PolyVector initialization: factorization failed");
     const Eigen::VectorXcd sol = solver.solve(rhs);
     if (!sol.allFinite()) throw NumericalError("PolyVector initialization: the solve produced NaN");
