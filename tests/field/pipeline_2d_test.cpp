@@ -299,7 +299,7 @@ TEST(Pipeline2D, DeterministicForTheSameInputAndOptions) {
 }
 
 TEST(Pipeline2D, SettleMomentumEndsAtOrBelowThePlainSettleSteps) {
-  // MboOptions::momentum (the 2D default, 1): each settle step starts from the last
+  // MboOptions::momentum (the 2D default, 0.5): each settle step starts from the last
   // one extrapolated. It moves the slow modes (a singularity drifting) faster, so the
   // settle phase reaches the same or a lower basin; a momentum step that raises E is
   // retried from X. Swept over three mesh sizes of the plate.

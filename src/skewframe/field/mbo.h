@@ -66,7 +66,7 @@ struct MboOptions {
   // when that step raises E it counts as rejected and the step is taken from X. The
   // slow modes (a singularity drifting) move about twice as far per step; measured in
   // docs/design-2d.md (fewer steps, energies equal or lower). 0: off.
-  double momentum = 1.0;
+  double momentum = 0.5;
   GaussNewtonOptions gauss_newton;  // Gauss-Newton steps, CG iterations and tolerance
   int inner_max_iterations = 50;    // L-BFGS iterations per diffusion step (Lbfgs)
   double inner_tolerance = 1e-8;    // L-BFGS relative gradient tolerance (Lbfgs, Paper)
