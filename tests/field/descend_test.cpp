@@ -151,6 +151,27 @@ DescendResult check_descent(const Case& c, DescendMethod method, bool far_start 
   return D;
 }
 
+// c started from X with every free direction turned by up to 0.05 rad about its first
+// tangent direction (a fixed pseudo-random sequence from `seed`).
+Case turned_start(const Case& c, const Eigen::VectorXd& X, std::uint32_t seed) {
+  Case near = c;
+  near.X = X;
+  std::uint32_t state = seed;
+  for (int s : c.P.free_slots) {
+    state = state * 1664525u + 1013904223u;
+    const double t = 0.05 * (static_cast<double>(state) / 4294967296.0 * 2 - 1);
+    auto x = near.X.segment(c.P.dim * s, c.P.dim);
+    if (c.P.dim == 2) {
+      const Eigen::Vector2d v = x;
+      x << std::cos(t) * v[0] - std::sin(t) * v[1], std::sin(t) * v[0] + std::cos(t) * v[1];
+    } else {
+      const Eigen::Vector3d v = x, axis = v.unitOrthogonal();
+      x = std::cos(t) * v + std::sin(t) * axis.cross(v);
+    }
+  }
+  return near;
+}
+
 // Each descent reaches a stationary point from a random start (not the same one: the
 // energy is not convex, and the test |g| <= 1e-4 |g_0| is loose after a random start's
 // large g_0). From near the minimum the Gauss-Newton descent finds from a smooth start
@@ -162,22 +183,7 @@ void check_same_minimum(const Case& random_start, const Case& c) {
     EXPECT_EQ(r.factorizations > 0, m == DescendMethod::GaussNewton) << descent_name(m);
   }
   const DescendResult a = check_descent(c, DescendMethod::GaussNewton, false);
-  Case near = c;
-  near.X = a.X;
-  std::uint32_t state = 12345;
-  for (int s : c.P.free_slots) {
-    state = state * 1664525u + 1013904223u;
-    const double t = 0.05 * (static_cast<double>(state) / 4294967296.0 * 2 - 1);
-    auto x = near.X.segment(c.P.dim * s, c.P.dim);
-    Eigen::VectorXd turned = x;  // turned about the slot's first tangent direction
-    if (c.P.dim == 2) {
-      turned << std::cos(t) * x[0] - std::sin(t) * x[1], std::sin(t) * x[0] + std::cos(t) * x[1];
-    } else {
-      Eigen::Vector3d v = x, axis = v.unitOrthogonal();
-      turned = std::cos(t) * v + std::sin(t) * axis.cross(v);
-    }
-    x = turned;
-  }
+  const Case near = turned_start(c, a.X, 12345);
   for (DescendMethod m : {DescendMethod::Lbfgs, DescendMethod::GaussNewton}) {
     const DescendResult r = check_descent(near, m, false);
     EXPECT_NEAR(r.final_energy, a.final_energy, 1e-5 * a.final_energy) << descent_name(m);
@@ -242,21 +248,7 @@ namespace {
 void check_newton_converges_quadratically(const Case& c) {
   DescendOptions o = with_method(DescendMethod::GaussNewton);
   const DescendResult a = descend(c.X, c.P, o, 0.0);
-  Case near = c;
-  near.X = a.X;
-  std::uint32_t state = 777;
-  for (int s : c.P.free_slots) {
-    state = state * 1664525u + 1013904223u;
-    const double t = 0.05 * (static_cast<double>(state) / 4294967296.0 * 2 - 1);
-    auto x = near.X.segment(c.P.dim * s, c.P.dim);
-    if (c.P.dim == 2) {
-      const Eigen::Vector2d v = x;
-      x << std::cos(t) * v[0] - std::sin(t) * v[1], std::sin(t) * v[0] + std::cos(t) * v[1];
-    } else {
-      const Eigen::Vector3d v = x, axis = v.unitOrthogonal();
-      x = std::cos(t) * v + std::sin(t) * axis.cross(v);
-    }
-  }
+  const Case near = turned_start(c, a.X, 777);
   o.gradient_tolerance = o.newton_gradient_tolerance = 1e-9;
   o.energy_tolerance = 0;  // no "stalled" stop: only the gradient test ends the descent
   o.max_iterations = 200;
