@@ -64,8 +64,9 @@ struct MboOptions {
   // Manifold: each settle step starts from the last accepted one extrapolated, X +
   // momentum (X - X_prev) renormalized (the heavy ball of Polyak 1964 on the MBO map);
   // when that step raises E it counts as rejected and the step is taken from X. The
-  // slow modes (a singularity drifting) move about twice as far per step; measured in
-  // docs/design-2d.md (fewer steps, energies equal or lower). 0: off.
+  // slow modes (a singularity drifting) move further per step; measured in
+  // docs/design-2d.md (10-40% fewer steps where the settle phase is long, no energy
+  // higher). 0: off.
   double momentum = 0.5;
   GaussNewtonOptions gauss_newton;  // Gauss-Newton steps, CG iterations and tolerance
   int inner_max_iterations = 50;    // L-BFGS iterations per diffusion step (Lbfgs)
