@@ -40,6 +40,7 @@ int run_hex(HexArgs h) {
   ReadOptions ro;
   parse_size(a.size, ro);
   ro.dim = 3;
+  ro.min_elements = kMeshingMinElements;
   StagedOutput out(a.output, ".skewframe-hex-partial-", a.force, {a.input, a.constraints, h.field_file});
   set_save_on_interrupt(a.save_on_interrupt);
   announce_read(a.input, a.quiet);
@@ -51,6 +52,7 @@ int run_hex(HexArgs h) {
   raw = RawMesh();
   const double t_read = seconds_since(t_start);
   Warnings w(a.quiet);
+  for (const std::string& m : remesh_warnings(a.input, mesh_size, mesh_size_rule)) w.add(m);
   if (mesh.reoriented > 0) w.add(std::to_string(mesh.reoriented) + " inverted tetrahedra were reoriented");
 
   FieldResult3D R;

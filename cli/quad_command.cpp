@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "skewframe/analysis/singularities_2d.h"
+#include "skewframe/analysis/run_warnings.h"
 #include "skewframe/core/errors.h"
 #include "skewframe/field/pipeline_2d.h"
 #include "skewframe/io/field_outputs_2d.h"
@@ -59,6 +60,7 @@ int run_quad(QuadArgs q) {
   ReadOptions ro;
   parse_size(a.size, ro);
   ro.dim = 2;
+  ro.min_elements = kMeshingMinElements;
   StagedOutput out(a.output, ".skewframe-quad-partial-", a.force, {a.input, a.constraints, q.field_file});
   // A signal while optimizing: the quad mesh of the best field so far, marked interrupted.
   set_save_on_interrupt(a.save_on_interrupt);
@@ -78,9 +80,12 @@ int run_quad(QuadArgs q) {
     if (model && build_tri_topology(mesh).boundary_edges.empty())
       throw InputError(a.input + ": its triangles form a closed surface (the boundary of a solid?): " + volume);
   }
+  const double mesh_size = raw.mesh_size;
+  const std::string mesh_size_rule = raw.mesh_size_rule;
   raw = RawMesh();
   const double t_read = seconds_since(t_start);
   Warnings w(a.quiet);
+  for (const std::string& m : remesh_warnings(a.input, mesh_size, mesh_size_rule)) w.add(m);
   auto progress = install_progress(o.mbo, a, 2, mesh.num_facets(), false);
   if (q.field_file.empty()) {
     announce_size(a, 2, mesh.num_facets(), mesh.num_vertices(), progress->estimate_s(), w);
@@ -123,7 +128,7 @@ int run_quad(QuadArgs q) {
     // is the likelier cause than the size: say so.
     const int nf = R.mesh.num_facets();
     char hint[160] = "try another --edge-length";
-    if (nf < 1000)
+    if (nf < kMeshingMinElements)
       std::snprintf(hint, sizeof hint, "the mesh has only %d triangles: mesh it finer (--size for .geo and CAD input)", nf);
     char msg[480];
     std::snprintf(msg, sizeof msg,
@@ -171,6 +176,7 @@ int run_quad(QuadArgs q) {
                         {"feature_angle_deg", o.constraints.feature_angle_deg}, {"c4", a.c4}, {"energy", a.energy},
                         {"weights", a.weights}, {"init", a.init.empty() ? "polyvector" : a.init}, {"seed", a.seed},
                         {"solver", solver_name(o.mbo.solver)}, {"surface", a.surface}};
+    add_mesh_size(p, mesh_size, mesh_size_rule);
     report = report_2d(R, p);
   } else {
     report["timings_s"] = R.timings_s;

@@ -239,6 +239,7 @@ RawMesh raw_from_arrays(const py::array& points_in, const py::array& elements_in
 RawMesh read_input(const py::object& source, const py::object& elements, const Options& a, std::string& input) {
   ReadOptions ro;
   parse_size(a.size, ro);
+  if (a.reject_tets) ro.min_elements = kMeshingMinElements;  // quad(): as the command
   if (a.surface && a.dim && *a.dim == 3) throw UsageError("surface computes a 2D field on a surface: it excludes dim=3");
   ro.dim = (a.dim && *a.dim == 2) || a.surface ? 2 : 3;  // a model without volumes meshes to triangles only
   const bool is_path = py::isinstance<py::str>(source) || py::hasattr(source, "__fspath__");
@@ -359,7 +360,8 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
     nlohmann::json params = parameters_json(a, input, 2, o2.lambda, o2.mbo, o2.constraints.feature_angle_deg, "polyvector");
     add_mesh_size(params, raw.mesh_size, raw.mesh_size_rule);
     F->report = report_2d(R, params);
-    warnings = size_warnings(2, R.mesh.num_facets());
+    warnings = remesh_warnings(input, raw.mesh_size, raw.mesh_size_rule);
+    for (auto& m : size_warnings(2, R.mesh.num_facets())) warnings.push_back(std::move(m));
     for (auto& m : result_warnings_2d(R, input, o2.mbo.solver, o2.mbo.max_iterations)) warnings.push_back(std::move(m));
     F->result = std::move(R);
   }

@@ -143,6 +143,9 @@ TEST(CliQuad, BadUsageAndBadInputGiveOneLineErrorsAndNoOutput) {
 // fails with exit 4, one line that says the mesh is the problem, and no output; finer
 // (--size) it meshes.
 TEST(CliQuad, TooCoarseAMeshIsNamedInTheFailure) {
+  // The triangle prism's .geo meshes its surface into 14 triangles. As a .geo it is meshed
+  // again at the CAD default size (ReadOptions::min_elements), with a warning, and quad-
+  // meshes; the same 14 triangles as a mesh file fail, and the message says to mesh finer.
   TempDir dir;
   const std::string geo = skewframe::test::write_temp_file(dir, "prism.geo", R"(SetFactory("OpenCASCADE");
 Point(1) = {-0.5, 0, 0, 1.0}; Point(2) = {0.5, 0, 0, 1.0}; Point(3) = {0, 0.8660254, 0, 1.0};
@@ -150,15 +153,27 @@ Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 1};
 Curve Loop(1) = {1, 2, 3}; Plane Surface(1) = {1};
 Extrude {0, 0, 0.5} { Surface{1}; }
 )");
+  const CliRun coarse = run_cli("field " + geo + " --surface -o " + dir.file("coarse") + " -q --threads 1", dir);
+  ASSERT_EQ(coarse.code, 0) << coarse.err;  // the field command keeps the file's own sizes
+  EXPECT_EQ(nlohmann::json::parse(read_all(dir.file("coarse") + "/report.json"))["facets"].get<int>(), 14);
   const std::string out = dir.file("out");
-  const CliRun r = run_cli("quad " + geo + " --surface -o " + out + " -q --threads 1", dir);
+  const CliRun r = run_cli("quad " + dir.file("coarse") + "/mesh.msh -o " + out + " -q --threads 1", dir);
   EXPECT_EQ(r.code, 4) << r.err;
   EXPECT_EQ(count_lines(r.err), 1) << r.err;
-  EXPECT_NE(r.err.find("the mesh has only "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the mesh has only 14 triangles"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("mesh it finer (--size"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+  const CliRun model = run_cli("quad " + geo + " --surface -o " + out + " --threads 1", dir);
+  ASSERT_EQ(model.code, 0) << model.err;
+  EXPECT_NE(model.err.find("the .geo file's own sizes gave 14 triangles, under 1000; meshed again at"), std::string::npos) << model.err;
+  auto j = nlohmann::json::parse(read_all(out + "/report.json"));
+  EXPECT_GE(j["facets"].get<int>(), 1000);
+  EXPECT_EQ(j["parameters"]["mesh_size_rule"].get<std::string>().rfind("the .geo file's own sizes gave 14 triangles", 0), 0u);
+  EXPECT_EQ(j["quad"]["irregular_vertices"]["interior_by_valence"].value("3", 0), 8);  // 6 corners, 2 face centres
   const CliRun fine = run_cli("quad " + geo + " --surface --size 0.05 -o " + out + " -q --threads 1", dir);
   ASSERT_EQ(fine.code, 0) << fine.err;
-  const auto j = nlohmann::json::parse(read_all(out + "/report.json"));
-  EXPECT_EQ(j["quad"]["irregular_vertices"]["interior_by_valence"].value("3", 0), 8);  // 6 corners, 2 face centres
+  j = nlohmann::json::parse(read_all(out + "/report.json"));
+  EXPECT_EQ(j["parameters"]["mesh_size_rule"], "the size given");
+  EXPECT_EQ(j["quad"]["irregular_vertices"]["interior_by_valence"].value("3", 0), 8);
+  EXPECT_TRUE(j["warnings"].empty() || j["warnings"][0].get<std::string>().find("own sizes") == std::string::npos);
 }

@@ -1,6 +1,8 @@
 // Warnings of a field run (see run_warnings.h).
 #include "skewframe/analysis/run_warnings.h"
 
+#include "skewframe/io/read_mesh.h"
+
 #include <cstdarg>
 #include <cstdio>
 
@@ -45,11 +47,17 @@ void dropped_warnings(const DroppedConstraints& d, const std::string& input, con
 std::vector<std::string> size_warnings(int dim, long facets) {
   const char* kind = dim == 3 ? "tetrahedra" : "triangles";
   std::vector<std::string> w;
-  if (facets < 1000)
+  if (facets < kMeshingMinElements)
     w.push_back(fmt("only %ld %s: too coarse to resolve a smooth field and its singularities; mesh it finer (--size for .geo and CAD input)", facets, kind));
   if (facets > 200000)
     w.push_back(fmt("%ld %s, over 200,000: each iteration takes long and the run needs much memory; a coarser mesh (--size) is much faster", facets, kind));
   return w;
+}
+
+std::vector<std::string> remesh_warnings(const std::string& input, double mesh_size, const std::string& rule) {
+  const std::string own = "the .geo file's own sizes gave";
+  if (rule.compare(0, own.size(), own) != 0) return {};
+  return {fmt("%s: %s (size %.4g); --size sets it", input.c_str(), rule.c_str(), mesh_size)};
 }
 
 std::vector<std::string> result_warnings_2d(const FieldResult2D& R, const std::string& input, MboSolver solver,

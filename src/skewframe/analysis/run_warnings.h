@@ -16,6 +16,11 @@ namespace skewframe {
 // Under 1,000 or over 200,000 facets (dim 2: triangles, 3: tetrahedra).
 std::vector<std::string> size_warnings(int dim, long facets);
 
+// A .geo file meshed again because its own sizes gave too few elements
+// (ReadOptions::min_elements; its mesh_size_rule starts with "the .geo file's own sizes
+// gave"): one warning naming the input and the size used; none otherwise.
+std::vector<std::string> remesh_warnings(const std::string& input, double mesh_size, const std::string& rule);
+
 // From a finished run; `input` names the file in the constraint warnings. The stop
 // reason warnings depend on the solver that ran and the iteration cap in effect.
 std::vector<std::string> result_warnings_2d(const FieldResult2D& R, const std::string& input, MboSolver solver,

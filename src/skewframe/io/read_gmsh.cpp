@@ -1025,12 +1025,13 @@ namespace {
 // The model's volume (dim 3) or area (dim 2), from OpenCASCADE (0 when it does not
 // know it: entities read from a STEP file by gmsh::open are not always in its OCC
 // model), and its shortest curve, by the diagonal of the curve's bounding box (exact
-// for a segment, a lower bound otherwise).
-std::pair<double, double> cad_measures(int dim) {
+// for a segment, a lower bound otherwise). `occ` false (a .geo file, maybe of the
+// built-in kernel, where asking OpenCASCADE logs an error): the measure is 0.
+std::pair<double, double> cad_measures(int dim, bool occ = true) {
   double measure = 0, shortest = 0;
   gmsh::vectorpair ents, curves;
   gmsh::model::getEntities(ents, dim);
-  try {
+  if (occ) try {
     for (const auto& [d, tag] : ents) {
       double m = 0;
       gmsh::model::occ::getMass(d, tag, m);
@@ -1142,6 +1143,29 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
     if (size > 0) set_size(size);
     gmsh::model::mesh::generate(opt.dim);
     mesh = extract_mesh(path);
+    std::string too_coarse;  // the file's own sizes gave fewer elements than opt.min_elements
+    if (!(size > 0) && opt.min_elements > 0) {
+      const auto [own, own_dim] = element_count(mesh);
+      if (own > 0 && own < opt.min_elements) {
+        double x0, y0, z0, x1, y1, z1;
+        gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
+        const double diagonal = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+        // The CAD default (its budget checked below), not the budget's floor: the quad
+        // and hex meshes of s01o, s02o and s03o are valid at it, and at the floor (5,000
+        // tets) two of the three hex meshes fold.
+        const auto [measure, shortest] = cad_measures(opt.dim, false);
+        const CadSize c = default_cad_size(opt.dim, measure, diagonal, shortest);
+        size = c.size;
+        rule = c.rule;
+        cad_default = true;
+        too_coarse = "the .geo file's own sizes gave " + std::to_string(own) + (own_dim == 3 ? " tetrahedra" : " triangles") +
+                     ", under " + std::to_string(opt.min_elements) + "; meshed again at ";
+        set_size(size);
+        gmsh::model::mesh::clear();
+        gmsh::model::mesh::generate(opt.dim);
+        mesh = extract_mesh(path);
+      }
+    }
     // The CAD default's budget, checked on the mesh itself (the estimate from the model's
     // measure is not always available, and curvature or small features make gmsh
     // refine): outside it by more than a quarter, mesh once more at the size the count
@@ -1157,7 +1181,7 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
       mesh = extract_mesh(path);
     }
     mesh.mesh_size = size > 0 ? size : 0;
-    mesh.mesh_size_rule = size > 0 ? rule : "the .geo file's own sizes";
+    mesh.mesh_size_rule = size > 0 ? too_coarse + rule : "the .geo file's own sizes";
   });
   return mesh;
 }

@@ -22,7 +22,15 @@ struct ReadOptions {
   // is not set); <= 0: none. CAD files (.step .stp .brep .iges .igs) without either get
   // the default of default_cad_size (below).
   double size_relative = 0;
+  // A .geo file meshed at its own sizes (neither size given) into fewer elements of the
+  // meshed dimension than this is meshed again at the CAD default (default_cad_size),
+  // and mesh_size_rule says so. The quad and hex commands set it: a mesh of a few dozen
+  // triangles or tets has no room for the field's singularities. 0: never.
+  int min_elements = 0;
 };
+// The min_elements of the quad and hex commands (and the Python quad()): the size
+// warnings' threshold too (analysis/run_warnings.h).
+constexpr int kMeshingMinElements = 1000;
 
 // The default mesh size of a CAD model, from the model: 1/40 of its bounding box
 // diagonal, refined so that its shortest curve gets at least two edges, then held
