@@ -240,3 +240,27 @@ TEST(CliHex, FailuresWriteNothing) {
   planar.output = out;
   skewframe::test::expect_clean_failure(SKEWFRAME_CLI, planar, dir, "2D input");
 }
+
+TEST(CliHex, GeoTooCoarseForHexesIsMeshedAgain) {
+  // A box whose .geo point sizes (1) give a few dozen tets: hex meshes it again at the
+  // CAD default size (ReadOptions::min_elements) and says so; --size keeps the user's.
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(
+      dir, "coarse_box.geo",
+      "Point(1) = {0, 0, 0, 1}; Point(2) = {1, 0, 0, 1}; Point(3) = {1, 1, 0, 1}; Point(4) = {0, 1, 0, 1};\n"
+      "Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 4}; Line(4) = {4, 1};\n"
+      "Curve Loop(1) = {1, 2, 3, 4}; Plane Surface(1) = {1};\nExtrude {0, 0, 1} { Surface{1}; }\n");
+  const std::string out = dir.file("out");
+  const CliRun r = run_cli("hex " + geo + " --edge-length 0.25 -o " + out + " --threads 2", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("coarse_box.geo: the .geo file's own sizes gave "), std::string::npos) << r.err;
+  const auto j = report(out);
+  EXPECT_GE(j["facets"].get<int>(), 1000);
+  const std::string rule = j["parameters"]["mesh_size_rule"].get<std::string>();
+  EXPECT_EQ(rule.rfind("the .geo file's own sizes gave ", 0), 0u) << rule;
+  EXPECT_NE(rule.find(" tetrahedra, under 1000; meshed again at "), std::string::npos) << rule;
+  expect_valid_hexes(out, "coarse box, meshed again");
+  const CliRun kept = run_cli("hex " + geo + " --size 0.25 --edge-length 0.25 -q -o " + out, dir);
+  ASSERT_EQ(kept.code, 0) << kept.err;
+  EXPECT_EQ(report(out)["parameters"]["mesh_size_rule"], "the size given");
+}
