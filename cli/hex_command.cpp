@@ -40,7 +40,7 @@ int run_hex(HexArgs h) {
   ReadOptions ro;
   parse_size(a.size, ro);
   ro.dim = 3;
-  ro.min_elements = kMeshingMinElements;
+  ro.min_elements = h.field_file.empty() ? kMeshingMinElements : 0;  // --field: the mesh its field.txt belongs to
   StagedOutput out(a.output, ".skewframe-hex-partial-", a.force, {a.input, a.constraints, h.field_file});
   set_save_on_interrupt(a.save_on_interrupt);
   announce_read(a.input, a.quiet);

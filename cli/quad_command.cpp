@@ -60,7 +60,7 @@ int run_quad(QuadArgs q) {
   ReadOptions ro;
   parse_size(a.size, ro);
   ro.dim = 2;
-  ro.min_elements = kMeshingMinElements;
+  ro.min_elements = q.field_file.empty() ? kMeshingMinElements : 0;  // --field: the mesh its field.txt belongs to
   StagedOutput out(a.output, ".skewframe-quad-partial-", a.force, {a.input, a.constraints, q.field_file});
   // A signal while optimizing: the quad mesh of the best field so far, marked interrupted.
   set_save_on_interrupt(a.save_on_interrupt);

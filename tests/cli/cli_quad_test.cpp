@@ -163,6 +163,10 @@ Extrude {0, 0, 0.5} { Surface{1}; }
   EXPECT_NE(r.err.find("the mesh has only 14 triangles"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("mesh it finer (--size"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
+  // With --field the .geo keeps its own sizes: the mesh that field.txt belongs to.
+  const CliRun with_field = run_cli("quad " + geo + " --surface --field " + dir.file("coarse") + "/field.txt -o " + out + " -q", dir);
+  EXPECT_EQ(with_field.code, 4) << with_field.err;
+  EXPECT_NE(with_field.err.find("the mesh has only 14 triangles"), std::string::npos) << with_field.err;
   const CliRun model = run_cli("quad " + geo + " --surface -o " + out + " --threads 1", dir);
   ASSERT_EQ(model.code, 0) << model.err;
   EXPECT_NE(model.err.find("the .geo file's own sizes gave 14 triangles, under 1000; meshed again at"), std::string::npos) << model.err;
