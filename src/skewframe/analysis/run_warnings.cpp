@@ -55,8 +55,7 @@ std::vector<std::string> size_warnings(int dim, long facets) {
 }
 
 std::vector<std::string> remesh_warnings(const std::string& input, double mesh_size, const std::string& rule) {
-  const std::string own = "the .geo file's own sizes gave";
-  if (rule.compare(0, own.size(), own) != 0) return {};
+  if (rule.rfind(kOwnSizesTooCoarse, 0) != 0) return {};
   return {fmt("%s: %s (size %.4g); --size sets it", input.c_str(), rule.c_str(), mesh_size)};
 }
 

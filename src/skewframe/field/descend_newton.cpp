@@ -368,6 +368,14 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   // lowers E by less than kNewtonFrom of it: the linear tail.
   constexpr double kNewtonFrom = 1e-4;
   bool newton = false;
+  // A step not taken (its model predicted badly, or A was indefinite): the trust region
+  // shrinks, mu growing to at least `floor`; false once mu is past any use.
+  auto shrink_trust_region = [&](double floor) {
+    refactor = true;  // the factorization of the old A preconditions the new one badly
+    mu = std::max(mu * nu, floor);
+    nu *= 2;
+    return mu <= 1e12;
+  };
   for (int k = 0; k < opt.max_iterations;) {
     if (relinearize) {
       linearize(R.X);
@@ -405,7 +413,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
     const double r0 = rr.norm();
     int it_cg = 0;
     bool indefinite = false;  // the second-order term left A indefinite: mu must grow
-    for (int pass = 0; pass < 2 && !indefinite; ++pass) {
+    for (int pass = 0; pass < 2; ++pass) {
       zz = ldlt.solve(rr);
       pp = zz;
       double rz = rr.dot(zz);
@@ -433,10 +441,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
     }
     if (!factored) { refactor = true; continue; }
     if (indefinite) {
-      refactor = true;
-      mu = std::max(mu * nu, 1e-3);
-      nu *= 2;
-      if (mu > 1e12) { R.stop_reason = "line search failed"; break; }
+      if (!shrink_trust_region(1e-3)) { R.stop_reason = "line search failed"; break; }
       continue;
     }
     // Predicted decrease of the Gauss-Newton model: -(g.d + d.H d / 2).
@@ -461,10 +466,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
     const double Et = S(Xt, nullptr);
     const double rho = pred > 0 && std::isfinite(Et) ? (E - Et) / pred : -1;
     if (!(rho > 0) || !std::isfinite(Et)) {
-      refactor = true;  // mu grows: the factorization of the old A preconditions it badly
-      mu *= nu;
-      nu *= 2;
-      if (mu > 1e12) { R.stop_reason = "line search failed"; break; }
+      if (!shrink_trust_region(0)) { R.stop_reason = "line search failed"; break; }
       continue;
     }
     mu *= std::max(1.0 / 3, 1 - std::pow(2 * rho - 1, 3));

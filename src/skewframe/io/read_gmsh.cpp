@@ -1027,7 +1027,7 @@ namespace {
 // model), and its shortest curve, by the diagonal of the curve's bounding box (exact
 // for a segment, a lower bound otherwise). `occ` false (a .geo file, maybe of the
 // built-in kernel, where asking OpenCASCADE logs an error): the measure is 0.
-std::pair<double, double> cad_measures(int dim, bool occ = true) {
+std::pair<double, double> cad_measures(int dim, bool occ) {
   double measure = 0, shortest = 0;
   gmsh::vectorpair ents, curves;
   gmsh::model::getEntities(ents, dim);
@@ -1117,19 +1117,26 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
     const double relative = opt.size_relative;
     std::string rule = size > 0 ? "the size given" : "";
     bool cad_default = false;  // the size comes from default_cad_size
-    if (!(size > 0) && (relative > 0 || is_cad_file(path))) {
+    auto model_diagonal = [] {
       double x0, y0, z0, x1, y1, z1;
       gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
-      const double diagonal = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+      return std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
+    };
+    // `occ` false: the model may be of the built-in kernel (cad_measures).
+    auto use_cad_default = [&](double diagonal, bool occ) {
+      const auto [measure, shortest] = cad_measures(opt.dim, occ);
+      const CadSize c = default_cad_size(opt.dim, measure, diagonal, shortest);
+      size = c.size;
+      rule = c.rule;
+      cad_default = true;
+    };
+    if (!(size > 0) && (relative > 0 || is_cad_file(path))) {
+      const double diagonal = model_diagonal();
       if (relative > 0) {
         size = relative * diagonal;
         rule = "the fraction of the diagonal given";
       } else {
-        const auto [measure, shortest] = cad_measures(opt.dim);
-        const CadSize c = default_cad_size(opt.dim, measure, diagonal, shortest);
-        size = c.size;
-        rule = c.rule;
-        cad_default = true;
+        use_cad_default(diagonal, true);
       }
     }
     // Set after open() so that they win over the file's own Mesh.* settings. Point
@@ -1140,6 +1147,12 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
       gmsh::option::setNumber("Mesh.MeshSizeMin", h / 4);
       gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
     };
+    auto mesh_again = [&] {
+      set_size(size);
+      gmsh::model::mesh::clear();
+      gmsh::model::mesh::generate(opt.dim);
+      mesh = extract_mesh(path);
+    };
     if (size > 0) set_size(size);
     gmsh::model::mesh::generate(opt.dim);
     mesh = extract_mesh(path);
@@ -1147,23 +1160,13 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
     if (!(size > 0) && opt.min_elements > 0) {
       const auto [own, own_dim] = element_count(mesh);
       if (own > 0 && own < opt.min_elements) {
-        double x0, y0, z0, x1, y1, z1;
-        gmsh::model::getBoundingBox(-1, -1, x0, y0, z0, x1, y1, z1);
-        const double diagonal = std::sqrt((x1 - x0) * (x1 - x0) + (y1 - y0) * (y1 - y0) + (z1 - z0) * (z1 - z0));
         // The CAD default (its budget checked below), not the budget's floor: the quad
         // and hex meshes of s01o, s02o and s03o are valid at it, and at the floor (5,000
         // tets) two of the three hex meshes fold.
-        const auto [measure, shortest] = cad_measures(opt.dim, false);
-        const CadSize c = default_cad_size(opt.dim, measure, diagonal, shortest);
-        size = c.size;
-        rule = c.rule;
-        cad_default = true;
-        too_coarse = "the .geo file's own sizes gave " + std::to_string(own) + (own_dim == 3 ? " tetrahedra" : " triangles") +
+        use_cad_default(model_diagonal(), false);
+        too_coarse = kOwnSizesTooCoarse + std::to_string(own) + (own_dim == 3 ? " tetrahedra" : " triangles") +
                      ", under " + std::to_string(opt.min_elements) + "; meshed again at ";
-        set_size(size);
-        gmsh::model::mesh::clear();
-        gmsh::model::mesh::generate(opt.dim);
-        mesh = extract_mesh(path);
+        mesh_again();
       }
     }
     // The CAD default's budget, checked on the mesh itself (the estimate from the model's
@@ -1175,10 +1178,7 @@ RawMesh mesh_geo_file(const std::string& path, const ReadOptions& opt) {
       const bool too_many = count > kCadMaxElements;
       size *= std::pow(count / static_cast<double>(too_many ? kCadMaxElements : kCadMinElements), 1.0 / mesh_dim);
       rule = budget_rule(too_many);
-      set_size(size);
-      gmsh::model::mesh::clear();
-      gmsh::model::mesh::generate(opt.dim);
-      mesh = extract_mesh(path);
+      mesh_again();
     }
     mesh.mesh_size = size > 0 ? size : 0;
     mesh.mesh_size_rule = size > 0 ? too_coarse + rule : "the .geo file's own sizes";

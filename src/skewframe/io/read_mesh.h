@@ -31,6 +31,9 @@ struct ReadOptions {
 // The min_elements of the quad and hex commands (and the Python quad()): the size
 // warnings' threshold too (analysis/run_warnings.h).
 constexpr int kMeshingMinElements = 1000;
+// How mesh_size_rule begins for such a mesh (then the count, the threshold and the rule
+// of the size used); analysis/run_warnings.h warns on it.
+inline constexpr const char* kOwnSizesTooCoarse = "the .geo file's own sizes gave ";
 
 // The default mesh size of a CAD model, from the model: 1/40 of its bounding box
 // diagonal, refined so that its shortest curve gets at least two edges, then held
