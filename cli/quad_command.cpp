@@ -172,10 +172,8 @@ int run_quad(QuadArgs q) {
   R.timings_s["write"] = seconds_since(t_write);
   R.timings_s["total"] = seconds_since(t_start);
   if (q.field_file.empty()) {
-    nlohmann::json p = {{"input", a.input}, {"lambda", o.lambda}, {"tau", o.mbo.tau}, {"boundary_weight", o.mbo.b},
-                        {"feature_angle_deg", o.constraints.feature_angle_deg}, {"c4", a.c4}, {"energy", a.energy},
-                        {"weights", a.weights}, {"init", a.init.empty() ? "polyvector" : a.init}, {"seed", a.seed},
-                        {"solver", solver_name(o.mbo.solver)}, {"surface", a.surface}};
+    // The field command's parameters (every setting in effect), as hex writes them.
+    nlohmann::json p = field_parameters_json(a, 2, o.lambda, o.mbo, o.constraints.feature_angle_deg);
     add_mesh_size(p, mesh_size, mesh_size_rule);
     report = report_2d(R, p);
   } else {

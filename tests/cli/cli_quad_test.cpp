@@ -90,6 +90,10 @@ TEST(CliQuad, TakesTheSolverOption) {
     ASSERT_EQ(r.code, 0) << r.err;
     const auto rep = nlohmann::json::parse(read_all(out + "/report.json"));
     EXPECT_EQ(rep.at("parameters").at("solver").get<std::string>(), solver);
+    // The settings in effect, as the field command records them.
+    EXPECT_DOUBLE_EQ(rep.at("parameters").at("tolerance").get<double>(), 1e-5);
+    EXPECT_DOUBLE_EQ(rep.at("parameters").at("momentum").get<double>(), 0.5);
+    EXPECT_EQ(rep.at("parameters").at("max_iterations").get<int>(), 1000);
     EXPECT_EQ(rep.at("quad").at("quads").get<int>(), 200);
   }
   EXPECT_EQ(run_cli("quad " + geo + " --solver nope -q -o " + dir.file("bad"), dir).code, 2);
