@@ -313,3 +313,20 @@ TEST(Pipeline2D, SettleMomentumEndsAtOrBelowThePlainSettleSteps) {
     EXPECT_LE(R1.mbo.final_energy, R0.mbo.final_energy * (1 + 1e-6)) << "h " << h;
   }
 }
+
+TEST(Pipeline2D, SettleTauIsNotHalvedAgainOnceAHalvingIsUndone) {
+  // The settle phase halves tau after 5 accepted steps; where its steps need the larger
+  // tau, the step at the halved tau is rejected and tau doubled straight back. Once that
+  // happened, tau stays (mbo.cpp). Without the rule every 5 accepted steps cost 2
+  // rejected ones (the momentum step and the plain one at the halved tau): on these
+  // plates 43-50% of the settle steps were rejected ones (36 of 72, 19 of 44, 17 of 34);
+  // with it 11 of 70, 8 of 59 and 9 of 35, the momentum steps that raised E and the
+  // doublings the phase needs. Swept over three mesh sizes of the plate.
+  for (double h : {0.3, 0.15, 0.08}) {
+    const auto R = run(test::cad_plate(h));
+    int settle = 0;
+    for (const auto& it : R.mbo.iterations) settle += it.descend && it.tau > 0;
+    ASSERT_GE(settle, 20) << "h " << h << ": the settle phase is long enough to tell";
+    EXPECT_LT(3 * R.mbo.rejected_steps, settle) << "h " << h;
+  }
+}

@@ -234,6 +234,11 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   hist.assign(1, E);
   double tau = opt.tau;
   int accepted_run = 0;
+  // Manifold: once a halving is undone by the very next step (rejected, tau doubled
+  // straight back), tau is not halved again in this phase. Without this the settle
+  // phase paid two rejected steps every 5 accepted ones where its step needs the larger
+  // tau: 14% fewer steps run on the 36k plate, the same minima (docs/design-2d.md).
+  bool just_halved = false, halving_done = false;
   Eigen::VectorXd X_prev;  // the field before the last accepted step (MboOptions::momentum)
   if (it < opt.max_iterations) stage(manifold ? "settle" : "descend");
   while (it < opt.max_iterations) {
@@ -252,7 +257,13 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     for (int attempt = 0; attempt < 30 && !accepted; ++attempt) {
       std::tie(Xn, En) = mbo_step(X, tau, it);
       accepted = En <= E * (1 + 1e-12);
-      if (!accepted) { ++R.rejected_steps; tau *= 2; accepted_run = 0; }
+      if (!accepted) {
+        ++R.rejected_steps;
+        tau *= 2;
+        accepted_run = 0;
+        halving_done = halving_done || (manifold && just_halved);
+        just_halved = false;
+      }
     }
     if (!accepted) { R.stop_reason = "no descent"; break; }
     report(it, En, E);
@@ -261,7 +272,12 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     E = En;
     R.iterations.push_back({it, E, tau, inner, true, elapsed()});
     hist.push_back(E);
-    if (++accepted_run >= 5) { tau = std::max(opt.tau, 0.5 * tau); accepted_run = 0; }
+    just_halved = false;
+    if (++accepted_run >= 5 && !halving_done) {
+      just_halved = tau > opt.tau;
+      tau = std::max(opt.tau, 0.5 * tau);
+      accepted_run = 0;
+    }
     if (E <= E_zero) { R.stop_reason = "zero energy"; break; }
     if (checkpoint(it, X)) break;
     if (stalled(hist, manifold ? opt.settle_tolerance : opt.tolerance)) { R.stop_reason = "stalled"; break; }

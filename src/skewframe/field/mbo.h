@@ -12,6 +12,9 @@
 //        singularities (sec. 8). It ends when the mean change over `window`
 //        iterations stops decreasing E_s, or at `explore_iterations`; the best iterate
 //        is kept.
+//      settle: monotone MBO steps as in the two-phase descend below (with momentum,
+//        and tau not halved again once a halving is undone by the next step), to
+//        `settle_tolerance`.
 //      descend: a Riemannian L-BFGS on the unit directions with a line search on the
 //        true E_s, stopped by the projected-gradient test (field/descend.h).
 //  - GaussNewton, Lbfgs (the former two-phase solvers, kept for comparison): the same
