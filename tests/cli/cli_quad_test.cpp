@@ -67,7 +67,9 @@ TEST(CliQuad, GeoInputWritesEveryOutput) {
   EXPECT_NEAR(q.at("area").get<double>(), 2.0, 1e-9);
   EXPECT_EQ(q.at("sharp_corners").at("kept").get<int>(), 4);
   EXPECT_NEAR(q.at("mean_edge_length").get<double>(), 0.1, 1e-6);
-  EXPECT_LT(q.at("angle_deviation_deg").at("max").get<double>(), 1e-3);
+  // Vertex values within 1e-4 of an integer are snapped onto it (integer_grid_map.cpp),
+  // which bends an iso-line by at most 1e-4 of a quad: 0.0024 deg here.
+  EXPECT_LT(q.at("angle_deviation_deg").at("max").get<double>(), 1e-2);
   int hist = 0;
   for (const auto& b : q.at("scaled_jacobian").at("histogram")) hist += b.at("count").get<int>();
   EXPECT_EQ(hist, 200);

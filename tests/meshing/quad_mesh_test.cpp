@@ -257,3 +257,35 @@ TEST(QuadMesh, DipoleSmallerThanAQuadIsMerged) {
   EXPECT_EQ(r.quality.irregular_boundary, 0);
   EXPECT_NEAR(r.quality.area, 1.0, 1e-9);
 }
+
+// The plate swept over mesh sizes and quad edge lengths, with the default field: the
+// mesh's irregular interior vertices are exactly the field's interior singularities (all
+// -1/4, valence 5) at every combination. Two faults showed only at some of them, each as
+// spurious valence 3 / 5 pairs from the extraction's repairs of dangling iso-lines:
+//  - a cut whose translation the rounding left at k + 1/2 (at 12.8k triangles, H 0.2: 14
+//    such translations); such a map now counts as not clean (GridMap2D::
+//    unrounded_variables) and the next size is tried;
+//  - a mesh vertex left a few 1e-6 off an integer line (35.5k triangles, H 0.6), whose
+//    iso-line's crossings were merged in part; vertex values are now snapped within 1e-4.
+TEST(QuadMesh, PlateIrregularVerticesAreTheSingularitiesAtEverySize) {
+  struct Case { double h; std::vector<double> H; };
+  for (const Case& c : {Case{0.2, {0.2, 0.3, 0.6}}, Case{0.1, {0.2, 0.6}}, Case{0.06, {0.6}}}) {
+    FieldOptions2D fo;
+    const FieldResult2D f = compute_field_2d(planar_tri_mesh(test::cad_plate(c.h)), fo);
+    int interior = 0;
+    for (const auto& s : f.singularities) interior += !s.boundary;
+    ASSERT_GT(interior, 0);
+    for (double H : c.H) {
+      QuadOptions2D qo;
+      qo.edge_length = H;
+      const QuadResult2D q = quad_mesh_2d(f.mesh, f.topo, f.field, f.constraints.corner_vertices, qo);
+      const std::string what = "triangles " + std::to_string(f.mesh.num_facets()) + ", H " + std::to_string(H);
+      ASSERT_TRUE(quad_mesh_is_valid(q, qo.min_scaled_jacobian)) << what;
+      EXPECT_EQ(q.map.unrounded_variables, 0) << what;
+      EXPECT_EQ(q.extraction.dangling_ends, 0) << what;
+      EXPECT_EQ(q.quality.irregular_interior, interior) << what;
+      EXPECT_EQ(q.quality.interior_irregular.count(5) ? q.quality.interior_irregular.at(5) : 0, interior) << what;
+      EXPECT_EQ(q.quality.irregular_boundary, 0) << what;
+    }
+  }
+}

@@ -482,15 +482,24 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     G.max_constraint_residual = best_res;
     G.stiffened_folds = f0 - best_f;
   }
-  for (int j : candidates) if (std::abs(x[j] - std::round(x[j])) < 1e-6) x[j] = std::round(x[j]);
+  for (int j : candidates) {
+    if (std::abs(x[j] - std::round(x[j])) < 1e-6) x[j] = std::round(x[j]);
+    else ++G.unrounded_variables;
+  }
 
-  // 8. Per-corner coordinates; values within 1e-6 of an integer are snapped so that the
-  // extraction sees exact iso-lines.
+  // 8. Per-corner coordinates; values within kVertexSnap of an integer are snapped so that
+  // the extraction sees exact iso-lines. The extraction merges nodes closer than 1e-5 H
+  // (extract_quads.cpp): a vertex left a few 1e-6 off an integer had the iso-line circle
+  // it at about that distance, its crossings on the vertex's edges partly merged and
+  // partly not, and the graph dangling there (the 35k-triangle plate at H 0.57: a vertex
+  // at u = 8 - 2.8e-6, two dangling ends, two spurious vertex pairs). Snapped within
+  // 1e-4, an iso-line that misses a vertex misses it by more than the merge tolerance.
+  constexpr double kVertexSnap = 1e-4;
   G.uv.resize(nf);
   for (int t = 0; t < nf; ++t) {
     for (int i = 0; i < 3; ++i) {
       Vec2 g(x[2 * wedge[3 * t + i]], x[2 * wedge[3 * t + i] + 1]);
-      for (int c = 0; c < 2; ++c) if (std::abs(g[c] - std::round(g[c])) < 1e-6) g[c] = std::round(g[c]);
+      for (int c = 0; c < 2; ++c) if (std::abs(g[c] - std::round(g[c])) < kVertexSnap) g[c] = std::round(g[c]);
       G.uv[t][i] = g;
     }
     const Vec2 a = G.uv[t][1] - G.uv[t][0], c = G.uv[t][2] - G.uv[t][0];

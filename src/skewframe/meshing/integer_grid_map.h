@@ -83,6 +83,11 @@ struct GridMap2D {
   int integer_variables = 0;             // rounded by the greedy loop
   int rounding_steps = 0;
   int flipped_triangles = 0;             // det of the parametric triangle <= 0
+  // Integer variables the rounding left fractional: each was implied by the roundings
+  // before it at a non-integer (a cut's translation at k + 1/2), so the iso-lines do not
+  // meet across that cut and the extraction leaves dangling ends there (their repairs
+  // add irregular vertex pairs).
+  int unrounded_variables = 0;
   double max_constraint_residual = 0;
 };
 

@@ -69,12 +69,15 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
   // A size whose constrained solve breaks down (a singular penalty system: the rounded
   // constraints of that size conflict) is a failed attempt like a folded one; only when
   // every size fails so is the first such error raised.
-  // Valid first; among valid meshes, one whose map has no folded triangle (each fold the
-  // extraction repairs leaves a spurious valence 3 / 5 pair: parity_fixes), then the
-  // fewest folds; then the larger smallest scaled Jacobian. The sizes are tried until a
-  // valid mesh without folds is found.
-  auto rank = [](const QuadResult2D& q) {
-    return std::make_tuple(quad_mesh_is_valid(q, 0), -q.map.flipped_triangles, q.quality.sj_min);
+  // Valid first; among valid meshes, one whose map is clean: no folded triangle and no
+  // integer variable left fractional (each fold, and each cut whose iso-lines do not meet
+  // because its translation stayed at k + 1/2, leaves extraction repairs and spurious
+  // valence 3 / 5 pairs); then the fewest folds, the fewest unrounded variables and the
+  // larger smallest scaled Jacobian. The sizes are tried until a valid clean mesh is found.
+  auto clean = [](const QuadResult2D& q) { return q.map.flipped_triangles == 0 && q.map.unrounded_variables == 0; };
+  auto rank = [&](const QuadResult2D& q) {
+    return std::make_tuple(quad_mesh_is_valid(q, 0), clean(q), -q.map.flipped_triangles, -q.map.unrounded_variables,
+                           q.quality.sj_min);
   };
   QuadResult2D best;
   bool have = false;
@@ -94,7 +97,7 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
     for (const auto& [k, v] : r.timings_s) total[k] += v;
     if (!have || rank(r) > rank(best)) best = std::move(r);
     have = true;
-    if (quad_mesh_is_valid(best, opt.min_scaled_jacobian) && best.map.flipped_triangles == 0) break;
+    if (quad_mesh_is_valid(best, opt.min_scaled_jacobian) && clean(best)) break;
   }
   if (!have) throw NumericalError(first_error);
   best.requested_edge_length = H;
