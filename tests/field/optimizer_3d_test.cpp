@@ -112,9 +112,12 @@ TEST(Optimizer3D, TubeHasNoDegenerateFrameNorInvalidSingularEdge) {
 }
 
 TEST(Optimizer3D, BallHasNoDegenerateFrameNorInvalidSingularEdge) {
-  // Known open: 0 degenerate frames hold, but the singular-edge analysis classifies 2 of
-  // 64 singular edges as "other" (h = 0.2; 2 to 6 at other sizes), with or without the
-  // continuation; the per-vector matching of singular_edges_3d is ambiguous there.
+  // Known open: 0 degenerate frames hold, but 2 of the 64 singular edges are "other"
+  // (h = 0.2; 2 to 6 at other sizes), with or without the continuation. Their rings
+  // compose to a three-cycle of the frame directions (a 120 deg turn about a diagonal),
+  // with every step of the walk matched within about 30 deg, so not a matching
+  // ambiguity: the singular lines meet there in a way no hex mesh has (each such edge
+  // joins two valence-3 lines at a node).
   GTEST_SKIP() << "known open: 2 'other' singular edges on the ball at h = 0.2";
   const std::string what = "ball r 1";
   expect_valid_round_field(run(test::ball(1.0, 0.2), what), what);
@@ -173,4 +176,18 @@ TEST(Optimizer3D, RepairIsRejectedWhereTheModelAsksForNarrowFrames) {
   EXPECT_EQ(R.mbo.final_energy, P.mbo.final_energy);
   EXPECT_EQ(R.stats.degenerate, P.stats.degenerate);
   EXPECT_GT(R.mbo.rejected_steps, P.mbo.rejected_steps);
+}
+
+TEST(Optimizer3D, DescendTauIsNotHalvedAgainOnceAHalvingIsUndone) {
+  // The descend phase (the 3D default, gauss-newton) halves tau after 5 accepted steps;
+  // once a halving is rejected at once (tau doubled straight back), it halves no more
+  // (mbo.cpp). On this ball the rule took the final stage from 92 rejected steps to 5,
+  // for the same 450 accepted ones: a phase that needs the larger tau no longer pays a
+  // rejected step every 5.
+  const FieldResult3D R = run(test::ball(1.0, 0.3), "ball r 1, h 0.3");
+  int descend = 0;
+  for (const auto& it : R.mbo.iterations) descend += it.descend && it.tau > 0;
+  ASSERT_GE(descend, 50) << "the descend phase is long enough to tell";
+  EXPECT_LT(10 * R.mbo.rejected_steps, descend);
+  EXPECT_EQ(R.stats.degenerate, 0);
 }

@@ -234,10 +234,11 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   hist.assign(1, E);
   double tau = opt.tau;
   int accepted_run = 0;
-  // Manifold: once a halving is undone by the very next step (rejected, tau doubled
-  // straight back), tau is not halved again in this phase. Without this the settle
-  // phase paid two rejected steps every 5 accepted ones where its step needs the larger
-  // tau: 14% fewer steps run on the 36k plate, the same minima (docs/design-2d.md).
+  // Once a halving is undone by the very next step (rejected, tau doubled straight
+  // back), tau is not halved again in this phase. Without this the phase paid one or two
+  // rejected steps every 5 accepted ones where its step needs the larger tau: 14% fewer
+  // steps run on the 36k plate, the same minima (docs/design-2d.md); in 3D up to 11%
+  // fewer, the same field on 14 of 16 models (docs/design-3d.md).
   bool just_halved = false, halving_done = false;
   Eigen::VectorXd X_prev;  // the field before the last accepted step (MboOptions::momentum)
   if (it < opt.max_iterations) stage(manifold ? "settle" : "descend");
@@ -261,7 +262,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
         ++R.rejected_steps;
         tau *= 2;
         accepted_run = 0;
-        halving_done = halving_done || (manifold && just_halved);
+        halving_done = halving_done || just_halved;
         just_halved = false;
       }
     }

@@ -12,15 +12,15 @@
 //        singularities (sec. 8). It ends when the mean change over `window`
 //        iterations stops decreasing E_s, or at `explore_iterations`; the best iterate
 //        is kept.
-//      settle: monotone MBO steps as in the two-phase descend below (with momentum,
-//        and tau not halved again once a halving is undone by the next step), to
+//      settle: monotone MBO steps as in the two-phase descend below, with momentum, to
 //        `settle_tolerance`.
 //      descend: a Riemannian L-BFGS on the unit directions with a line search on the
 //        true E_s, stopped by the projected-gradient test (field/descend.h).
 //  - GaussNewton, Lbfgs (the former two-phase solvers, kept for comparison): the same
 //    explore phase (diffusion by Gauss-Newton or truncated L-BFGS), then a descend
 //    phase of MBO steps in which a step that raises E_s is undone and retried with tau
-//    doubled, tau halved back after 5 accepted steps, stopped by the window rule below.
+//    doubled, tau halved back after 5 accepted steps until a halving is undone by the
+//    next step, stopped by the window rule below.
 //  - Paper: the paper's scheme as printed, the reference for speed and quality: plain
 //    MBO iterations at the nominal tau with L-BFGS (LBFGSpp) to convergence in every
 //    diffusion step, until one step lowers E_s by less than `tolerance` relative (or
