@@ -137,23 +137,8 @@ int run_quad(QuadArgs q) {
                   Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, fit, hint);
     throw NumericalError(msg);
   }
-  if (Q.attempts > 1) {
-    char msg[200];
-    std::snprintf(msg, sizeof msg, "the quad mesh at edge length %.4g was not valid; edge length %.4g was used (%d sizes tried)",
-                  Q.requested_edge_length, Q.edge_length, Q.attempts);
-    w.add(msg);
-  }
-  {
-    // Quads are flat chords of a curved surface: say when that loses more than 1% of
-    // the area.
-    const double A = R.mesh.total_area();
-    if (A > 0 && std::abs(qq.area - A) > 0.01 * A) {
-      char msg[240];
-      std::snprintf(msg, sizeof msg, "the quad mesh's area differs from the surface's by %.2f%% (flat quads on a curved surface); "
-                    "a smaller --edge-length follows it closer", 100 * std::abs(qq.area - A) / A);
-      w.add(msg);
-    }
-  }
+  for (const std::string& m : quad_mesh_warnings(Q, R.mesh.total_area(), static_cast<int>(R.singularities.size())))
+    w.add(m);
   if (!a.quiet) std::fprintf(stderr, "skewframe: writing the results ...\n");
   const auto t_write = std::chrono::steady_clock::now();
   const QuadMesh2D& M = Q.extraction.mesh;

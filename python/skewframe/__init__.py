@@ -78,8 +78,9 @@ def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=N
 
 class QuadMesh:
     """The result of quad(): ``points`` (V, 3), ``quads`` (Q, 4) counter-clockwise,
-    ``valence`` (V,), ``report`` (the ``quad`` section of report.json) and ``field``
-    (the Field it follows)."""
+    ``valence`` (V,), ``report`` (the ``quad`` section of report.json, with
+    ``warnings``: the command's warnings on the mesh, e.g. that another size was used)
+    and ``field`` (the Field it follows)."""
 
     def __init__(self, d):
         self.points = d["points"]

@@ -698,6 +698,7 @@ PYBIND11_MODULE(_core, m) {
     out["valence"] = py::array_t<std::int32_t>(py::ssize_t(val.size()), val.data());
     nlohmann::json report = quad_report_json(Q, R.mesh.total_area());
     report["surface"] = R.mesh.is_surface();
+    report["warnings"] = quad_mesh_warnings(Q, R.mesh.total_area(), static_cast<int>(R.singularities.size()));
     out["report"] = to_python(report);
     out["field"] = F;
     return out;

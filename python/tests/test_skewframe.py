@@ -17,7 +17,8 @@ import pytest
 import skewframe
 
 CLI = os.environ.get("SKEWFRAME_CLI")
-STEP = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "examples", "skew_plate.step")
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+STEP = os.path.join(ROOT, "examples", "skew_plate.step")
 needs_cli = pytest.mark.skipif(not CLI, reason="SKEWFRAME_CLI not set")
 
 SQUARE_WITH_HOLE = """h = 0.1;
@@ -377,6 +378,7 @@ def test_quad_returns_the_quad_mesh_as_arrays(tmp_path):
     assert q.quads.shape == (200, 4)
     assert q.points.shape == (231, 3)
     assert q.report["quads"] == 200
+    assert q.report["warnings"] == []  # the first size was valid and clean
     assert q.valence.shape == (231,)
     assert q.field.dim == 2
     with pytest.raises(ValueError, match="edge_length must be a positive length"):
@@ -386,6 +388,15 @@ def test_quad_returns_the_quad_mesh_as_arrays(tmp_path):
     cube = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
     with pytest.raises(ValueError, match="<arrays>: the mesh has tetrahedra: quad meshing is 2D only"):
         skewframe.quad(cube, np.array([[0, 1, 2, 3]]))
+
+
+def test_quad_warns_as_the_command_does():
+    # The demo plate's first size (0.435) folds its map; 0.4132 is used. The warnings are
+    # the command's (its stderr and report.json "warnings"), from the same library call.
+    q = skewframe.quad(os.path.join(ROOT, "data", "plate.geo"), threads=1)
+    assert q.report["attempts"] == 2
+    assert len(q.report["warnings"]) == 1
+    assert "edge length 0.4132 was used (2 sizes tried)" in q.report["warnings"][0]
 
 
 def test_surface_field(tmp_path):

@@ -2,6 +2,8 @@
 #include "skewframe/meshing/quad_pipeline_2d.h"
 
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <string>
 #include <tuple>
 
@@ -57,6 +59,34 @@ QuadResult2D attempt(const TriMesh2D& mesh, const TriTopology& topo, const Frame
 bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian) {
   return r.quality.quads > 0 && r.extraction.non_quad_faces == 0 && r.quality.sj_min >= min_scaled_jacobian &&
          r.quality.boundary_distance <= 1e-6 * r.edge_length;
+}
+
+std::vector<std::string> quad_mesh_warnings(const QuadResult2D& r, double domain_area, int singularities) {
+  std::vector<std::string> w;
+  char msg[320];
+  if (r.attempts > 1) {
+    std::snprintf(msg, sizeof msg,
+                  "the quad mesh at edge length %.4g was not valid, or its map folded or left translations unrounded; "
+                  "edge length %.4g was used (%d sizes tried)",
+                  r.requested_edge_length, r.edge_length, r.attempts);
+    w.push_back(msg);
+  }
+  if (r.map.flipped_triangles > 0 || r.map.unrounded_variables > 0) {
+    std::snprintf(msg, sizeof msg,
+                  "no size tried gave a clean map: at edge length %.4g it folds %d triangles and leaves %d integer "
+                  "variables unrounded; the repairs add irregular vertices (%d interior for %d singularities)",
+                  r.edge_length, r.map.flipped_triangles, r.map.unrounded_variables, r.quality.irregular_interior,
+                  singularities);
+    w.push_back(msg);
+  }
+  if (domain_area > 0 && std::abs(r.quality.area - domain_area) > 0.01 * domain_area) {
+    std::snprintf(msg, sizeof msg,
+                  "the quad mesh's area differs from the surface's by %.2f%% (flat quads on a curved surface); "
+                  "a smaller edge length follows it closer",
+                  100 * std::abs(r.quality.area - domain_area) / domain_area);
+    w.push_back(msg);
+  }
+  return w;
 }
 
 QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,

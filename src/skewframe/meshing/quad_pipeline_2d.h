@@ -45,6 +45,13 @@ double mean_edge_length_2d(const TriMesh2D& mesh, const TriTopology& topo);
 // the domain boundary (within 1e-6 H).
 bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian);
 
+// What a user of a valid mesh should be told (the command's stderr and report.json, the
+// Python module's report): another size was used; no size gave a clean map (folds or
+// unrounded translations, whose repairs add irregular vertices that are no singularity;
+// `singularities`: the field's count); the area differs from the triangulated domain's
+// `domain_area` by more than 1% (flat quads on a curved surface).
+std::vector<std::string> quad_mesh_warnings(const QuadResult2D& r, double domain_area, int singularities);
+
 // The best attempt (see QuadOptions2D::attempts); the caller checks quad_mesh_is_valid.
 QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
                           const FrameField2D& field, const std::vector<int>& corners,
