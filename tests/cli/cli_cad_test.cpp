@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -169,4 +170,40 @@ TEST(CliCad, TetrahedronModelGetsAUsableDefaultMesh) {
   EXPECT_EQ(j["facets"].get<int>(), static_cast<int>(m.tets.size()));
   EXPECT_DOUBLE_EQ(j["parameters"]["mesh_size"].get<double>(), m.mesh_size);
   EXPECT_EQ(j["parameters"]["mesh_size_rule"], "1/40 of the bounding box diagonal");
+}
+
+// Issue 14's "a STEP part's surface, end to end": the boundary surface of the STEP part
+// (the box with a through hole) meshed by gmsh at the CAD default size, its CAD curves
+// as feature curves, the field on it and a quad mesh: valid (every quad positive against
+// the surface), its area within 1%, every sharp corner kept, Poincare-Hopf (chi 0 for the
+// genus-1 surface: the corners' terms balanced by the singularities' indices), and its
+// irregular vertices exactly the field's singularities and the box corners (measured:
+// 5,534 triangles, 236 quads, 8 valence-3 corners, 8 valence-5 vertices, SJ min 0.77).
+TEST(CliCad, StepPartSurfaceQuadMeshEndToEnd) {
+  TempDir dir;
+  const std::string step = write_step(dir);
+  const std::string out = dir.file("out");
+  ASSERT_EQ(run("quad " + step + " --surface --threads 1 -o " + out, dir), 0) << read_all(dir.file("err.txt"));
+  const auto j = nlohmann::json::parse(read_all(out + "/report.json"));
+  EXPECT_EQ(j["surface"], true);
+  EXPECT_EQ(j["constraints"]["features_from"], "cad");
+  EXPECT_EQ(j["euler_characteristic"], 0);
+  const double index_sum = j["index_sum"], corners = j["singularity_summary"]["corner_terms"];
+  EXPECT_EQ(std::lround(4 * (index_sum + corners)), 0) << index_sum << " + " << corners;
+  const auto& q = j["quad"];
+  EXPECT_GT(q["quads"].get<int>(), 100);
+  EXPECT_EQ(q["extraction"]["non_quad_faces"], 0);
+  EXPECT_EQ(q["scaled_jacobian"]["inverted"], 0);
+  EXPECT_GT(q["scaled_jacobian"]["min"].get<double>(), 0.05);
+  EXPECT_NEAR(q["area"].get<double>(), q["domain_area"].get<double>(), 0.01 * q["domain_area"].get<double>());
+  EXPECT_EQ(q["sharp_corners"]["kept"], q["sharp_corners"]["count"]);
+  int interior_singularities = 0;
+  for (const auto& s : j["singularities"]) interior_singularities += !s["boundary"].get<bool>();
+  std::printf("%d triangles, %d quads, %d interior singularities, %d sharp corners, irregular %s, sj min %.3f\n",
+              j["facets"].get<int>(), q["quads"].get<int>(), interior_singularities, q["sharp_corners"]["count"].get<int>(),
+              q["irregular_vertices"]["interior_by_valence"].dump().c_str(), q["scaled_jacobian"]["min"].get<double>());
+  EXPECT_EQ(q["irregular_vertices"]["interior"].get<int>(), interior_singularities + q["sharp_corners"]["count"].get<int>())
+      << "on a closed surface the sharp corners are interior vertices (the 8 box corners, of valence 3)";
+  for (const char* f : {"quad.obj", "quad.msh", "quad.vtu", "quad.png", "field.txt", "mesh.msh"})
+    EXPECT_TRUE(fs::exists(out + "/" + f)) << f;
 }
