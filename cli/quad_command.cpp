@@ -118,24 +118,13 @@ int run_quad(QuadArgs q) {
   const QuadResult2D Q = quad_mesh_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo);
   const auto& qq = Q.quality;
   if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) {
-    // The fit to the boundary; on a closed surface any quad boundary is a hole.
-    char fit[120];
-    if (R.topo.boundary_edges.empty())
-      std::snprintf(fit, sizeof fit, "%d quad vertices on open edges of the closed surface", qq.boundary_vertices);
-    else
-      std::snprintf(fit, sizeof fit, "boundary vertex %.3g off the boundary", qq.boundary_distance);
     // A mesh too coarse for its field (a singularity needs interior vertices around it)
     // is the likelier cause than the size: say so.
     const int nf = R.mesh.num_facets();
     char hint[160] = "try another --edge-length";
     if (nf < kMeshingMinElements)
       std::snprintf(hint, sizeof hint, "the mesh has only %d triangles: mesh it finer (--size for .geo and CAD input)", nf);
-    char msg[480];
-    std::snprintf(msg, sizeof msg,
-                  "no valid quad mesh at edge length %.4g (best of %d sizes: %d faces not quads, smallest scaled Jacobian %.3g, "
-                  "%s): the parametrization collapses; %s",
-                  Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, qq.sj_min, fit, hint);
-    throw NumericalError(msg);
+    throw NumericalError(quad_mesh_failure(Q, R.topo) + "; " + hint);
   }
   for (const std::string& m : quad_mesh_warnings(Q, R.mesh.total_area(), static_cast<int>(R.singularities.size())))
     w.add(m);

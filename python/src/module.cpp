@@ -679,14 +679,7 @@ PYBIND11_MODULE(_core, m) {
       py::gil_scoped_release release;
       Q = quad_mesh_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo);
     }
-    if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) {
-      char msg[300];
-      std::snprintf(msg, sizeof msg,
-                    "no valid quad mesh at edge length %.4g (best of %d sizes: %d faces not quads, smallest scaled Jacobian %.3g, "
-                    "boundary vertex %.3g off the boundary): the parametrization collapses; try another edge_length",
-                    Q.requested_edge_length, Q.attempts, Q.extraction.non_quad_faces, Q.quality.sj_min, Q.quality.boundary_distance);
-      throw NumericalError(msg);
-    }
+    if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) throw NumericalError(quad_mesh_failure(Q, R.topo) + "; try another edge_length");
     const QuadMesh2D& M = Q.extraction.mesh;
     std::vector<Vec3> pts;
     for (int i = 0; i < M.num_vertices(); ++i) pts.push_back(M.point3d(i));

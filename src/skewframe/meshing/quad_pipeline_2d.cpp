@@ -61,6 +61,22 @@ bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian) {
          r.quality.boundary_distance <= 1e-6 * r.edge_length;
 }
 
+std::string quad_mesh_failure(const QuadResult2D& r, const TriTopology& topo) {
+  // The fit to the boundary; on a closed surface any quad boundary is a hole.
+  char fit[120];
+  if (topo.boundary_edges.empty())
+    std::snprintf(fit, sizeof fit, "%d quad vertices on open edges of the closed surface", r.quality.boundary_vertices);
+  else
+    std::snprintf(fit, sizeof fit, "boundary vertex %.3g off the boundary", r.quality.boundary_distance);
+  char msg[480];
+  std::snprintf(msg, sizeof msg,
+                "no valid quad mesh at edge length %.4g (best of %d sizes: %d faces not quads, smallest scaled Jacobian %.3g, "
+                "%s; its map folds %d triangles, %d integer variables unrounded): the parametrization collapses",
+                r.requested_edge_length, r.attempts, r.extraction.non_quad_faces, r.quality.sj_min, fit,
+                r.map.flipped_triangles, r.map.unrounded_variables);
+  return msg;
+}
+
 std::vector<std::string> quad_mesh_warnings(const QuadResult2D& r, double domain_area, int singularities) {
   std::vector<std::string> w;
   char msg[320];

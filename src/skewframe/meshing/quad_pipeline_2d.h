@@ -45,6 +45,13 @@ double mean_edge_length_2d(const TriMesh2D& mesh, const TriTopology& topo);
 // the domain boundary (within 1e-6 H).
 bool quad_mesh_is_valid(const QuadResult2D& r, double min_scaled_jacobian);
 
+// Why no valid mesh was found, for the error message (the caller adds what to try):
+// "no valid quad mesh at edge length H (best of N sizes: ...): the parametrization
+// collapses", naming the faces that are not quads, the smallest scaled Jacobian, the fit
+// (boundary distance; on a closed surface, quad vertices on open edges) and the folds
+// and unrounded variables of the best map.
+std::string quad_mesh_failure(const QuadResult2D& r, const TriTopology& topo);
+
 // What a user of a valid mesh should be told (the command's stderr and report.json, the
 // Python module's report): another size was used; no size gave a clean map (folds or
 // unrounded translations, whose repairs add irregular vertices that are no singularity;
