@@ -234,6 +234,27 @@ TEST(CliSurface, CadPartSurfaceQuadMesh) {
   }
 }
 
+// The same part at H 0.3: every one of the seven sizes folds its map somewhere (the best,
+// at 0.255, one triangle), so the mesh is valid but its repairs add irregular vertices
+// beyond the 8 corners and the singularities. The command says so on stderr and in
+// report.json, and the Python module's report has the same warning.
+TEST(CliSurface, QuadMeshWithoutACleanMapIsWarnedAbout) {
+  TempDir dir;
+  const std::string geo = write_temp_file(dir, "part.geo", kPartGeo);
+  const std::string out = dir.file("quad");
+  const CliRun r = run_cli(SKEWFRAME_CLI, "quad " + geo + " --surface --edge-length 0.3 -o " + out + " --threads 1", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = report_of(out);
+  const nlohmann::json& p = j["quad"]["parametrization"];
+  ASSERT_GT(p["flipped_triangles"].get<int>() + p["unrounded_variables"].get<int>(), 0) << "the map is clean: nothing to warn about";
+  EXPECT_NE(r.err.find("warning: no size tried gave a clean map"), std::string::npos) << r.err;
+  bool in_report = false;
+  for (const auto& w : j["warnings"]) in_report |= w.get<std::string>().find("no size tried gave a clean map") != std::string::npos;
+  EXPECT_TRUE(in_report) << j["warnings"].dump();
+  const int irregular = j["quad"]["irregular_vertices"]["interior"];
+  EXPECT_GT(irregular, 8 + j["singularity_summary"]["count"].get<int>());  // what the warning is about
+}
+
 // gmsh's OpenCASCADE torus (unstructured, radii 2 and 0.7, moved off the axes) end to
 // end: no singularity and a quad mesh with no irregular vertex, at two quad sizes; at
 // H 0.25 the flat quads keep the area within 1% (at H 0.5 they lose about 3% of a tube

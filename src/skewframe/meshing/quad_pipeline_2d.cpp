@@ -90,9 +90,10 @@ std::vector<std::string> quad_mesh_warnings(const QuadResult2D& r, double domain
   if (r.map.flipped_triangles > 0 || r.map.unrounded_variables > 0) {
     std::snprintf(msg, sizeof msg,
                   "no size tried gave a clean map: at edge length %.4g it folds %d triangles and leaves %d integer "
-                  "variables unrounded; the repairs add irregular vertices (%d interior for %d singularities)",
+                  "variables unrounded; the repairs add irregular vertices that are no singularity (%d interior, %d on "
+                  "the boundary, for %d singularities and %d sharp corners)",
                   r.edge_length, r.map.flipped_triangles, r.map.unrounded_variables, r.quality.irregular_interior,
-                  singularities);
+                  r.quality.irregular_boundary, singularities, r.quality.corners);
     w.push_back(msg);
   }
   if (domain_area > 0 && std::abs(r.quality.area - domain_area) > 0.01 * domain_area) {
