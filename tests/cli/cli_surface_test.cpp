@@ -237,7 +237,8 @@ TEST(CliSurface, CadPartSurfaceQuadMesh) {
 // The same part at H 0.3: every one of the seven sizes folds its map somewhere (the best,
 // at 0.255, one triangle), so the mesh is valid but its repairs add irregular vertices
 // beyond the 8 corners and the singularities. The command says so on stderr and in
-// report.json, and the Python module's report has the same warning.
+// report.json (the Python module's report takes its warnings from the same
+// quad_mesh_warnings; test_quad_warns_as_the_command_does checks that path).
 TEST(CliSurface, QuadMeshWithoutACleanMapIsWarnedAbout) {
   TempDir dir;
   const std::string geo = write_temp_file(dir, "part.geo", kPartGeo);
