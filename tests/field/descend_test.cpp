@@ -269,3 +269,46 @@ void check_newton_converges_quadratically(const Case& c) {
 TEST(Descend, NewtonStepsConvergeQuadratically2D) { check_newton_converges_quadratically(plate_case(0.4, InitKind::PolyVector)); }
 TEST(Descend, NewtonStepsConvergeQuadraticallyOnACurvedSurface) { check_newton_converges_quadratically(sphere_case(InitKind::Smooth)); }
 TEST(Descend, NewtonStepsConvergeQuadratically3D) { check_newton_converges_quadratically(bar_case(InitKind::Smooth)); }
+
+namespace {
+
+// The L-BFGS's preconditioner (a facet-graph Laplacian over the slots) couples each slot
+// to the slot of the neighbour holding the same direction, with the sign that agrees
+// (descend.cpp, match_slots). A frame's slots carry no order and 3D directions no sign,
+// so relabelling them (per facet, a permutation of the free slots and, in 3D, a sign
+// flip of each free direction) describes the same field: the descent must take the same
+// steps. With the slots coupled by label instead, both cases here end elsewhere after
+// the relabelling (2D: 178 against 565 iterations, E 548.47 against 561.31).
+void check_labelling_does_not_matter(const Case& c) {
+  Case relabelled = c;
+  const int dim = c.P.dim, slots = c.P.model.vars / dim;
+  std::vector<std::vector<int>> free_of(c.X.size() / c.P.model.vars);
+  for (int s : c.P.free_slots) free_of[s / slots].push_back(s);
+  std::uint32_t state = 2024;
+  auto next = [&] { return state = state * 1664525u + 1013904223u; };
+  int permuted = 0;
+  for (const auto& f : free_of) {
+    std::vector<Eigen::VectorXd> dirs;
+    for (int s : f) dirs.push_back(c.X.segment(dim * s, dim));
+    for (std::size_t k = dirs.size(); k > 1; --k) std::swap(dirs[k - 1], dirs[next() % k]);  // Fisher-Yates
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      if (dim == 3 && (next() >> 16) % 2) dirs[k] = -dirs[k];
+      permuted += !dirs[k].isApprox(c.X.segment(dim * f[k], dim));
+      relabelled.X.segment(dim * f[k], dim) = dirs[k];
+    }
+  }
+  ASSERT_GT(permuted, static_cast<int>(c.P.free_slots.size()) / 3) << "the relabelling changes too little to test";
+  ASSERT_NEAR(c.P.energy(relabelled.X, nullptr), c.P.energy(c.X, nullptr), 1e-9 * c.P.energy(c.X, nullptr));
+  const DescendOptions o = with_method(DescendMethod::Lbfgs);
+  const DescendResult a = descend(c.X, c.P, o, 0.0), b = descend(relabelled.X, relabelled.P, o, 0.0);
+  EXPECT_EQ(a.stop_reason, "converged");
+  EXPECT_EQ(b.stop_reason, "converged");
+  EXPECT_NEAR(b.iterations, a.iterations, 2);  // the same steps, up to round-off in the line search
+  EXPECT_NEAR(b.final_energy, a.final_energy, 1e-7 * a.final_energy);
+}
+
+}  // namespace
+
+TEST(Descend, LbfgsDoesNotDependOnHowTheSlotsAreLabelled2D) { check_labelling_does_not_matter(plate_case(0.3, InitKind::PolyVector)); }
+TEST(Descend, LbfgsDoesNotDependOnHowTheSlotsAreLabelled3D) { check_labelling_does_not_matter(bar_case(InitKind::Smooth)); }
+TEST(Descend, LbfgsDoesNotDependOnHowTheSlotsAreLabelledOnACurvedSurface) { check_labelling_does_not_matter(sphere_case(InitKind::PolyVector)); }

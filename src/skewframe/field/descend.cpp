@@ -17,21 +17,56 @@ namespace skewframe {
 
 namespace {
 
+// The slots of facet j matched to those of facet i: slot a of i to slot perm[a] of j,
+// the permutation with the largest sum of agreements (2D: the double-angle vectors'
+// dot products; 3D: |dot| of the directions, sign[a] the sign of the dot).
+void match_slots(const Eigen::VectorXd& X, const MboProblem& P, int i, int j, int* perm, double* sign) {
+  const int dim = P.dim, slots = P.model.vars / dim;
+  const double* xi = X.data() + static_cast<std::size_t>(i) * P.model.vars;
+  const double* xj = X.data() + static_cast<std::size_t>(j) * P.model.vars;
+  double dot[3][3];
+  for (int a = 0; a < slots; ++a)
+    for (int b = 0; b < slots; ++b) {
+      double v = 0;
+      for (int c = 0; c < dim; ++c) v += xi[a * dim + c] * xj[b * dim + c];
+      dot[a][b] = v;
+    }
+  int q[3] = {0, 1, 2};
+  double best = -1e300;
+  do {
+    double v = 0;
+    for (int a = 0; a < slots; ++a) v += dim == 2 ? dot[a][q[a]] : std::abs(dot[a][q[a]]);
+    if (v > best) {
+      best = v;
+      for (int a = 0; a < slots; ++a) perm[a] = q[a];
+    }
+  } while (std::next_permutation(q, q + slots));
+  for (int a = 0; a < slots; ++a) sign[a] = dim == 2 || dot[a][perm[a]] >= 0 ? 1.0 : -1.0;
+}
+
 // The initial inverse Hessian of the L-BFGS, a Sobolev metric (the preconditioned
-// L-BFGS of e.g. Nocedal and Wright, Numerical Optimization, Sec. 7.2): per slot label
-// (2D: ub, vb; 3D: u, v, w) the graph Laplacian of the facet pairs over the free slots,
-// fixed neighbours entering as Dirichlet terms, plus a small shift; applied to each
-// ambient component. E_s is a Dirichlet energy of the coefficients, so its Hessian is
-// close to a multiple of this Laplacian and the iteration count no longer grows with
-// the mesh's resolution. Factored once by CHOLMOD (SuiteSparse; its simplicial LDLT: on
-// the 36k plate the descent took 2.9 s against 4.2 s with Eigen's
-// SimplicialLDLT, and its supernodal LL^T, 6.1 s with Debian's reference BLAS).
+// L-BFGS of e.g. Nocedal and Wright, Numerical Optimization, Sec. 7.2): the graph
+// Laplacian of the facet pairs over the free slots, each slot coupled to the slot of
+// the neighbour that holds the same direction (match_slots, at the descent's start;
+// in 3D with the sign that agrees: sum w |x_ia - s x_jb|^2), fixed neighbours entering
+// as Dirichlet terms, plus a small shift; applied to each ambient component. A frame's
+// slots have no order and 3D directions no sign (the 3D start labels each tet's frame
+// on its own), so coupling slots by label compared unrelated directions: on the
+// 13k-tet twisted bar `--solver manifold` stalled after 1,787 iterations where it now
+// converges in 72, on the 13k notched block it stopped at the 2,011-iteration cap
+// where it now converges in 205 (docs/design-3d.md). E_s is a Dirichlet energy of the
+// coefficients, so its Hessian is close to a multiple of this Laplacian and the
+// iteration count no longer grows with the mesh's resolution. Factored once by CHOLMOD
+// (SuiteSparse; its simplicial LDLT: on the 36k plate the descent took 2.9 s against
+// 4.2 s with Eigen's SimplicialLDLT, and its supernodal LL^T, 6.1 s with Debian's
+// reference BLAS).
 class LaplacePreconditioner {
  public:
-  LaplacePreconditioner(const MboProblem& P, Eigen::Index n) : dim_(P.dim) {
+  LaplacePreconditioner(const MboProblem& P, const Eigen::VectorXd& X) : dim_(P.dim) {
+    const Eigen::Index n = X.size();
     if (P.model.coeffs == 0 || P.model.pairs.empty()) return;
     if (ConnectionLaplacian2D::needed(P.model, P.dim)) {  // curved surfaces: with transport
-      connection_ = std::make_unique<ConnectionLaplacian2D>(P.model, P.free_slots, n);
+      connection_ = std::make_unique<ConnectionLaplacian2D>(P.model, P.free_slots, X);
       ok_ = connection_->ok();
       return;
     }
@@ -43,11 +78,14 @@ class LaplacePreconditioner {
     std::vector<Eigen::Triplet<double>> trip;
     Eigen::VectorXd diag = Eigen::VectorXd::Zero(m);
     for (const auto& p : P.model.pairs) {
+      int perm[3] = {0, 1, 2};
+      double sign[3] = {1, 1, 1};
+      match_slots(X, P, p.i, p.j, perm, sign);
       for (int a = 0; a < slots; ++a) {
-        const int ri = row_[static_cast<std::size_t>(p.i) * slots + a], rj = row_[static_cast<std::size_t>(p.j) * slots + a];
+        const int ri = row_[static_cast<std::size_t>(p.i) * slots + a], rj = row_[static_cast<std::size_t>(p.j) * slots + perm[a]];
         if (ri >= 0) diag[ri] += p.w;
         if (rj >= 0) diag[rj] += p.w;
-        if (ri >= 0 && rj >= 0) { trip.emplace_back(ri, rj, -p.w); trip.emplace_back(rj, ri, -p.w); }
+        if (ri >= 0 && rj >= 0) { trip.emplace_back(ri, rj, -sign[a] * p.w); trip.emplace_back(rj, ri, -sign[a] * p.w); }
       }
     }
     const double shift = 1e-4 * (m > 0 ? diag.sum() / m : 1.0);
@@ -155,6 +193,14 @@ double ActiveSet::gradient(Smoothness& S, const Eigen::VectorXd& X, Eigen::Vecto
   return e;
 }
 
+bool ActiveSet::makes_new_degenerate(const Eigen::VectorXd& X) const {
+  if (!P.degenerate) return false;
+  const int fv = P.dim * P.dim;
+  for (int t = 0; t < static_cast<int>(held.size()); ++t)
+    if (!held[t] && !was_degenerate[t] && P.degenerate(X.data() + static_cast<std::size_t>(t) * fv)) return true;
+  return false;
+}
+
 bool ActiveSet::hold_new_degenerate(const Eigen::VectorXd& X, DescendResult& R) {
   if (!P.degenerate) return false;
   const int fv = P.dim * P.dim;
@@ -225,9 +271,16 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     R.stop_reason = why;
     return R;
   }
+  // A trial step that makes a frame degenerate is first shortened (halved up to this
+  // many times) before the frame is held: the first steps of a well-preconditioned
+  // L-BFGS are long, and holding every frame the full step would collapse froze frames
+  // that a shorter step leaves valid. On n04o_transition_prism (139 tets) the 3D
+  // default's repair descent was rejected with 5 degenerate frames left (E 116.56); with
+  // the halvings it is kept, 0 degenerate, E 115.66; i01o_m1 7470.4 -> 7434.2.
+  constexpr int kDegenerateBacktracks = 6;
   std::deque<Eigen::VectorXd> ss, ys;
   std::deque<double> rhos;
-  const LaplacePreconditioner M(P, R.X.size());
+  const LaplacePreconditioner M(P, R.X);
   Eigen::VectorXd My;      // M^-1 y of the newest pair
   double gamma = 0;        // s.y / y.M^-1 y of the newest pair
   Eigen::VectorXd p, Xt, gt, q;
@@ -271,9 +324,14 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     // step from the slope and the rejected value, kept within [0.1, 0.5] of the step.
     double a = 1, Et = E;
     bool accepted = false, newly_held = false;
+    int degenerate_backtracks = 0;
     for (int ls = 0; ls < 30; ++ls) {
       Xt = R.X + a * p;
       retract(Xt, P);
+      if (active.makes_new_degenerate(Xt) && degenerate_backtracks++ < kDegenerateBacktracks) {
+        a *= 0.5;
+        continue;
+      }
       newly_held = active.hold_new_degenerate(Xt, R);
       if (newly_held) break;
       Et = S(Xt, nullptr);

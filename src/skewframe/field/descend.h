@@ -19,8 +19,10 @@
 //     search (Armijo, quadratic interpolation) on E_s itself;
 //   - s = P_x'(a p), y = g' - P_x'(g), kept when s.y > 0.
 // Frames stay valid: a trial step that would make a facet's frame degenerate
-// (MboProblem::degenerate) is not taken; that facet is held where it is from then on
-// (its directions leave the unknowns, an active set) and the L-BFGS memory restarts.
+// (MboProblem::degenerate) is not taken; it is halved (up to 6 times) while it still
+// makes one degenerate, and a facet still made degenerate then is held where it is from
+// then on (its directions leave the unknowns, an active set) and the L-BFGS memory
+// restarts.
 // The stationarity test then holds on the other facets; `held_facets` counts them.
 // A frame already degenerate when the descent starts (left so by the MBO steps, e.g.
 // from a random start) is first repaired (MboProblem::repair: its free directions

@@ -50,6 +50,8 @@ struct ActiveSet {
   // Holds every facet whose frame X makes degenerate (not held yet, not degenerate at
   // the start; R.held_facets counts them); true when any was.
   bool hold_new_degenerate(const Eigen::VectorXd& X, DescendResult& R);
+  // Whether X makes a frame degenerate that is not held yet (nor degenerate at the start).
+  bool makes_new_degenerate(const Eigen::VectorXd& X) const;
 };
 
 // The stop test on the stationarity measure: "zero energy" (E <= E_zero), "converged"
