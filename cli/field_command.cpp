@@ -129,7 +129,7 @@ FieldOptions3D field_options_3d(const FieldArgs& a) {
   o.mbo = a.opt.mbo;  // iteration controls from the command line
   if (a.solver.empty()) o.mbo.solver = defaults.solver;  // the 3D default
   if (a.descent.empty()) o.mbo.descend.method = defaults.descend.method;
-  o.mbo.repair_degenerate = defaults.repair_degenerate;  // 3D: degenerate frames repaired at the end
+  o.mbo.final_descent = defaults.final_descent;  // 3D: the final L-BFGS descent (repairs degenerate frames)
   // The 3D default start: the PolyVector one where it is lower (pipeline_3d.h); the
   // paper's scheme starts from the smooth orthogonal field.
   if (a.init.empty()) o.init.kind = o.mbo.solver == MboSolver::Paper ? InitKind::Smooth : InitKind::PolyVector;

@@ -243,10 +243,10 @@ TEST(CliOptimizer, IterationsRun3DCountsTheContinuation) {
             static_cast<int>(j["iterations"].size() + j["continuation"]["iterations"].size()));
   EXPECT_GE(j["mbo"]["iterations_run"].get<int>(),
             j["mbo"]["iterations"].get<int>() + j["continuation"]["iterations_run"].get<int>());
-  // The 3D descent does not yet reach the stationarity test within the iteration cap on
-  // round parts (it creeps across plateaus while singular lines move).
-  if (j["stop_reason"] != "converged" && j["stop_reason"] != "zero energy")
-    GTEST_SKIP() << "3D default stops on '" << j["stop_reason"].get<std::string>() << "', not at a stationary point (known open)";
+  // The final stage ends with the L-BFGS descent to its projected-gradient test
+  // (MboOptions::final_descent), so the 3D default stops at a stationary point.
+  EXPECT_EQ(j["stop_reason"], "converged");
+  EXPECT_EQ(j["mbo"]["repair_descent"], "kept");
   expect_stationary(j, "3D default");
 }
 

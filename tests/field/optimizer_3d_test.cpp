@@ -126,14 +126,14 @@ TEST(Optimizer3D, BallHasNoDegenerateFrameNorInvalidSingularEdge) {
 // A wedge whose apex angle turns from 80 to 150 deg along its length (the transition
 // prism of the HexMe set), coarse (its file's own size: about 140 tets). The MBO steps
 // leave free directions within a few degrees of a fixed one on some tets; the repair
-// descent at the end of the final stage (MboOptions::repair_degenerate, the 3D default)
+// descent at the end of the final stage (MboOptions::final_descent, the 3D default)
 // leaves none, at an energy within 2% of the unrepaired one. The test first checks that
 // without the repair there are degenerate frames to repair.
 TEST(Optimizer3D, TransitionPrismEndsWithoutDegenerateFrames) {
   const std::string geo = test::transition_prism_geo();
   const RawMesh raw = mesh_geo_source(geo, ReadOptions{0, 3, 0}, "transition_prism.geo");
   FieldOptions3D plain = defaults();
-  plain.mbo.repair_degenerate = false;
+  plain.mbo.final_descent = false;
   const FieldResult3D P = run(raw, "transition prism, no repair", plain);
   ASSERT_GT(P.stats.degenerate, 0) << "nothing to repair: the test checks nothing";
   EXPECT_EQ(P.mbo.repair, "none");
@@ -155,7 +155,7 @@ TEST(Optimizer3D, RepairIsRejectedWhereTheModelAsksForNarrowFrames) {
   const char* geo = "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 1, 0, 0, 1, 10 * Pi / 180};\n";
   const RawMesh raw = mesh_geo_source(geo, ReadOptions{0.1, 3, 0}, "acute_line.geo");
   FieldOptions3D plain = defaults();
-  plain.mbo.repair_degenerate = false;
+  plain.mbo.final_descent = false;
   const FieldResult3D P = run(raw, "10 deg sector, no repair", plain);
   ASSERT_GT(P.stats.degenerate, 0) << "nothing to repair: the test checks nothing";
   const FieldResult3D R = run(raw, "10 deg sector");

@@ -283,13 +283,16 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     if (checkpoint(it, X)) break;
     if (stalled(hist, manifold ? opt.settle_tolerance : opt.tolerance)) { R.stop_reason = "stalled"; break; }
   }
-  // Two-phase solvers with repair_degenerate: MBO steps renormalize each direction on
-  // its own, so a free direction can end within a few degrees of another; the same
-  // descent then repairs those frames first and holds every frame it would make
-  // degenerate (descend.h), for at most repair_iterations iterations.
-  // The repaired field is kept only when it has fewer degenerate frames and an energy
-  // at most repair_energy_slack above the MBO result's: where the model asks for frames
-  // that narrow, orthogonalizing them is no repair (MboResult::repair).
+  // Two-phase solvers with final_descent: the MBO result is only where the window rule
+  // stopped (a relative decrease, no stationarity check), so the run ends with the
+  // Riemannian L-BFGS of the manifold solver from it, to the projected-gradient test,
+  // for at most repair_iterations iterations. MBO steps also renormalize each direction
+  // on its own, so a free direction can end within a few degrees of another; the
+  // descent repairs those frames first and holds every frame it would make degenerate
+  // (descend.h). The descended field is kept when it has no degenerate frame (it is a
+  // descent: its E is lower) or, where it repaired some, when it has fewer and an
+  // energy at most repair_energy_slack above the MBO result's: where the model asks for
+  // frames that narrow, orthogonalizing them is no repair (MboResult::repair).
   auto count_degenerate = [&](const Eigen::VectorXd& Y) {
     const int facet_size = P.dim * P.dim, nfacets = static_cast<int>(Y.size()) / facet_size;
     int n = 0;
@@ -298,14 +301,13 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   };
   const bool may_go_on = R.stop_reason != "zero energy" && R.stop_reason != "interrupted" &&
                          R.stop_reason != "abandoned" && it < opt.max_iterations;
-  const int degenerate_before =
-      may_go_on && !manifold && opt.repair_degenerate && P.degenerate ? count_degenerate(X) : 0;
-  const bool repair = degenerate_before > 0;
-  if (may_go_on && (manifold || repair)) {
+  const bool final_descent = may_go_on && !manifold && opt.final_descent && P.degenerate;
+  const int degenerate_before = final_descent ? count_degenerate(X) : 0;
+  if (may_go_on && (manifold || final_descent)) {
     // Phase 2: the Riemannian L-BFGS on the true E_s (descend.h), to a stationary point.
     DescendOptions d = opt.descend;
     d.max_iterations = std::min(d.max_iterations, opt.max_iterations - it);
-    if (repair) d.max_iterations = std::min(d.max_iterations, opt.repair_iterations);
+    if (final_descent) d.max_iterations = std::min(d.max_iterations, opt.repair_iterations);
     d.should_stop = opt.should_stop;
     stage("descend");
     const double t_explore = elapsed();
@@ -321,14 +323,18 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     // 0.8 KB per triangle) are freed before the descent allocates its own.
     newton.reset();
     DescendResult D = descend(X, P, d, E_zero, R.initial_gradient_norm);
-    if (repair && !(count_degenerate(D.X) < degenerate_before && D.final_energy <= (1 + opt.repair_energy_slack) * E)) {
+    const int degenerate_after = final_descent ? count_degenerate(D.X) : 0;
+    const bool better = degenerate_before > 0
+                            ? degenerate_after < degenerate_before && D.final_energy <= (1 + opt.repair_energy_slack) * E
+                            : degenerate_after == 0 && D.final_energy <= E;
+    if (final_descent && !better) {
       // Not kept: the MBO result stands; the descent's iterations ran and count as
       // rejected steps.
       R.repair = "rejected";
       R.rejected_steps += D.iterations;
       return finish(X, E);
     }
-    if (repair) R.repair = "kept";
+    if (final_descent) R.repair = "kept";
     for (int k = 0; k < D.iterations; ++k)
       R.iterations.push_back({it0 + k + 1, D.energies[k], 0.0, 0, true, t_explore + D.seconds[k], D.gradient_norms[k]});
     R.evaluations = D.evaluations;
@@ -337,8 +343,8 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     R.held_facets = D.held_facets;
     R.repaired_facets = D.repaired_facets;
     R.stop_reason = D.stop_reason;
-    // The repair's own cap, not the run's: frames valid, not yet stationary.
-    if (repair && D.stop_reason == "iteration cap" && it0 + D.iterations < opt.max_iterations) R.stop_reason = "repair cap";
+    // The final descent's own cap, not the run's: frames valid, not yet stationary.
+    if (final_descent && D.stop_reason == "iteration cap" && it0 + D.iterations < opt.max_iterations) R.stop_reason = "repair cap";
     R.X = std::move(D.X);
     R.final_energy = D.final_energy;
     R.gradient_norm = D.gradient_norm;  // over the facets not held (the stationarity measure)

@@ -91,11 +91,12 @@ struct MboOptions {
   // "abandoned" (the 3D continuation stage, field/pipeline_3d.cpp).
   int checkpoint_iteration = 0;
   std::function<bool(const Eigen::VectorXd& X)> abandon;
-  // Two-phase solvers: when the result has a degenerate frame (MboProblem::degenerate),
-  // run the Riemannian L-BFGS of `descend` from it (it repairs such frames first and never
-  // makes one, descend.h), for at most repair_iterations iterations; its iterations are
-  // descend iterations and its stop reason the run's, when it is kept (MboResult::repair).
-  bool repair_degenerate = false;
+  // Two-phase solvers: end with the Riemannian L-BFGS of `descend` from the MBO result
+  // (it repairs degenerate frames, MboProblem::degenerate, first and never makes one,
+  // descend.h), to its projected-gradient test or for at most repair_iterations
+  // iterations; its iterations are descend iterations and its stop reason the run's,
+  // when it is kept (MboResult::repair; mbo.cpp says when).
+  bool final_descent = false;
   int repair_iterations = 300;
   double repair_energy_slack = 0.05;
 };
@@ -144,10 +145,11 @@ struct MboResult {
   int evaluations = 0;      // energy evaluations of the Riemannian descent
   int factorizations = 0;   // sparse factorizations of the Gauss-Newton descent
   int cg_iterations = 0;    // preconditioned CG iterations of the Gauss-Newton descent
-  // The repair descent of a two-phase run (MboOptions::repair_degenerate): "none" (not
-  // needed or not enabled), "kept", "rejected" (it did not lower the count of degenerate
-  // frames, or raised E by more than repair_energy_slack: the MBO result was kept and the
-  // descent's iterations count as rejected steps).
+  // The final descent of a two-phase run (MboOptions::final_descent), which repairs
+  // the degenerate frames first: "none" (not run), "kept", "rejected" (it left a
+  // degenerate frame where there was none, or where it repaired some it did not lower
+  // their count or raised E by more than repair_energy_slack: the MBO result was kept
+  // and the descent's iterations count as rejected steps).
   std::string repair = "none";
   int held_facets = 0;      // facets the descent held at the edge of degeneracy
   int repaired_facets = 0;  // degenerate frames the descent found and made orthogonal
@@ -157,7 +159,7 @@ struct MboResult {
   // "converged" (the projected-gradient test held), "zero energy", "stalled" (relative
   // decrease below the tolerance: not a stationarity check), "iteration cap",
   // "no descent", "line search failed", "fully constrained", "abandoned" (see
-  // MboOptions::abandon), "repair cap" (the repair descent ran its repair_iterations: no
+  // MboOptions::abandon), "repair cap" (the final descent ran its repair_iterations: no
   // degenerate frame left, not yet stationary).
   std::string stop_reason;
   int iterations_run() const { return static_cast<int>(iterations.size()) + rejected_steps; }

@@ -80,7 +80,7 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     const int initial_faults = faults(X0);
     MboOptions stage = opt.mbo;
     stage.checkpoint_iteration = opt.continuation_check;
-    stage.repair_degenerate = false;  // its faults decide which final stage runs
+    stage.final_descent = false;  // its faults decide which final stage runs
     stage.tolerance = opt.continuation_tolerance;
     stage.abandon = [&](const Eigen::VectorXd& X) { return faults(X) > initial_faults; };
     S.continuation = optimize_mbo(X0, P, stage);

@@ -22,20 +22,21 @@ inline MboOptions default_mbo_options_3d() {
   MboOptions o;
   o.tau = 1;    // paper, 3D
   o.b = 100;    // paper, 3D
-  // The two-phase Gauss-Newton MBO stays the 3D default: measured on a cylinder, a tube,
-  // a ball and rhombus prisms, the Riemannian descent of MboSolver::Manifold does not
-  // reach its stationarity test within the iteration cap in 3D (it creeps across
-  // plateaus while singular lines move) and leaves more unclassified singular edges on
-  // the ball (docs/design-3d.md).
+  // The two-phase Gauss-Newton MBO stays the 3D default, ended by the final descent
+  // below: MboSolver::Manifold (shorter monotone MBO steps before the same descent)
+  // ends lower on most models but higher where frames must be narrow (n13o, a 10 deg
+  // wedge: 525 against 443; i11o, a 1.4 deg cusp: 1702 against 1593) and with more
+  // unclassified singular edges on s17o_sphere, i10o and s12o (docs/design-3d.md).
   o.solver = MboSolver::GaussNewton;
   // The manifold solver's descent in 3D: L-BFGS. The Gauss-Newton descent's
   // factorizations fill in (notched block, 4.3k tets: 12.9 s against 5.8 s, the same
   // energy).
   o.descend.method = DescendMethod::Lbfgs;
-  // Free directions the MBO steps leave within a few degrees of another (i01o_m1 of the
-  // HexMe set: 57 frames down to 0.7 deg) are repaired by a short descent at the end of
-  // each final stage (docs/design-3d.md).
-  o.repair_degenerate = true;
+  // Each final stage ends with the Riemannian L-BFGS from the MBO result, to a
+  // stationary point; it first repairs the free directions the MBO steps leave within a
+  // few degrees of another (i01o_m1 of the HexMe set: 57 frames down to 0.7 deg).
+  // docs/design-3d.md.
+  o.final_descent = true;
   return o;
 }
 
