@@ -1,5 +1,5 @@
 // The 3D optimizer at its defaults (lambda 1, continuation at 0.3 lambda, PolyVector start,
-// manifold solver):
+// Gauss-Newton MBO steps ended by the L-BFGS descent):
 //  - where a constant skewed frame fits every constraint (a parallelepiped, rhombus
 //    prisms of 15 to 60 deg) it finds it: final energy at most 1e-8 of the orthogonal
 //    start's, the exact skew (smallest pairwise frame angle within 0.5 deg of the
@@ -144,6 +144,31 @@ TEST(Optimizer3D, TransitionPrismEndsWithoutDegenerateFrames) {
   EXPECT_EQ(R.singular.other, 0);
   EXPECT_LT(R.stats.max_residual, 1e-12);
   EXPECT_LE(R.mbo.final_energy, 1.02 * P.mbo.final_energy);
+}
+
+// The MBO steps stop on a window rule (a relative decrease), not at a stationary point;
+// the final descent from their result (MboOptions::final_descent) ends where the
+// projected gradient is 1e-4 of its start, lower, with every frame valid. A cylinder:
+// nothing degenerate to repair, so this is the descent alone.
+TEST(Optimizer3D, FinalDescentEndsAtAStationaryPointBelowTheMboResult) {
+  const RawMesh raw = test::cylinder(0.5, 1.0, 0.12);
+  FieldOptions3D plain = defaults();
+  plain.mbo.final_descent = false;
+  const FieldResult3D P = run(raw, "cylinder, MBO steps only", plain);
+  ASSERT_EQ(P.stats.degenerate, 0);
+  ASSERT_NE(P.mbo.stop_reason, "converged") << "the MBO steps alone already stationary: the test checks nothing";
+  const FieldResult3D R = run(raw, "cylinder");
+  EXPECT_EQ(R.mbo.repair, "kept");
+  EXPECT_EQ(R.mbo.stop_reason, "converged");
+  EXPECT_LE(R.mbo.gradient_norm, 1e-4 * R.mbo.initial_gradient_norm * (1 + 1e-9));
+  EXPECT_LT(R.mbo.final_energy, P.mbo.final_energy);
+  EXPECT_EQ(R.mbo.repaired_facets, 0);
+  EXPECT_EQ(R.stats.degenerate, 0);
+  EXPECT_EQ(R.singular.other, 0);
+  // The descent's iterations follow the MBO steps' in the record, energies never rising.
+  ASSERT_GT(R.mbo.iterations.size(), P.mbo.iterations.size());
+  for (std::size_t k = P.mbo.iterations.size(); k < R.mbo.iterations.size(); ++k)
+    EXPECT_LE(R.mbo.iterations[k].energy, R.mbo.iterations[k - 1].energy) << "iteration " << k;
 }
 
 // A 10 deg sector of a cylinder (the acute line of the HexMe set): its frames rightly
