@@ -52,9 +52,9 @@ void match_slots(const Eigen::VectorXd& X, const MboProblem& P, int i, int j, in
 // as Dirichlet terms, plus a small shift; applied to each ambient component. A frame's
 // slots have no order and 3D directions no sign (the 3D start labels each tet's frame
 // on its own), so coupling slots by label compared unrelated directions: on the
-// 13k-tet twisted bar `--solver manifold` stalled after 1,787 iterations where it now
-// converges in 72, on the 13k notched block it stopped at the 2,011-iteration cap
-// where it now converges in 205 (docs/design-3d.md). E_s is a Dirichlet energy of the
+// 13k-tet twisted bar `--solver manifold` stalled after 1,787 iterations run where it
+// now converges after 72, on the 13k notched block it ran 2,011 to the iteration cap
+// where it now converges after 205 (docs/design-3d.md). E_s is a Dirichlet energy of the
 // coefficients, so its Hessian is close to a multiple of this Laplacian and the
 // iteration count no longer grows with the mesh's resolution. Factored once by CHOLMOD
 // (SuiteSparse; its simplicial LDLT: on the 36k plate the descent took 2.9 s against
@@ -273,8 +273,8 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   }
   // A trial step that makes a frame degenerate is first shortened (halved up to this
   // many times) before the frame is held: the first steps of a well-preconditioned
-  // L-BFGS are long, and holding every frame the full step would collapse froze frames
-  // that a shorter step leaves valid. On n04o_transition_prism (139 tets) the 3D
+  // L-BFGS are long, and holding every frame that the full step would collapse froze
+  // frames a shorter step leaves valid. On n04o_transition_prism (139 tets) the 3D
   // default's repair descent was rejected with 5 degenerate frames left (E 116.56); with
   // the halvings it is kept, 0 degenerate, E 115.66; i01o_m1 7470.4 -> 7434.2.
   constexpr int kDegenerateBacktracks = 6;
