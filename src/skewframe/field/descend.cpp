@@ -274,9 +274,10 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   // A trial step that makes a frame degenerate is first shortened (halved up to this
   // many times) before the frame is held: the first steps of a well-preconditioned
   // L-BFGS are long, and holding every frame that the full step would collapse froze
-  // frames a shorter step leaves valid. On n04o_transition_prism (139 tets) the 3D
-  // default's repair descent was rejected with 5 degenerate frames left (E 116.56); with
-  // the halvings it is kept, 0 degenerate, E 115.66; i01o_m1 7470.4 -> 7434.2.
+  // frames a shorter step leaves valid. With the matched preconditioner and no halving,
+  // the 3D default's repair descent on n04o_transition_prism (139 tets) was rejected
+  // (5 degenerate frames left) and i01o_m1 ended at E 7791.8 (7470.4 with the slots
+  // coupled by label); with the halvings n04o ends at 115.66 with none, i01o at 7434.2.
   constexpr int kDegenerateBacktracks = 6;
   std::deque<Eigen::VectorXd> ss, ys;
   std::deque<double> rhos;
