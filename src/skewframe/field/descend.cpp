@@ -193,11 +193,14 @@ double ActiveSet::gradient(Smoothness& S, const Eigen::VectorXd& X, Eigen::Vecto
   return e;
 }
 
+bool ActiveSet::newly_degenerate(const Eigen::VectorXd& X, int t) const {
+  return !held[t] && !was_degenerate[t] && P.degenerate(X.data() + static_cast<std::size_t>(t) * P.dim * P.dim);
+}
+
 bool ActiveSet::makes_new_degenerate(const Eigen::VectorXd& X) const {
   if (!P.degenerate) return false;
-  const int fv = P.dim * P.dim;
   for (int t = 0; t < static_cast<int>(held.size()); ++t)
-    if (!held[t] && !was_degenerate[t] && P.degenerate(X.data() + static_cast<std::size_t>(t) * fv)) return true;
+    if (newly_degenerate(X, t)) return true;
   return false;
 }
 
@@ -206,7 +209,7 @@ bool ActiveSet::hold_new_degenerate(const Eigen::VectorXd& X, DescendResult& R) 
   const int fv = P.dim * P.dim;
   bool any = false;
   for (int t = 0; t < static_cast<int>(held.size()); ++t) {
-    if (held[t] || was_degenerate[t] || !P.degenerate(X.data() + static_cast<std::size_t>(t) * fv)) continue;
+    if (!newly_degenerate(X, t)) continue;
     held[t] = 1;
     ++R.held_facets;
     mask.segment(static_cast<Eigen::Index>(t) * fv, fv).setZero();
@@ -329,12 +332,14 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     for (int ls = 0; ls < 30; ++ls) {
       Xt = R.X + a * p;
       retract(Xt, P);
-      if (active.makes_new_degenerate(Xt) && degenerate_backtracks++ < kDegenerateBacktracks) {
-        a *= 0.5;
-        continue;
+      if (active.makes_new_degenerate(Xt)) {  // shortened first, then held
+        if (degenerate_backtracks++ < kDegenerateBacktracks) {
+          a *= 0.5;
+          continue;
+        }
+        newly_held = active.hold_new_degenerate(Xt, R);
+        break;
       }
-      newly_held = active.hold_new_degenerate(Xt, R);
-      if (newly_held) break;
       Et = S(Xt, nullptr);
       if (std::isfinite(Et) && Et <= E + 1e-4 * a * slope) { accepted = true; break; }
       const double a_q = std::isfinite(Et) ? -slope * a * a / (2 * (Et - E - slope * a)) : 0.1 * a;

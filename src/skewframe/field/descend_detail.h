@@ -52,6 +52,8 @@ struct ActiveSet {
   bool hold_new_degenerate(const Eigen::VectorXd& X, DescendResult& R);
   // Whether X makes a frame degenerate that is not held yet (nor degenerate at the start).
   bool makes_new_degenerate(const Eigen::VectorXd& X) const;
+  // Whether facet t is such a frame in X.
+  bool newly_degenerate(const Eigen::VectorXd& X, int t) const;
 };
 
 // The stop test on the stationarity measure: "zero energy" (E <= E_zero), "converged"
