@@ -19,10 +19,16 @@ namespace {
 // The per-facet loops run on the OpenMP team only when the problem holds at least
 // this many Jacobian entries (facets x K x V): below it the fork-join and the moves of
 // the vectors between the cores' caches cost more than the second core gives. Measured
-// with bench/micro BM_GaussNewtonStep2D/3D on 2 cores: 2D (16 entries per facet) 35k
-// triangles 11.9 ms on one thread, 20.8 ms on two, 140k 113 / 109 ms; 3D (126 per tet)
-// 19k tets 68 / 70 ms, 55k 232 / 151 ms. Results do not depend on it.
-constexpr long long kParallelWork = 2500000;
+// on 2 cores: 2D (16 entries per facet, bench/micro BM_GaussNewtonStep2D) 35k
+// triangles 11.9 ms a step on one thread, 20.8 ms on two, 140k 113 / 109 ms; 3D (126
+// per tet), the optimize phase of whole runs with these loops on one core / on two: the bracket at 913
+// tets 0.214 / 0.183 s, at 2.6k 0.79 / 0.68 s, the 5k twisted bar 1.12 / 0.98 s, the
+// 13k notched block 9.54 / 7.84 s. The 2D kernel (4 x 4 blocks) streams its vectors
+// and gains nothing from the second core below about 100k triangles; the 3D one
+// (14 x 9) computes enough per byte to gain from a few hundred tets. Results do not
+// depend on it (the same energies and iteration counts in every run above).
+constexpr long long kParallelWork2D = 2500000;
+constexpr long long kParallelWork3D = 100000;
 
 // Loops and sums run over the fixed blocks of core/chunked_sum.h, statically scheduled:
 // results do not depend on the number of threads. The conjugate-gradient passes use
@@ -41,7 +47,7 @@ GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets
                                            const std::vector<int>& free_slots,
                                            const std::vector<int>& boundary_slots, double b)
     : m_(std::move(model)), nf_(num_facets), dim_(dim), K_(m_.coeffs), V_(m_.vars), b_(b),
-      parallel_(static_cast<long long>(nf_) * K_ * V_ >= kParallelWork) {
+      parallel_(static_cast<long long>(nf_) * K_ * V_ >= (V_ > 4 ? kParallelWork3D : kParallelWork2D)) {
   SKEWFRAME_CHECK(K_ > 0 && V_ > 0 && V_ % dim_ == 0 && m_.band_weight.size() == K_);
   free_.setZero(static_cast<Eigen::Index>(nf_) * V_);
   for (int s : free_slots) free_.segment(dim_ * s, dim_).setOnes();

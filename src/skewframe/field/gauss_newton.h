@@ -11,7 +11,7 @@
 // on the true objective. A few such steps replace the L-BFGS run of each MBO iteration.
 //
 // Per-facet work (coefficients, Jacobians, the operator) runs on all threads (OpenMP)
-// when the problem is large enough to gain from it (gauss_newton.cpp, kParallelWork);
+// when the problem is large enough to gain from it (gauss_newton.cpp, kParallelWork2D / 3D);
 // every sum is taken over fixed chunks in a fixed order, so results do not depend on
 // the number of threads.
 #pragma once
