@@ -63,3 +63,14 @@ TEST(RunWarnings, DegenerateFramesAndDroppedConstraints) {
   EXPECT_TRUE(has(w3, "part.step: 1 boundary direction not held (more than three distinct normals; first at tet 4)"));
   EXPECT_FALSE(has(w3, "plateau"));
 }
+
+TEST(RunWarnings, OtherSingularEdgesByType) {
+  FieldResult3D R;
+  R.mbo.stop_reason = "converged";
+  EXPECT_FALSE(has(result_warnings_3d(R, "ball.step", MboSolver::GaussNewton, 1000), "neither valence 3 nor 5"));
+  R.singular.other = 5;
+  R.singular.other_by_type[static_cast<int>(OtherEdgeType::ThreeCycle)] = 3;
+  R.singular.other_by_type[static_cast<int>(OtherEdgeType::Jump)] = 2;
+  const auto w = result_warnings_3d(R, "ball.step", MboSolver::GaussNewton, 1000);
+  EXPECT_TRUE(has(w, "5 interior singular edges are neither valence 3 nor 5 (3 three_cycle, 2 jump)")) << w.at(0);
+}

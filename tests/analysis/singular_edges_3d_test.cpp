@@ -399,3 +399,69 @@ TEST(FrameStats3D, AnglesDegenerateFramesAndResiduals) {
   EXPECT_NEAR(s.max_residual, 1 - std::cos(0.01), 1e-12);
   EXPECT_EQ(frame_stats_3d(F, C, 4.0).degenerate, 0);
 }
+
+namespace {
+
+// Orthogonal frame turning by a third of a turn about the diagonal (1, 1, 1) over a
+// full loop: the loop ends with the three directions cyclically exchanged.
+FrameOf diagonal_third_turn() {
+  return [](double phi) {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(phi / 3, Vec3(1, 1, 1).normalized()).toRotationMatrix();
+    return std::array<Vec3, 3>{R.col(0), R.col(1), R.col(2)};
+  };
+}
+
+// Five unrelated skewed frames, one per fifth of the loop: across each boundary the
+// matching pairs directions that are far apart, and these five compose to an improper
+// matching (u and v exchanged, every sign kept: a mirror image, which no continuous
+// field of non-degenerate frames gives).
+FrameOf five_unrelated_frames() {
+  static const double d[5][3][3] = {
+      {{-0.381, -0.504, -0.775}, {-0.192, 0.647, -0.738}, {-0.143, 0.597, 0.79}},
+      {{0.729, 0.222, -0.647}, {-0.671, 0.027, -0.741}, {-0.463, 0.613, 0.64}},
+      {{-0.062, 0.935, -0.349}, {-0.176, 0.241, 0.954}, {-0.669, 0.615, 0.418}},
+      {{0.829, -0.275, -0.487}, {-0.648, -0.513, 0.563}, {0.208, 0.817, 0.538}},
+      {{-0.411, -0.207, 0.888}, {0.715, 0.54, 0.445}, {-0.335, -0.796, 0.505}}};
+  return [](double phi) {
+    const int r = std::min(4, static_cast<int>(phi / (2 * kPi / 5)));
+    std::array<Vec3, 3> f;
+    for (int i = 0; i < 3; ++i) f[i] = Vec3(d[r][i][0], d[r][i][1], d[r][i][2]).normalized();
+    return f;
+  };
+}
+
+OtherEdgeType axis_other_type(const Fan& f, const FrameField3D& F) {
+  OtherEdgeType t = OtherEdgeType::None;
+  EXPECT_EQ(classify_edge_3d(f.mesh, f.topo, F, f.axis_edges.at(0), &t), EdgeKind::Other);
+  const SingularEdges3D S = singular_edges_3d(f.mesh, f.topo, F);
+  EXPECT_EQ(S.other, 1);
+  EXPECT_EQ(S.other_by_type[static_cast<int>(t)], 1);
+  int sum = 0;
+  for (int n : S.other_by_type) sum += n;
+  EXPECT_EQ(sum, S.other);
+  return t;
+}
+
+}  // namespace
+
+// Every "other" edge is typed by what its composed matching is (OtherEdgeType), and the
+// counts by type add up to the other count.
+TEST(SingularEdges3D, OtherEdgesAreTypedByTheirComposedMatching) {
+  const Fan f = make_fan(test::prism_fan(16), 1);
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, quarter_turns(2))), OtherEdgeType::HalfTurn);
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, quarter_turns(-2))), OtherEdgeType::HalfTurn);
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, quarter_turns(3))), OtherEdgeType::ThreeQuarterTurn);
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, quarter_turns(-3))), OtherEdgeType::ThreeQuarterTurn);
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, quarter_turns(4))), OtherEdgeType::WholeTurn);
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, sheared(quarter_turns(4)))), OtherEdgeType::WholeTurn);
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, diagonal_third_turn())), OtherEdgeType::ThreeCycle);
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, five_unrelated_frames())), OtherEdgeType::Jump);
+  // A valence 3 or 5 edge, or a regular one, has no type.
+  for (int k : {0, 1, -1}) {
+    OtherEdgeType t = OtherEdgeType::HalfTurn;
+    classify_edge_3d(f.mesh, f.topo, field_on(f.mesh, quarter_turns(k)), f.axis_edges.at(0), &t);
+    EXPECT_EQ(t, OtherEdgeType::None) << k;
+  }
+  EXPECT_STREQ(other_edge_type_name(OtherEdgeType::ThreeCycle), "three_cycle");
+  EXPECT_STREQ(other_edge_type_name(OtherEdgeType::Jump), "jump");
+}

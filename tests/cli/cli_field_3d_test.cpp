@@ -59,6 +59,14 @@ TEST(CliField3D, GeoVolumeWritesEveryOutput) {
   EXPECT_EQ(j["singular_edges"]["valence3"], 0);
   EXPECT_EQ(j["singular_edges"]["valence5"], 0);
   EXPECT_EQ(j["singular_edges"]["other"], 0);
+  // The other edges by type: every type listed, summing to the other count.
+  int by_type = 0;
+  for (const char* k : {"whole_turn", "half_turn", "three_quarter_turn", "quarter_turn_off_edge", "three_cycle", "jump"}) {
+    ASSERT_TRUE(j["singular_edges"]["other_by_type"].contains(k)) << k;
+    by_type += j["singular_edges"]["other_by_type"][k].get<int>();
+  }
+  EXPECT_EQ(by_type, j["singular_edges"]["other"].get<int>());
+  EXPECT_EQ(j["singular_edges"]["other_by_type"].size(), 6u);
   // Against the orthogonal start's energy: the default PolyVector start is already it.
   EXPECT_EQ(j["start"]["used"], "polyvector");
   EXPECT_GT(j["start"]["polyvector_cg_iterations"].get<int>(), 0);

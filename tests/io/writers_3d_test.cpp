@@ -285,7 +285,7 @@ TEST_F(Writers3DTest, VtuSingularEdgesAreLinesWithValence) {
     Scene s(2, 35.0, true);
     // One edge of each kind besides the two valence 3 ones.
     s.singular.edges.push_back({find_edge(s.topo, 13, 14), EdgeKind::Valence5});
-    s.singular.edges.push_back({find_edge(s.topo, 13, 16), EdgeKind::Other});
+    s.singular.edges.push_back({find_edge(s.topo, 13, 16), EdgeKind::Other, OtherEdgeType::ThreeCycle});
     for (const SingularEdge& e : s.singular.edges) ASSERT_GE(e.edge, 0);
     const std::string file = path("singular.vtu");
     write_singular_edges_vtu_3d(file, s.view(), encoding);
@@ -300,12 +300,13 @@ TEST_F(Writers3DTest, VtuSingularEdgesAreLinesWithValence) {
     for (int p = 0; p < np; ++p) expect_vec3(points, p, s.mesh.vertices[int(vertex[p])]);
     const auto conn = vtk("connectivity"), types = vtk("types");
     const auto offsets = vtk("offsets");
-    const auto valence = vtk("valence"), edge = vtk("edge");
+    const auto valence = vtk("valence"), edge = vtk("edge"), other_type = vtk("other_type");
     ASSERT_EQ(conn.size(), 2u * n);
     ASSERT_EQ(types.size(), std::size_t(n));
     ASSERT_EQ(offsets.size(), std::size_t(n));
     ASSERT_EQ(valence.size(), std::size_t(n));
     ASSERT_EQ(edge.size(), std::size_t(n));
+    ASSERT_EQ(other_type.size(), std::size_t(n));
     EXPECT_NE(xml.find("<DataArray type=\"Int32\" Name=\"valence\""), std::string::npos);
     const std::vector<double> expected_valence{3, 3, 5, -1};
     for (int c = 0; c < n; ++c) {
@@ -313,6 +314,7 @@ TEST_F(Writers3DTest, VtuSingularEdgesAreLinesWithValence) {
       EXPECT_EQ(offsets[c], 2 * (c + 1));
       EXPECT_EQ(valence[c], expected_valence[c]);
       EXPECT_EQ(edge[c], s.singular.edges[c].edge);
+      EXPECT_EQ(other_type[c], c == 3 ? static_cast<int>(OtherEdgeType::ThreeCycle) : 0);
       const Seg& e = s.topo.edges[s.singular.edges[c].edge];
       Seg got{int(vertex[int(conn[2 * c])]), int(vertex[int(conn[2 * c + 1])])};
       EXPECT_EQ(got, e);

@@ -78,6 +78,17 @@ std::vector<std::string> result_warnings_3d(const FieldResult3D& R, const std::s
   std::vector<std::string> w;
   if (R.stats.degenerate > 0)
     w.push_back(fmt("%d degenerate frames (two directions less than 10 deg apart, or nearly flat): see min_angle_deg in field.vtu; they cannot guide a hex mesh there", R.stats.degenerate));
+  if (R.singular.other > 0) {
+    // By type, as report.json singular_edges.other_by_type (singular_edges_3d.h).
+    std::string types;
+    for (int t = static_cast<int>(OtherEdgeType::WholeTurn); t <= static_cast<int>(OtherEdgeType::Jump); ++t) {
+      const int n = R.singular.other_by_type[t];
+      if (n == 0) continue;
+      types += (types.empty() ? "" : ", ") + std::to_string(n) + " " + other_edge_type_name(static_cast<OtherEdgeType>(t));
+    }
+    w.push_back(fmt("%d interior singular edges are neither valence 3 nor 5 (%s): see singular_edges.vtu; a hex mesh cannot follow the field there",
+                    R.singular.other, types.c_str()));
+  }
   stop_warnings(R.mbo.stop_reason, solver, max_iterations, w);
   int replaced = 0;
   for (int f : R.topo.boundary_faces) replaced += R.constraints.facets[R.topo.face_tets[f][0]].source == ConstraintSource::User;

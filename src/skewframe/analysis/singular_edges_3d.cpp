@@ -22,6 +22,8 @@
 //    index +1/4: valence 3; -pi/2 is index -1/4: valence 5; any other multiple
 //    (e.g. 3/4 turns) is "other";
 //  - anything else (half turns, three-cycles, improper P from a field that jumps): other.
+// An "other" edge also gets its type (OtherEdgeType, singular_edges_3d.h) from det P and
+// the permutation: what report.json counts under singular_edges.other_by_type.
 // Boundary edges: classify_boundary_edge_3d (the hexes around the edge from the turn of
 // the direction that holds the boundary normal, see the header); classify_edge_3d
 // returns Regular for them.
@@ -74,7 +76,24 @@ std::array<Vec3, 3> unit_frame(const FrameField3D& F, int k) {
 
 }  // namespace
 
-EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field, int edge) {
+const char* other_edge_type_name(OtherEdgeType t) {
+  switch (t) {
+    case OtherEdgeType::WholeTurn: return "whole_turn";
+    case OtherEdgeType::HalfTurn: return "half_turn";
+    case OtherEdgeType::ThreeQuarterTurn: return "three_quarter_turn";
+    case OtherEdgeType::QuarterTurnOffEdge: return "quarter_turn_off_edge";
+    case OtherEdgeType::ThreeCycle: return "three_cycle";
+    case OtherEdgeType::Jump: return "jump";
+    case OtherEdgeType::None: break;
+  }
+  return "none";
+}
+
+EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo, const FrameField3D& field, int edge,
+                          OtherEdgeType* other_type) {
+  OtherEdgeType dummy;
+  OtherEdgeType& why = other_type ? *other_type : dummy;
+  why = OtherEdgeType::None;
   if (topo.edge_boundary[edge]) return EdgeKind::Regular;
   const auto& ring = topo.edge_tets[edge];
   const int n = static_cast<int>(ring.size());
@@ -105,7 +124,24 @@ EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo, const Fr
   // The last step matched T against the start frame itself: T_i = sign_i start_pi(i).
   const auto& pi = m.pi;
   const auto& sg = m.sign;
-  if (pi[0] == 0 && pi[1] == 1 && pi[2] == 2 && sg[0] > 0 && sg[1] > 0 && sg[2] > 0) {
+  int fixed = -1, nfixed = 0;
+  for (int i = 0; i < 3; ++i)
+    if (pi[i] == i) { fixed = i; ++nfixed; }
+  // det P: the permutation's sign (-1 for a transposition, nfixed = 1) times the signs.
+  const int det = (nfixed == 1 ? -1 : 1) * sg[0] * sg[1] * sg[2];
+  if (det < 0) {
+    why = OtherEdgeType::Jump;
+    return EdgeKind::Other;
+  }
+  if (nfixed == 0) {
+    why = OtherEdgeType::ThreeCycle;
+    return EdgeKind::Other;
+  }
+  if (nfixed == 3) {
+    if (sg[0] < 0 || sg[1] < 0 || sg[2] < 0) {
+      why = OtherEdgeType::HalfTurn;  // two signs flipped: a half turn about the third
+      return EdgeKind::Other;
+    }
     // The identity can still hide whole turns (index +-1: every direction back on
     // itself after turning by 2 pi about the edge): look at the accumulated rotation of
     // the two directions most transverse to the edge.
@@ -113,18 +149,23 @@ EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo, const Fr
     for (int d = 1; d < 3; ++d)
       if (std::abs(start[d].dot(t)) > std::abs(start[axial].dot(t))) axial = d;
     const int i = (axial + 1) % 3, j = (axial + 2) % 3;
-    return std::lround((rot[i] + rot[j]) / 2 / (kPi / 2)) == 0 ? EdgeKind::Regular : EdgeKind::Other;
+    if (std::lround((rot[i] + rot[j]) / 2 / (kPi / 2)) == 0) return EdgeKind::Regular;
+    why = OtherEdgeType::WholeTurn;
+    return EdgeKind::Other;
   }
-  int fixed = -1, nfixed = 0;
-  for (int i = 0; i < 3; ++i)
-    if (pi[i] == i) { fixed = i; ++nfixed; }
-  if (nfixed != 1 || sg[fixed] < 0) return EdgeKind::Other;
   const int i = (fixed + 1) % 3, j = (fixed + 2) % 3;  // exchanged: pi[i] = j, pi[j] = i
-  if (sg[i] * sg[j] > 0) return EdgeKind::Other;       // P^2 = I: a half turn, not a quarter
+  if (sg[fixed] < 0) {
+    why = OtherEdgeType::HalfTurn;  // the two exchanged with equal signs: about their bisector
+    return EdgeKind::Other;
+  }
   const double quarters = (rot[i] + rot[j]) / 2 / (kPi / 2);
   const long q = std::lround(quarters) * sense;
   if (q == 1) return EdgeKind::Valence3;
   if (q == -1) return EdgeKind::Valence5;
+  // With the kept direction along the edge and the other two exchanged, the average
+  // turn is an odd number of quarters; an even one means the kept direction does not
+  // run along the edge.
+  why = q % 2 != 0 ? OtherEdgeType::ThreeQuarterTurn : OtherEdgeType::QuarterTurnOffEdge;
   return EdgeKind::Other;
 }
 
@@ -278,12 +319,16 @@ SingularEdges3D singular_edges_3d(const TetMesh& mesh, const TetTopology& topo, 
       else ++out.boundary_other;
       continue;
     }
-    const EdgeKind kind = classify_edge_3d(mesh, topo, field, e);
+    OtherEdgeType why = OtherEdgeType::None;
+    const EdgeKind kind = classify_edge_3d(mesh, topo, field, e, &why);
     if (kind == EdgeKind::Regular) continue;
-    out.edges.push_back({e, kind});
+    out.edges.push_back({e, kind, why});
     if (kind == EdgeKind::Valence3) ++out.valence3;
     else if (kind == EdgeKind::Valence5) ++out.valence5;
-    else ++out.other;
+    else {
+      ++out.other;
+      ++out.other_by_type[static_cast<int>(why)];
+    }
   }
 
   out.polylines = singular_polylines(topo, out.edges);

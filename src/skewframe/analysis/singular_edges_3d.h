@@ -15,6 +15,7 @@
 // by the hexes the field puts around them (as 2D boundary vertices by their quads),
 // reported apart: see classify_boundary_edge_3d.
 #pragma once
+#include <array>
 #include <vector>
 
 #include "skewframe/field/frame_field_3d.h"
@@ -25,9 +26,31 @@ namespace skewframe {
 
 enum class EdgeKind { Regular = 0, Valence3 = 3, Valence5 = 5, Other = -1 };
 
+// What an "other" interior edge's composed matching P is (with det P = sign of the
+// permutation x the product of the signs):
+//  - WholeTurn: P = I, the transverse directions turned by a non-zero multiple of a
+//    whole turn about the edge (index +-1);
+//  - HalfTurn: a proper half turn (about a frame direction: the identity permutation
+//    with two signs flipped; or about the bisector of two directions: those two
+//    exchanged with equal signs, the third flipped);
+//  - ThreeQuarterTurn: a quarter-turn matching whose transverse directions turned by
+//    +-3/4 (or +-5/4, ...) of a turn about the edge;
+//  - QuarterTurnOffEdge: a quarter-turn matching whose transverse directions turned by
+//    an even number of quarters about the edge, which a turn about a direction along
+//    the edge cannot give: its kept direction does not run along the edge;
+//  - ThreeCycle: a 120 deg turn about a diagonal of the frame (the three directions
+//    cyclically exchanged): the product of two quarter turns about different
+//    directions, as where two singular lines of different axes share an edge;
+//  - Jump: an improper P (det -1), which no continuous field of non-degenerate frames
+//    gives: the frames are not resolved across some face of the ring (nearly
+//    degenerate, or turning by more than half their smallest angle between two tets).
+enum class OtherEdgeType { None = 0, WholeTurn, HalfTurn, ThreeQuarterTurn, QuarterTurnOffEdge, ThreeCycle, Jump };
+const char* other_edge_type_name(OtherEdgeType t);  // "whole_turn", "half_turn", ...
+
 struct SingularEdge {
   int edge;
   EdgeKind kind;
+  OtherEdgeType other_type = OtherEdgeType::None;  // for kind Other
 };
 
 // A boundary edge by the number n of hexes the field puts around it (2 on a smooth
@@ -44,6 +67,8 @@ struct BoundarySingularEdge {
 struct SingularEdges3D {
   std::vector<SingularEdge> edges;       // the non-regular interior edges
   int valence3 = 0, valence5 = 0, other = 0;
+  // The "other" edges by OtherEdgeType (index OtherEdgeType; [0] unused).
+  std::array<int, 7> other_by_type{};
   // Boundary edges on smooth parts of the boundary (boundary_checked of them): the
   // non-regular ones, by kind. boundary_skipped: sharp feature edges and pinches.
   std::vector<BoundarySingularEdge> boundary_edges;
@@ -54,8 +79,9 @@ struct SingularEdges3D {
   std::vector<std::vector<int>> polylines;
 };
 
+// *other_type (if non-null) receives the OtherEdgeType of an Other edge (None otherwise).
 EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo,
-                          const FrameField3D& field, int edge);
+                          const FrameField3D& field, int edge, OtherEdgeType* other_type = nullptr);
 
 // A boundary edge (topo.edge_boundary): the open ring is walked from the tet on its
 // first boundary face to the tet on its last, tracking the frame by the same matching

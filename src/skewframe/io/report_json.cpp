@@ -190,9 +190,15 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
   json list = json::array();
   for (const auto& s : R.singular.edges) {
     const auto& e = R.topo.edges[s.edge];
-    list.push_back({{"vertices", {R.mesh.raw_vertex[e[0]], R.mesh.raw_vertex[e[1]]}},
-                    {"valence", static_cast<int>(s.kind)}});
+    json entry = {{"vertices", {R.mesh.raw_vertex[e[0]], R.mesh.raw_vertex[e[1]]}},
+                  {"valence", static_cast<int>(s.kind)}};
+    if (s.kind == EdgeKind::Other) entry["type"] = other_edge_type_name(s.other_type);
+    list.push_back(entry);
   }
+  // The "other" edges by the type of their composed matching (singular_edges_3d.h).
+  json other_by_type = json::object();
+  for (int t = static_cast<int>(OtherEdgeType::WholeTurn); t <= static_cast<int>(OtherEdgeType::Jump); ++t)
+    other_by_type[other_edge_type_name(static_cast<OtherEdgeType>(t))] = R.singular.other_by_type[t];
   json lines = json::array();
   for (const auto& pl : R.singular.polylines) {
     json pts = json::array();
@@ -217,7 +223,8 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
                          {"skipped_sharp_or_pinched", R.singular.boundary_skipped},
                          {"edges", blist}};
   j["singular_edges"] = {{"valence3", R.singular.valence3}, {"valence5", R.singular.valence5},
-                         {"other", R.singular.other}, {"edges", list}, {"polylines", lines},
+                         {"other", R.singular.other}, {"other_by_type", other_by_type},
+                         {"edges", list}, {"polylines", lines},
                          {"boundary", boundary}};
   return j;
 }

@@ -126,6 +126,10 @@ void write_singular_edges_vtu_3d(const std::string& path, const FieldView3D& vie
   doc.section("CellData", "Scalars=\"valence\"");
   doc.add(scalars(Type::Int32, "valence", n, [&](int c) { return static_cast<int>(edges[c].kind); }));
   doc.add(scalars(Type::Int64, "edge", n, [&](int c) { return edges[c].edge; }));
+  // OtherEdgeType of the "other" (valence -1) edges, 0 elsewhere (singular_edges_3d.h:
+  // 1 whole turn, 2 half turn, 3 three-quarter turn, 4 quarter turn off the edge,
+  // 5 three-cycle, 6 jump).
+  doc.add(scalars(Type::Int32, "other_type", n, [&](int c) { return static_cast<int>(edges[c].other_type); }));
   doc.write(path, encoding);
 }
 
