@@ -528,6 +528,10 @@ FrameField3D smooth_octahedral_field(int nk, const std::vector<TetPair>& pairs, 
       Q[k] = best_frame(target, {P.sample_start(target), Mat3::Identity()}, &v[k], kGoodFit);
     }
   };
+  // Each tet's projection is its own (the projector is shared read-only), so these
+  // loops run on the OpenMP team with results independent of the thread count.
+  projector();
+#pragma omp parallel for schedule(dynamic, 64)
   for (int k = 0; k < nk; ++k) project(k, q[k], nullptr);
 
   std::vector<double> W(nk, 0.0);
@@ -539,6 +543,7 @@ FrameField3D smooth_octahedral_field(int nk, const std::vector<TetPair>& pairs, 
       acc[p.j] += p.w * v[p.i];
     }
     const std::vector<Mat3> Qold = Q;
+#pragma omp parallel for schedule(dynamic, 64)
     for (int k = 0; k < nk; ++k) {
       if (kind[k] == kFixed || W[k] == 0) continue;
       project(k, v[k] + acc[k] / W[k], &Qold[k]);
