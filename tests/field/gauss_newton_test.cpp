@@ -137,18 +137,30 @@ TEST(GaussNewton, DiffusionStepIn2DConvergesToAStationaryPoint) { check_problem(
 TEST(GaussNewton, DiffusionStepIn3DConvergesToAStationaryPoint) { check_problem(bar_problem(), 100, 1.0); }
 
 TEST(GaussNewton, ResultsDoNotDependOnTheThreadCount) {
+  // The loops forced onto the team (these meshes are below the size where they go there
+  // by themselves), on 1 and on 2 threads, and forced serial: the same bits.
   for (const Problem& p : {plate_problem(), bar_problem()}) {
-    GaussNewtonDiffusion gn(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, 10);
+    const GaussNewtonDiffusion gn(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, 10, ParallelLoops::Always);
+    const GaussNewtonDiffusion serial(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, 10, ParallelLoops::Never);
+    ASSERT_TRUE(gn.parallel());
+    ASSERT_FALSE(serial.parallel());
     const Eigen::VectorXd Xn = perturbed(p, 0.2);
     const int threads = omp_get_max_threads();
     omp_set_num_threads(1);
     Eigen::VectorXd A = Xn;
     gn.solve(A, 0.5, GaussNewtonOptions{});
     omp_set_num_threads(std::max(2, threads));
-    Eigen::VectorXd B = Xn;
+    Eigen::VectorXd B = Xn, C = Xn;
     gn.solve(B, 0.5, GaussNewtonOptions{});
+    serial.solve(C, 0.5, GaussNewtonOptions{});
+    Eigen::VectorXd g1, g2;
+    const double e1 = gn.smoothness(B, &g1), e2 = serial.smoothness(B, &g2);
     omp_set_num_threads(threads);
+    EXPECT_NE(A, Xn);
     EXPECT_EQ(A, B);  // bit for bit
+    EXPECT_EQ(A, C);
+    EXPECT_EQ(e1, e2);
+    EXPECT_EQ(g1, g2);
   }
 }
 

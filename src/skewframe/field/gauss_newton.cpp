@@ -45,9 +45,12 @@ double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, bool parallel) {
 
 GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets, int dim,
                                            const std::vector<int>& free_slots,
-                                           const std::vector<int>& boundary_slots, double b)
+                                           const std::vector<int>& boundary_slots, double b,
+                                           ParallelLoops loops)
     : m_(std::move(model)), nf_(num_facets), dim_(dim), K_(m_.coeffs), V_(m_.vars), b_(b),
-      parallel_(static_cast<long long>(nf_) * K_ * V_ >= (V_ > 4 ? kParallelWork3D : kParallelWork2D)) {
+      parallel_(loops == ParallelLoops::Always ||
+                (loops == ParallelLoops::Auto &&
+                 static_cast<long long>(nf_) * K_ * V_ >= (V_ > 4 ? kParallelWork3D : kParallelWork2D))) {
   SKEWFRAME_CHECK(K_ > 0 && V_ > 0 && V_ % dim_ == 0 && m_.band_weight.size() == K_);
   free_.setZero(static_cast<Eigen::Index>(nf_) * V_);
   for (int s : free_slots) free_.segment(dim_ * s, dim_).setOnes();

@@ -28,12 +28,17 @@ struct GaussNewtonOptions {
   double cg_tolerance = 1e-2;    // relative residual the CG stops at
 };
 
+// Whether the per-facet loops run on the OpenMP team: Auto by the problem's size
+// (gauss_newton.cpp); Always / Never for tests (the results are the same bits either way).
+enum class ParallelLoops { Auto, Always, Never };
+
 class GaussNewtonDiffusion {
  public:
   // dim components per direction slot; free_slots / boundary_slots as in MboProblem.
   GaussNewtonDiffusion(SmoothnessModel model, int num_facets, int dim,
                        const std::vector<int>& free_slots, const std::vector<int>& boundary_slots,
-                       double b);
+                       double b, ParallelLoops loops = ParallelLoops::Auto);
+  bool parallel() const { return parallel_; }
   // Lowers the diffusion objective from X (= x_n) in place; returns the number of
   // CG iterations used. Fixed entries of X never change.
   int solve(Eigen::VectorXd& X, double tau, const GaussNewtonOptions& opt) const;
