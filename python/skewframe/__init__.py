@@ -60,7 +60,8 @@ def field(source, elements=None, *, dim=None, surface=None, size=None, lambda_=N
     Returns a Field: ``directions`` (F, 2, 3) / (F, 3, 3), ``fixed`` (fixed directions
     per facet), ``energy`` (final E_s), ``initial_energy``, ``energy_density``,
     ``singularities`` (2D: dict of arrays vertex, index, position, boundary) or
-    ``singular_edges`` (3D: dict of arrays vertices (E, 2), valence), ``points``,
+    ``singular_edges`` (3D: dict of arrays vertices (E, 2), valence, other_type: the type code of
+    an other edge as in singular_edges.vtu, 0 elsewhere), ``points``,
     ``elements``, ``centroids`` and ``point_ids`` of the mesh the field is on (facets in
     the input's order; point_ids: each mesh point's index in the input), ``report``
     (the dict report.json holds) and ``save(outdir, png_size=1600, vtu_ascii=False)``.

@@ -637,17 +637,19 @@ PYBIND11_MODULE(_core, m) {
         const FieldResult3D& R = F.r3();
         const auto& s = R.singular.edges;
         py::array_t<std::int64_t> vertices({py::ssize_t(s.size()), py::ssize_t(2)});
-        py::array_t<std::int32_t> valence(py::ssize_t(s.size()));
+        py::array_t<std::int32_t> valence(py::ssize_t(s.size())), other_type(py::ssize_t(s.size()));
         auto v = vertices.mutable_unchecked<2>();
         for (std::size_t i = 0; i < s.size(); ++i) {
           const Seg& e = R.topo.edges[s[i].edge];
           v(i, 0) = R.mesh.raw_vertex[e[0]];
           v(i, 1) = R.mesh.raw_vertex[e[1]];
           valence.mutable_at(i) = static_cast<int>(s[i].kind);
+          other_type.mutable_at(i) = static_cast<int>(s[i].other_type);
         }
         py::dict d;
         d["vertices"] = vertices;
         d["valence"] = valence;
+        d["other_type"] = other_type;  // OtherEdgeType codes, as singular_edges.vtu
         return d;
       })
       .def_property_readonly("report", [](const Field& F) { return to_python(F.report); })

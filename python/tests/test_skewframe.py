@@ -154,6 +154,9 @@ def test_3d_energy_equals_the_commands(geo3d, tmp_path):
     assert f.singularities is None
     edges = f.singular_edges
     assert edges["vertices"].shape == (len(report["singular_edges"]["edges"]), 2)
+    # The type code of each other edge (singular_edges.vtu other_type), 0 elsewhere.
+    assert edges["other_type"].shape == edges["valence"].shape
+    assert ((edges["other_type"] != 0) == (edges["valence"] == -1)).all()
     assert f.report["parameters"] == report["parameters"]
     assert set(f.report) == set(report)
     assert f.report["warnings"] == report["warnings"]
