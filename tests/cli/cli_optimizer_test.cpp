@@ -252,8 +252,9 @@ TEST(CliOptimizer, IterationsRun3DCountsTheContinuation) {
 
 TEST(CliOptimizer, ContinuationIsAbandonedWhenItMakesFaults) {
   // A ball at the defaults: the low-lambda stage makes "other" singular edges the
-  // orthogonal start does not have (docs/design-3d.md), so after --continuation-check
-  // iterations it stops, and the final stage runs from the initial field.
+  // orthogonal start does not have (docs/design-3d.md), so at the fault check (after 0.3
+  // N and after N iterations, N = --continuation-check) it stops, and the final stage
+  // runs from the initial field. With N = 20 the check at 6 finds no more faults yet.
   TempDir dir;
   const std::string geo = skewframe::test::write_temp_file(dir, "ball.geo", "SetFactory(\"OpenCASCADE\");\nSphere(1) = {0, 0, 0, 1};\n");
   const FieldRun r = field(dir, geo, "out", "--size 0.3 --threads 1 --continuation-check 20");
@@ -265,6 +266,15 @@ TEST(CliOptimizer, ContinuationIsAbandonedWhenItMakesFaults) {
   EXPECT_FALSE(j["continuation"]["accepted"].get<bool>());
   EXPECT_TRUE(j["continuation"]["final_stage_from_initial_field_run"].get<bool>());
   EXPECT_EQ(j["continuation"]["iterations_run"].get<int>(), 20 + j["continuation"]["rejected_steps"].get<int>());
+  // At the default (100) the fault check also runs at 30 iterations, 0.3 x 100, where
+  // this ball already has its faults: abandoned there. The final stage runs from the
+  // initial field either way, so the field is the same, in fewer iterations.
+  const FieldRun d = field(dir, geo, "default", "--size 0.3 --threads 1");
+  ASSERT_FALSE(d.report.is_null());
+  EXPECT_EQ(d.report["continuation"]["stop_reason"], "abandoned");
+  EXPECT_EQ(d.report["continuation"]["iterations"].size(), 30u);
+  EXPECT_EQ(d.report["energy"]["final"].get<double>(), j["energy"]["final"].get<double>());
+  EXPECT_TRUE(d.field_txt == r.field_txt);
   const CliRun bad = skewframe::test::run_cli(kCli, "field " + geo + " --continuation-check -1 -q -o " + dir.file("bad"), dir);
   EXPECT_EQ(bad.code, 2);
 }

@@ -2,6 +2,7 @@
 // descend; see mbo.h), for any dimension: Gauss-Newton (field/gauss_newton.h) or L-BFGS
 // (LBFGSpp) diffusion steps over the free directions, then renormalization; and the
 // paper's plain scheme with L-BFGS to convergence as the reference.
+#include <algorithm>
 #include "skewframe/field/mbo.h"
 
 #include <LBFGS.h>
@@ -153,10 +154,11 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   };
   auto stop_requested = [&] { return opt.should_stop && opt.should_stop(); };
   auto stage = [&](const char* name) { if (opt.on_stage) opt.on_stage(name); };
-  // The checkpoint (MboOptions::abandon): after iteration checkpoint_iteration, with the
-  // field the run would return there.
+  // The checkpoints (MboOptions::abandon): after the iterations checkpoint_iterations
+  // lists, with the field the run would return there.
   auto checkpoint = [&](int iteration, const Eigen::VectorXd& Xr) {
-    if (iteration != opt.checkpoint_iteration || !opt.abandon || !opt.abandon(Xr)) return false;
+    const auto& cps = opt.checkpoint_iterations;
+    if (std::find(cps.begin(), cps.end(), iteration) == cps.end() || !opt.abandon || !opt.abandon(Xr)) return false;
     R.stop_reason = "abandoned";
     return true;
   };

@@ -86,10 +86,10 @@ struct MboOptions {
   // Polled after every iteration: true ends the optimization with the best field so far
   // and stop_reason "interrupted".
   std::function<bool()> should_stop;
-  // Called once, after MBO iteration `checkpoint_iteration` (0: never), with the field
-  // the run would return if it ended there; true ends it there with stop_reason
-  // "abandoned" (the 3D continuation stage, field/pipeline_3d.cpp).
-  int checkpoint_iteration = 0;
+  // Called after each MBO iteration listed in `checkpoint_iterations` (none: never), with
+  // the field the run would return if it ended there; true ends it there with
+  // stop_reason "abandoned" (the 3D continuation stage, field/pipeline_3d.cpp).
+  std::vector<int> checkpoint_iterations;
   std::function<bool(const Eigen::VectorXd& X)> abandon;
   // Two-phase solvers: end with the Riemannian L-BFGS of `descend` from the MBO result
   // (it repairs degenerate frames, MboProblem::degenerate, first and never makes one,

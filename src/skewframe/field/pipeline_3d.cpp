@@ -79,7 +79,8 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     };
     const int initial_faults = faults(X0);
     MboOptions stage = opt.mbo;
-    stage.checkpoint_iteration = opt.continuation_check;
+    if (opt.continuation_check > 0)
+      stage.checkpoint_iterations = {std::max(1, opt.continuation_check * 3 / 10), opt.continuation_check};
     stage.final_descent = false;  // its faults decide which final stage runs
     stage.tolerance = opt.continuation_tolerance;
     stage.abandon = [&](const Eigen::VectorXd& X) { return faults(X) > initial_faults; };

@@ -55,11 +55,13 @@ struct FieldOptions3D {
   // docs/design-3d.md): on the extruded 30 deg rhombus the direct run stalls at E = 353
   // with 7 singular edges, the continued one reaches the constant skewed field.
   double continuation = 0.3;
-  // After this many iterations (0: never) the continuation stage is abandoned when its
-  // field has more faults (degenerate frames, "other" singular edges) than the initial
-  // field: such a field is not kept (pipeline_3d.cpp), so running the stage to its end
-  // only costs time. Measured (docs/design-3d.md): i10o_simp ran 1,186 continuation
-  // iterations of 1,477 and then dropped them.
+  // After 0.3 x this many and after this many iterations (0: never) the continuation
+  // stage is abandoned when its field has more faults (degenerate frames, "other"
+  // singular edges) than the initial field: such a field is not kept (pipeline_3d.cpp),
+  // so running the stage to its end only costs time. Measured (docs/design-3d.md):
+  // i10o_simp ran 1,186 continuation iterations of 1,477 and then dropped them; the
+  // check at 30 ends it 70 iterations sooner on s17o, i01o and i10o, with the same
+  // fields on all 14 CAD models.
   int continuation_check = 100;
   // The window tolerance of the continuation stage (the final stage keeps
   // mbo.tolerance): its field is only a start, so it need not creep to 1e-5. Measured
