@@ -2,6 +2,8 @@
 // connection_laplacian.h; Knoeppel et al. 2013).
 #include "skewframe/field/connection_laplacian.h"
 
+#include "skewframe/field/descend_detail.h"
+
 namespace skewframe {
 
 bool ConnectionLaplacian2D::needed(const SmoothnessModel& model, int dim) {
@@ -24,18 +26,13 @@ ConnectionLaplacian2D::ConnectionLaplacian2D(const SmoothnessModel& model, const
   std::vector<double> diag(m, 0.0);
   for (const auto& p : model.pairs) {
     const Cx r = std::polar(1.0, -2 * p.angle);
-    // Slot a of i against slot a or the other slot of j, whichever holds the same
-    // direction (the larger sum of Re conj(x_ia) r x_jb): the slots carry no order.
-    auto x = [&](int t, int a) { return Cx(X[2 * (t * slots + a)], X[2 * (t * slots + a) + 1]); };
-    double agree_same = 0, agree_swapped = 0;
+    // Slot a of i against the slot of j that holds the same direction (the slots carry
+    // no order).
+    int perm[3] = {0, 1, 2};
+    double sign[3];
+    descend_detail::match_slots(X, 2, model.vars, p.i, p.j, p.angle, perm, sign);
     for (int a = 0; a < slots; ++a) {
-      agree_same += std::real(std::conj(x(p.i, a)) * r * x(p.j, a));
-      agree_swapped += std::real(std::conj(x(p.i, a)) * r * x(p.j, slots - 1 - a));
-    }
-    const bool swapped = agree_swapped > agree_same;
-    for (int a = 0; a < slots; ++a) {
-      const int b = swapped ? slots - 1 - a : a;
-      const int ri = row_[static_cast<std::size_t>(p.i) * slots + a], rj = row_[static_cast<std::size_t>(p.j) * slots + b];
+      const int ri = row_[static_cast<std::size_t>(p.i) * slots + a], rj = row_[static_cast<std::size_t>(p.j) * slots + perm[a]];
       if (ri >= 0) diag[ri] += p.w;
       if (rj >= 0) diag[rj] += p.w;
       if (ri >= 0 && rj >= 0) {

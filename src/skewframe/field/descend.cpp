@@ -15,21 +15,20 @@
 
 namespace skewframe {
 
-namespace {
+namespace descend_detail {
 
-// The slots of facet j matched to those of facet i: slot a of i to slot perm[a] of j,
-// the permutation with the largest sum of agreements (2D: the double-angle vectors'
-// dot products; 3D: |dot| of the directions, sign[a] the sign of the dot).
-void match_slots(const Eigen::VectorXd& X, const MboProblem& P, int i, int j, int* perm, double* sign) {
-  const int dim = P.dim, slots = P.model.vars / dim;
-  const double* xi = X.data() + static_cast<std::size_t>(i) * P.model.vars;
-  const double* xj = X.data() + static_cast<std::size_t>(j) * P.model.vars;
+void match_slots(const Eigen::VectorXd& X, int dim, int vars, int i, int j, double angle, int* perm, double* sign) {
+  const int slots = vars / dim;
+  const double* xi = X.data() + static_cast<std::size_t>(i) * vars;
+  const double* xj = X.data() + static_cast<std::size_t>(j) * vars;
+  // 2D: j's double-angle vectors turned by -2 angle into i's tangent basis.
+  const double c = std::cos(-2 * angle), s = std::sin(-2 * angle);
   double dot[3][3];
   for (int a = 0; a < slots; ++a)
     for (int b = 0; b < slots; ++b) {
-      double v = 0;
-      for (int c = 0; c < dim; ++c) v += xi[a * dim + c] * xj[b * dim + c];
-      dot[a][b] = v;
+      const double* y = xj + b * dim;
+      dot[a][b] = dim == 2 ? xi[a * 2] * (c * y[0] - s * y[1]) + xi[a * 2 + 1] * (s * y[0] + c * y[1])
+                           : xi[a * 3] * y[0] + xi[a * 3 + 1] * y[1] + xi[a * 3 + 2] * y[2];
     }
   int q[3] = {0, 1, 2};
   double best = -1e300;
@@ -43,6 +42,10 @@ void match_slots(const Eigen::VectorXd& X, const MboProblem& P, int i, int j, in
   } while (std::next_permutation(q, q + slots));
   for (int a = 0; a < slots; ++a) sign[a] = dim == 2 || dot[a][perm[a]] >= 0 ? 1.0 : -1.0;
 }
+
+}  // namespace descend_detail
+
+namespace {
 
 // The initial inverse Hessian of the L-BFGS, a Sobolev metric (the preconditioned
 // L-BFGS of e.g. Nocedal and Wright, Numerical Optimization, Sec. 7.2): the graph
@@ -80,7 +83,7 @@ class LaplacePreconditioner {
     for (const auto& p : P.model.pairs) {
       int perm[3] = {0, 1, 2};
       double sign[3] = {1, 1, 1};
-      match_slots(X, P, p.i, p.j, perm, sign);
+      descend_detail::match_slots(X, P.dim, P.model.vars, p.i, p.j, 0.0, perm, sign);
       for (int a = 0; a < slots; ++a) {
         const int ri = row_[static_cast<std::size_t>(p.i) * slots + a], rj = row_[static_cast<std::size_t>(p.j) * slots + perm[a]];
         if (ri >= 0) diag[ri] += p.w;

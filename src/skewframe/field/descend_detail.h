@@ -23,6 +23,14 @@ struct Smoothness {
   double operator()(const Eigen::VectorXd& X, Eigen::VectorXd* grad);
 };
 
+// The slots of facet j matched to those of facet i (a frame's slots carry no order, 3D
+// directions no sign): slot a of i to slot perm[a] of j, the permutation with the
+// largest sum of agreements. 2D: the dot products of the double-angle vectors, j's
+// turned by -2 angle into i's tangent basis (a pair's connection angle, 0 on planar
+// domains), sign[a] = 1; 3D: |dot| of the directions, sign[a] the sign of the dot.
+// Used by the descents' Laplacian preconditioners (descend.cpp, connection_laplacian.cpp).
+void match_slots(const Eigen::VectorXd& X, int dim, int vars, int i, int j, double angle, int* perm, double* sign);
+
 // v minus, per free slot, its component along the slot's direction in X (X unit there).
 void project_tangent(const Eigen::VectorXd& X, const MboProblem& P, Eigen::VectorXd& v);
 

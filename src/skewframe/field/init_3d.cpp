@@ -530,7 +530,6 @@ FrameField3D smooth_octahedral_field(int nk, const std::vector<TetPair>& pairs, 
   };
   // Each tet's projection is its own (the projector is shared read-only), so these
   // loops run on the OpenMP team with results independent of the thread count.
-  projector();
 #pragma omp parallel for schedule(dynamic, 64)
   for (int k = 0; k < nk; ++k) project(k, q[k], nullptr);
 

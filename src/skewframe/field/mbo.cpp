@@ -2,10 +2,10 @@
 // descend; see mbo.h), for any dimension: Gauss-Newton (field/gauss_newton.h) or L-BFGS
 // (LBFGSpp) diffusion steps over the free directions, then renormalization; and the
 // paper's plain scheme with L-BFGS to convergence as the reference.
-#include <algorithm>
 #include "skewframe/field/mbo.h"
 
 #include <LBFGS.h>
+#include <algorithm>
 
 #include <chrono>
 #include <memory>
