@@ -263,6 +263,7 @@ TEST(CliOptimizer, ContinuationIsAbandonedWhenItMakesFaults) {
   EXPECT_EQ(j["parameters"]["continuation_check"].get<int>(), 20);
   EXPECT_EQ(j["continuation"]["stop_reason"], "abandoned");
   EXPECT_EQ(j["continuation"]["iterations"].size(), 20u);
+  EXPECT_EQ(j["continuation"]["checkpoints"], json::array({6, 20}));  // the checks in effect
   EXPECT_FALSE(j["continuation"]["accepted"].get<bool>());
   EXPECT_TRUE(j["continuation"]["final_stage_from_initial_field_run"].get<bool>());
   EXPECT_EQ(j["continuation"]["iterations_run"].get<int>(), 20 + j["continuation"]["rejected_steps"].get<int>());
@@ -273,6 +274,7 @@ TEST(CliOptimizer, ContinuationIsAbandonedWhenItMakesFaults) {
   ASSERT_FALSE(d.report.is_null());
   EXPECT_EQ(d.report["continuation"]["stop_reason"], "abandoned");
   EXPECT_EQ(d.report["continuation"]["iterations"].size(), 30u);
+  EXPECT_EQ(d.report["continuation"]["checkpoints"], json::array({30, 100}));
   EXPECT_EQ(d.report["energy"]["final"].get<double>(), j["energy"]["final"].get<double>());
   EXPECT_TRUE(d.field_txt == r.field_txt);
   const CliRun bad = skewframe::test::run_cli(kCli, "field " + geo + " --continuation-check -1 -q -o " + dir.file("bad"), dir);

@@ -79,8 +79,7 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     };
     const int initial_faults = faults(X0);
     MboOptions stage = opt.mbo;
-    if (opt.continuation_check > 0)
-      stage.checkpoint_iterations = {std::max(1, opt.continuation_check * 3 / 10), opt.continuation_check};
+    stage.checkpoint_iterations = continuation_checkpoints(opt.continuation_check);
     stage.final_descent = false;  // its faults decide which final stage runs
     stage.tolerance = opt.continuation_tolerance;
     stage.abandon = [&](const Eigen::VectorXd& X) { return faults(X) > initial_faults; };
@@ -145,6 +144,11 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
 
 }  // namespace
 
+std::vector<int> continuation_checkpoints(int n) {
+  if (n <= 0) return {};
+  return {std::max(1, n * 3 / 10), n};
+}
+
 FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   if (!(opt.lambda >= 0) || !std::isfinite(opt.lambda)) throw UsageError("lambda must be a finite number >= 0");
   if (!(opt.mbo.tau > 0) || !std::isfinite(opt.mbo.tau)) throw UsageError("tau must be a finite number > 0");
@@ -207,8 +211,10 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   R.timings_s["init"] = lap(t);
 
   // The paper's scheme as printed has no continuation.
-  if (opt.continuation > 0 && opt.continuation < 1 && opt.lambda > 0 && opt.mbo.solver != MboSolver::Paper)
+  if (opt.continuation > 0 && opt.continuation < 1 && opt.lambda > 0 && opt.mbo.solver != MboSolver::Paper) {
     R.continuation_lambda = opt.continuation * opt.lambda;
+    R.continuation_checkpoints = continuation_checkpoints(opt.continuation_check);
+  }
   if (R.topo.num_components > 1) {
     // Each connected component on its own (components.h), merged back.
     std::vector<std::vector<MboIteration>> histories, cont_histories;

@@ -95,6 +95,9 @@ struct FieldResult3D {
   MboResult mbo;  // the final stage at lambda; mbo.X is cleared (the field is in `field`)
   MboResult continuation_mbo;  // the stage at continuation * lambda (empty when disabled)
   double continuation_lambda = 0;
+  // The iterations after which the continuation's fault check ran (continuation_checkpoints;
+  // empty: no continuation, or no check).
+  std::vector<int> continuation_checkpoints;
   // The kept final stage is the one started from the continuation's field (false: the
   // continuation made faults, or the one started from the initial field was valid where
   // it was not, or lower; or no continuation ran). See pipeline_3d.cpp for which stages
@@ -114,6 +117,10 @@ struct FieldResult3D {
   // continuation_mbo then sum their energies and merge their histories).
   std::vector<ComponentSolve> component_solves;
 };
+
+// The iterations of the continuation stage after which its fault check runs, for
+// FieldOptions3D::continuation_check = n: 0.3 n (at least 1) and n; none for n = 0.
+std::vector<int> continuation_checkpoints(int n);
 
 FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt);
 

@@ -163,6 +163,7 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
                        {"final_stage_from_continuation_run", R.continued_stage_run},
                        {"final_stage_from_initial_field_run", R.direct_stage_run},
                        {"discarded_final_iterations", R.discarded_iterations},
+                       {"checkpoints", R.continuation_checkpoints},
                        {"iterations_run", R.continuation_mbo.iterations_run()},
                        {"stop_reason", R.continuation_mbo.stop_reason},
                        {"rejected_steps", R.continuation_mbo.rejected_steps},
