@@ -10,7 +10,7 @@ target_compile_definitions(skewframe_energy_bench PRIVATE
 set_target_properties(skewframe_energy_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 
 # A cheap check that the benchmark machinery works (about 10 s): bench/run_bench.py
-# --smoke meshes the plate at about 1.5k triangles, runs the default solver once and
+# --smoke meshes the plate at about 1.5k triangles (and bends a copy), runs the default solver on both and
 # writes the CSV, Markdown and plot into build/bench-smoke/. Registered only when a
 # python3 is there; this whole folder is built only with SKEWFRAME_BUILD_BENCH=ON
 # (scripts/bench), so CI (default OFF) never runs it.

@@ -2,17 +2,22 @@
 """The skewframe benchmark (issue 5): meshes the bench models at several sizes and runs
 `skewframe field` on each mesh with three solvers, to compare them on the same meshes:
 
-- `--solver manifold`, the default (MBO explore and settle steps, then a Riemannian
-  L-BFGS), on every mesh; the targets of issue 5 are judged on these runs;
-- `--solver gauss-newton`, the former default, on every mesh (or up to
-  --former-max-facets): the default must end at or below its energy on every mesh;
+- `--solver manifold`, the 2D default (MBO explore and settle steps, then a Riemannian
+  L-BFGS), on every mesh;
+- `--solver gauss-newton`, the 3D default and the former 2D one, on every mesh (or up to
+  --former-max-facets): manifold must end at or below its energy on every mesh;
 - `--solver paper`, the paper's scheme as printed, up to --paper-max-2d / --paper-max-3d
   facets: the default must be >= 10x faster at equal or lower energy.
 
 It writes results.csv (one row per run), results.md (the runs; per mesh the default
 against gauss-newton and against paper: wall-time speedup, energy ratio, the targets met
 or missed; the fitted exponents; every target) and scaling.png (time and memory against
-facets, one series per model and solver).
+facets, one series per model and solver). The time, exponent and memory targets are
+judged on the solver `skewframe field` uses by default in each dimension (manifold in 2D,
+gauss-newton in 3D). The models: the plate (planar), the bent plate (the plate's mesh of
+each size wrapped onto a cylinder: the same triangles solved as a curved surface, for the
+target that a surface takes no longer than a planar domain of its size), the notched
+block and the twisted bar (tets).
 
 Normally started by scripts/bench, which installs python3 and gnuplot, builds with
 -DSKEWFRAME_BUILD_BENCH=ON and then calls this file with its own arguments. Plain
@@ -57,7 +62,14 @@ PHASES = ["read", "constraints", "init", "optimize", "analysis", "write"]
 SIZES_2D = [("10k", 10_000), ("36k", 36_000), ("100k", 100_000), ("256k", 256_000), ("1M", 1_000_000)]
 SIZES_3D = [("5k", 5_000), ("13k", 13_000), ("50k", 50_000), ("200k", 200_000), ("520k", 520_000),
             ("1M", 1_000_000)]
-MODEL_LIST = [("plate", 2, SIZES_2D), ("notched_block", 3, SIZES_3D), ("twisted_bar", 3, SIZES_3D)]
+MODEL_LIST = [("plate", 2, SIZES_2D), ("bent_plate", 2, SIZES_2D), ("notched_block", 3, SIZES_3D),
+              ("twisted_bar", 3, SIZES_3D)]
+# bent_plate: the plate's mesh of the same size wrapped onto a cylinder (bend_msh), the
+# same triangles on a curved surface: skewframe solves it as a surface (per-triangle
+# tangent bases, transported coefficients), the plate as a planar domain. The bend is an
+# isometry, so the two solve the same problem and their times compare the code paths.
+BENT_FROM = {"bent_plate": "plate"}
+BEND_RADIUS = 5.0  # the plate is 10 long in x: the bent plate spans 2 rad (115 deg) of the cylinder
 SMOKE_SIZE = ("smoke", 1_500)
 
 # Fixed gmsh options: one thread, Frontal-Delaunay in 2D, Delaunay in 3D, fixed seed.
@@ -66,6 +78,9 @@ GMSH_OPTIONS = "General.NumThreads=1; Mesh.Algorithm=6; Mesh.Algorithm3D=1; Mesh
 # The targets of issue 5: (dim, size label, seconds).
 TIME_TARGETS = [(2, "36k", 0.5), (2, "256k", 5.0), (2, "1M", 15.0),
                 (3, "13k", 1.5), (3, "520k", 27.0), (3, "1M", 60.0)]
+# Issue 14: a curved surface of a given size takes no longer than a planar domain of
+# that size (the bent plate against the plate, same triangles).
+SURFACE_TARGET = ("bent_plate", "plate", "36k")
 KB_TARGET = {2: 0.5, 3: 1.0}
 SPEEDUP_TARGET = 10.0
 # The default must end at or below the former default's energy on every mesh; this much
@@ -77,9 +92,12 @@ ENERGY_TOLERANCE = 0.005
 # The solvers compared, in run order: the default, the former default, the paper's scheme.
 DEFAULT_SOLVER = "manifold"
 FORMER_SOLVER = "gauss-newton"
+# The solver `skewframe field` runs without --solver: manifold in 2D, gauss-newton in 3D.
+# The time, exponent and memory targets are judged on it.
+CLI_DEFAULT = {2: DEFAULT_SOLVER, 3: FORMER_SOLVER}
 PAPER_SOLVER = "paper"
 SOLVERS = [DEFAULT_SOLVER, FORMER_SOLVER, PAPER_SOLVER]
-SOLVER_LABELS = {DEFAULT_SOLVER: "manifold (2D default)", FORMER_SOLVER: "gauss-newton", PAPER_SOLVER: "paper"}
+SOLVER_LABELS = {DEFAULT_SOLVER: "manifold (2D default)", FORMER_SOLVER: "gauss-newton (3D default)", PAPER_SOLVER: "paper"}
 
 
 def plural(n, word):
@@ -130,6 +148,63 @@ def gmsh_mesh(geo, dim, scale, out):
         tail = "\n".join(r.stdout.splitlines()[-5:])
         raise RuntimeError("gmsh failed on %s (scale %g):\n%s" % (geo, scale, tail))
     return time.monotonic() - t0
+
+
+def bend_msh(src, dst, radius):
+    """Writes the gmsh 4 ASCII mesh `src` to `dst` with every node of the plane z = 0
+    wrapped onto the cylinder of the given radius about the axis parallel to y through
+    the mesh's x centre, (x, y) -> (R sin(a), y, R (1 - cos a)), a = (x - xc) / R: an
+    isometry, so triangles keep their shapes and sizes. Only the node coordinates change
+    (nodes written without parametric coordinates, as gmsh_mesh writes them)."""
+    with open(src) as f:
+        lines = f.read().split("\n")
+    start = lines.index("$Nodes")
+    end = lines.index("$EndNodes")
+    blocks = int(lines[start + 1].split()[0])
+    coords = []  # (line index, x, y, z)
+    i = start + 2
+    for _ in range(blocks):
+        edim, etag, parametric, n = (int(v) for v in lines[i].split())
+        if parametric:
+            raise RuntimeError("%s: parametric node coordinates are not handled" % src)
+        i += 1 + n  # the block header, then n node tags
+        for k in range(n):
+            x, y, z = (float(v) for v in lines[i + k].split()[:3])
+            coords.append((i + k, x, y, z))
+        i += n
+    if not coords:
+        raise RuntimeError("%s: no nodes" % src)
+    xs = [c[1] for c in coords]
+    xc = 0.5 * (min(xs) + max(xs))
+    for j, x, y, z in coords:
+        if abs(z) > 1e-12:
+            raise RuntimeError("%s: not a planar mesh in z = 0" % src)
+        a = (x - xc) / radius
+        lines[j] = "%.17g %.17g %.17g" % (radius * math.sin(a), y, radius * (1 - math.cos(a)))
+    with open(dst, "w") as f:
+        f.write("\n".join(lines))
+
+
+def bent_model(cache, model, label, target):
+    """The mesh of BENT_FROM[model] at this size, bent by bend_msh; cached beside it,
+    keyed by the source mesh's hash and the radius."""
+    src, src_meta = mesh_model(cache, BENT_FROM[model], 2, label, target)
+    digest = sha1_of(src)[:12]
+    meta_path = os.path.join(cache, "%s_%s.json" % (model, label))
+    msh = os.path.join(cache, "%s_%s.msh" % (model, label))
+    if os.path.exists(meta_path) and os.path.exists(msh):
+        with open(meta_path) as f:
+            meta = json.load(f)
+        if meta.get("source_sha1") == digest and meta.get("radius") == BEND_RADIUS:
+            return msh, meta
+    bend_msh(src, msh, BEND_RADIUS)
+    meta = {"source_sha1": digest, "radius": BEND_RADIUS, "facets": src_meta["facets"], "model": model, "dim": 2,
+            "label": label, "bent_from": BENT_FROM[model]}
+    with open(meta_path, "w") as f:
+        json.dump(meta, f)
+    log("  %s %s: %s %s bent onto a cylinder of radius %g (%d triangles)" %
+        (model, label, BENT_FROM[model], label, BEND_RADIUS, meta["facets"]))
+    return msh, meta
 
 
 def mesh_model(cache, model, dim, label, target):
@@ -470,9 +545,10 @@ def summarize(rows, outdir=None):
     comps = {FORMER_SOLVER: compare(rows, outdir, FORMER_SOLVER), PAPER_SOLVER: compare(rows, outdir, PAPER_SOLVER)}
     targets = [former_target(rows, comps[FORMER_SOLVER])]
     for dim, label, limit in TIME_TARGETS:
-        rs = [r for r in ok_rows(rows, dim=dim, solver=DEFAULT_SOLVER) if r["size"] == label]
-        name = "%dD %s %s: whole run < %g s" % (dim, label, "triangles" if dim == 2 else "tets", limit)
-        timeouts = [r for r in rows if r["dim"] == dim and r["solver"] == DEFAULT_SOLVER and r["size"] == label
+        solver = CLI_DEFAULT[dim]
+        rs = [r for r in ok_rows(rows, dim=dim, solver=solver) if r["size"] == label]
+        name = "%dD %s %s: whole run < %g s (%s)" % (dim, label, "triangles" if dim == 2 else "tets", limit, solver)
+        timeouts = [r for r in rows if r["dim"] == dim and r["solver"] == solver and r["size"] == label
                     and r["status"].startswith("timeout")]
         if timeouts:
             targets.append((name, "missed", "; ".join("%s %d: > %.0f s (killed by the timeout)" %
@@ -493,9 +569,25 @@ def summarize(rows, outdir=None):
     else:
         targets.append(("default >= %gx faster than --solver paper" % SPEEDUP_TARGET, "not measured",
                         "no paper runs (binary without --solver paper, or above the cap)"))
+    surface, planar, label = SURFACE_TARGET
+    name = "%s triangles: a curved surface no slower than a planar domain (%s against %s, same triangles, %s)" % (
+        label, surface, planar, CLI_DEFAULT[2])
+    s_rows = [r for r in ok_rows(rows, model=surface, solver=CLI_DEFAULT[2]) if r["size"] == label]
+    p_rows = [r for r in ok_rows(rows, model=planar, solver=CLI_DEFAULT[2]) if r["size"] == label]
+    if s_rows and p_rows:
+        a, b = s_rows[0], p_rows[0]
+
+        def per_it(r):
+            return r["optimize_s"] / r["iterations_run"] if r.get("optimize_s") and r.get("iterations_run") else None
+        targets.append((name, "met" if a["wall_s"] <= b["wall_s"] else "missed",
+                        "surface %.2f s (%s iterations, %s s each), planar %.2f s (%s iterations, %s s each)" %
+                        (a["wall_s"], fmt(a.get("iterations_run"), "d"), fmt(per_it(a), ".4f"), b["wall_s"],
+                         fmt(b.get("iterations_run"), "d"), fmt(per_it(b), ".4f"))))
+    else:
+        targets.append((name, "not measured", ""))
     for dim in (2, 3):
-        f = fits.get((dim, DEFAULT_SOLVER, "all"))
-        name = "%dD growth exponent of time vs facets <= %g (10k to 1M)" % (dim, EXPONENT_TARGET)
+        f = fits.get((dim, CLI_DEFAULT[dim], "all"))
+        name = "%dD growth exponent of time vs facets <= %g (10k to 1M, %s)" % (dim, EXPONENT_TARGET, CLI_DEFAULT[dim])
         if not f or not f["time"]:
             targets.append((name, "not measured", ""))
             continue
@@ -506,13 +598,13 @@ def summarize(rows, outdir=None):
         targets.append((name, status, "%.3f over %d runs, %d to %d facets" % (b, f["n"], lo, hi)))
     for dim in (2, 3):
         unit = "triangle" if dim == 2 else "tet"
-        name = "%dD peak memory < %g KB per %s at 1M" % (dim, KB_TARGET[dim], unit)
-        rs = [r for r in ok_rows(rows, dim=dim, solver=DEFAULT_SOLVER) if r["size"] == "1M"]
+        name = "%dD peak memory < %g KB per %s at 1M (%s)" % (dim, KB_TARGET[dim], unit, CLI_DEFAULT[dim])
+        rs = [r for r in ok_rows(rows, dim=dim, solver=CLI_DEFAULT[dim]) if r["size"] == "1M"]
         if rs:
             worst = max(r["kb_per_facet"] for r in rs)
             targets.append((name, "met" if worst < KB_TARGET[dim] else "missed", "%.3f KB/%s" % (worst, unit)))
         else:
-            rs = ok_rows(rows, dim=dim, solver=DEFAULT_SOLVER)
+            rs = ok_rows(rows, dim=dim, solver=CLI_DEFAULT[dim])
             note = ""
             if rs:
                 big = max(rs, key=lambda r: r["facets"])
@@ -734,8 +826,10 @@ def write_markdown(path, rows, fits, comps, targets, micro, context):
     L.append("")
     L.append("## Targets (issue 5)")
     L.append("")
-    L.append("Judged on the default (`--solver manifold`) runs; \"partial\": the runs do not cover the target's "
-             "whole range or every mesh.")
+    L.append("The time, exponent and memory targets are judged on the runs of the solver `skewframe field` runs "
+             "by default in that dimension (`manifold` in 2D, `gauss-newton` in 3D, named in each row); the "
+             "energy and speedup targets on `--solver manifold` against the others; \"partial\": the runs do not "
+             "cover the target's whole range or every mesh.")
     L.append("")
     L.append("| target | status | figure |")
     L.append("|---|---|---|")
@@ -767,6 +861,8 @@ def write_plot(outdir, rows, fits):
         log("gnuplot not found: no scaling.png")
         return False
     colors = {("plate", DEFAULT_SOLVER): "#1f77b4", ("plate", FORMER_SOLVER): "#9467bd", ("plate", PAPER_SOLVER): "#17becf",
+              ("bent_plate", DEFAULT_SOLVER): "#000080", ("bent_plate", FORMER_SOLVER): "#7f7f7f",
+              ("bent_plate", PAPER_SOLVER): "#556b2f",
               ("notched_block", DEFAULT_SOLVER): "#d62728", ("notched_block", FORMER_SOLVER): "#e377c2",
               ("notched_block", PAPER_SOLVER): "#ff7f0e",
               ("twisted_bar", DEFAULT_SOLVER): "#2ca02c", ("twisted_bar", FORMER_SOLVER): "#8c564b",
@@ -873,9 +969,11 @@ def main():
     ap.add_argument("--quick", action="store_true", help="--max-facets 15000 (2D 10k; 3D 5k, 13k) and short micro-benchmarks")
     ap.add_argument("--full", action="store_true", help="every size up to 1M facets")
     ap.add_argument("--smoke", action="store_true",
-                    help="one tiny 2D mesh (about 1.5k triangles), no micro-benchmarks (seconds); only the default "
-                         "solver unless --solvers is given")
-    ap.add_argument("--models", default="plate,notched_block,twisted_bar", help="comma-separated subset of the models")
+                    help="one tiny 2D mesh (about 1.5k triangles) and its bent copy, no micro-benchmarks (seconds); "
+                         "only the default solver unless --solvers is given")
+    ap.add_argument("--models", default=",".join(m[0] for m in MODEL_LIST),
+                    help="comma-separated subset of the models (default: %(default)s; bent_plate is the plate's mesh "
+                         "of each size bent onto a cylinder, solved as a curved surface)")
     ap.add_argument("--paper-max-2d", type=int, default=40_000, help="largest 2D mesh run with --solver paper (default 40000)")
     ap.add_argument("--paper-max-3d", type=int, default=15_000, help="largest 3D mesh run with --solver paper (default 15000)")
     ap.add_argument("--former-max-facets", type=int, default=0,
@@ -950,7 +1048,10 @@ def main():
     done = set((r["model"], r["size"], r["solver"]) for r in rows)
     t_start = time.monotonic()
     for model, dim, label, target in plan:
-        msh, meta = mesh_model(cache, model, dim, label, target)
+        if model in BENT_FROM:
+            msh, meta = bent_model(cache, model, label, target)
+        else:
+            msh, meta = mesh_model(cache, model, dim, label, target)
         for solver in solvers:
             if solver == PAPER_SOLVER and meta["facets"] > (a.paper_max_2d if dim == 2 else a.paper_max_3d):
                 continue
