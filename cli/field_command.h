@@ -35,9 +35,10 @@ struct FieldArgs {
   bool history = false;            // per-iteration arrays in report.json
   // Unset: the dimension's default (2D: lambda 1.5, tau 0.5, b 10; 3D: 1, 1, 100).
   std::optional<double> lambda, tau, b;
-  double continuation = 0.3;
-  int continuation_check = 100;
-  double continuation_tolerance = 1e-4;
+  // The 3D continuation: the library's defaults (FieldOptions3D, pipeline_3d.h).
+  double continuation = FieldOptions3D{}.continuation;
+  int continuation_check = FieldOptions3D{}.continuation_check;
+  double continuation_tolerance = FieldOptions3D{}.continuation_tolerance;
   FieldOptions2D opt;
 };
 

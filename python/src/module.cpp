@@ -70,9 +70,10 @@ struct Options {
   std::optional<int> dim;
   std::string size;  // "" default, an absolute length, or "P%"
   std::optional<double> lambda, tau, b;
-  double continuation = 0.3;
-  int continuation_check = 100;
-  double continuation_tolerance = 1e-4;
+  // The 3D continuation: the library's defaults (FieldOptions3D, pipeline_3d.h).
+  double continuation = FieldOptions3D{}.continuation;
+  int continuation_check = FieldOptions3D{}.continuation_check;
+  double continuation_tolerance = FieldOptions3D{}.continuation_tolerance;
   std::string c4 = "equivariant", energy = "ours", weights = "uniform", init, solver, descent;
   std::uint64_t seed = 1;
   std::optional<double> feature_angle, tolerance, settle_tolerance, momentum;
