@@ -329,6 +329,29 @@ TEST(SurfaceField, PlanarDomainAsASurfaceGivesThePlanarResult) {
   expect_poincare_hopf(S);
 }
 
+TEST(SurfaceField, SkewedCornersGiveTheSameStartAsASurface) {
+  // The demo plate (corners of 90, 135 and 36.9 deg) and a 60 deg parallelogram in
+  // surface form: a corner's two lines, listed in another order by the surface's fan
+  // sectors than by the planar boundary loop, must give the same smooth cross field (and
+  // so the same start, smooth or PolyVector, whose fallback facets take it): the same
+  // energy to round-off, as for the disk above.
+  for (const RawMesh& raw : {cad_plate(0.25), parallelogram(60.0, 0.1)}) {
+    const TriMesh2D planar = build_tri_mesh(raw);
+    ASSERT_FALSE(planar.is_surface());
+    const TriMesh2D surface = as_surface(planar);
+    for (InitKind kind : {InitKind::Smooth, InitKind::PolyVector}) {
+      FieldOptions2D o;
+      o.init.kind = kind;
+      o.mbo.max_iterations = 0;
+      const FieldResult2D P = compute_field_2d(planar, o), S = compute_field_2d(surface, o);
+      EXPECT_GT(P.constraints.corner_vertices.size(), 3u);
+      EXPECT_EQ(S.constraints.corner_vertices.size(), P.constraints.corner_vertices.size());
+      EXPECT_NEAR(S.mbo.initial_energy, P.mbo.initial_energy, 1e-9 * P.mbo.initial_energy + 1e-12)
+          << raw.triangles.size() << " triangles, init " << (kind == InitKind::Smooth ? "smooth" : "polyvector");
+    }
+  }
+}
+
 TEST(SurfaceField, TiltedPlanarMeshIsPlanarWithTheSameEnergy) {
   const RawMesh flat = parallelogram(60.0, 0.1);
   const RawMesh tilted = transformed(flat, some_rotation(), 1.0, Vec3(1, 2, 3));

@@ -318,6 +318,7 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
         const int b = topo.edges[e][0] == v ? topo.edges[e][1] : topo.edges[e][0];
         const Vec2 ta = mesh.tangent(sector.front(), v, a), tb = mesh.tangent(sector.back(), v, b);
         const double alpha = std::atan2(ta.y(), ta.x()), beta = std::atan2(tb.y(), tb.x()) - S.back();
+        const bool boundary_corner = topo.is_boundary_edge(e_in) && topo.is_boundary_edge(e);
         for (std::size_t k = 0; k < sector.size(); ++k) {
           const int s = sector[k];
           const Vec2 d1(std::cos(alpha + S[k]), std::sin(alpha + S[k])), d2(std::cos(beta + S[k]), std::sin(beta + S[k]));
@@ -344,6 +345,14 @@ Constraints2D boundary_constraints_2d(const TriMesh2D& mesh, const TriTopology& 
             // quad can follow: the mean line is held, the other dropped.
             fc.dir[0] = (d1.dot(d2) >= 0 ? Vec2(d1 + d2) : Vec2(d1 - d2)).normalized();
             C.dropped.add(s, "a cusp sector narrower than 8 deg");
+          } else if (boundary_corner) {
+            // As the planar loop lists them: the incoming boundary edge (b -> v: the fan
+            // runs counter-clockwise from the outgoing edge v -> a to it) first. The
+            // smooth cross start holds a corner's first line (init_2d.h), so the order
+            // must not depend on the code path (test
+            // SurfaceField.SkewedCornersGiveTheSameStartAsASurface).
+            fc.dir[0] = d2;
+            if (line_gap(d1, d2) >= deg2rad(1.0)) fc.dir[fc.count++] = d1;
           } else {
             fc.dir[0] = d1;
             if (line_gap(d1, d2) >= deg2rad(1.0)) fc.dir[fc.count++] = d2;
