@@ -331,10 +331,11 @@ TEST(SurfaceField, PlanarDomainAsASurfaceGivesThePlanarResult) {
 
 TEST(SurfaceField, SkewedCornersGiveTheSameStartAsASurface) {
   // The demo plate (corners of 90, 135 and 36.9 deg) and a 60 deg parallelogram in
-  // surface form: a corner's two lines, listed in another order by the surface's fan
-  // sectors than by the planar boundary loop, must give the same smooth cross field (and
-  // so the same start, smooth or PolyVector, whose fallback facets take it): the same
-  // energy to round-off, as for the disk above.
+  // surface form. The smooth cross field holds a corner's first line, so the surface's
+  // fan sectors must list a corner's two lines in the planar boundary loop's order
+  // (incoming edge first): then both give the same cross field, and the same start,
+  // smooth or PolyVector (whose fallback facets take it), to round-off, as the disk
+  // above (which has no corner). The plate fails on the former order.
   for (const RawMesh& raw : {cad_plate(0.25), parallelogram(60.0, 0.1)}) {
     const TriMesh2D planar = build_tri_mesh(raw);
     ASSERT_FALSE(planar.is_surface());
