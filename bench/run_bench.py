@@ -150,6 +150,20 @@ def gmsh_mesh(geo, dim, scale, out):
     return time.monotonic() - t0
 
 
+def cached_mesh(cache, model, label, key):
+    """(path, meta) of the cached mesh of `model` at size `label`; meta is None unless the
+    mesh and its meta file exist and the meta has every item of `key` (what it was made
+    from)."""
+    meta_path = os.path.join(cache, "%s_%s.json" % (model, label))
+    msh = os.path.join(cache, "%s_%s.msh" % (model, label))
+    if os.path.exists(meta_path) and os.path.exists(msh):
+        with open(meta_path) as f:
+            meta = json.load(f)
+        if all(meta.get(k) == v for k, v in key.items()):
+            return msh, meta
+    return msh, None
+
+
 def bend_msh(src, dst, radius):
     """Writes the gmsh 4 ASCII mesh `src` to `dst` with every node of the plane z = 0
     wrapped onto the cylinder of the given radius about the axis parallel to y through
@@ -189,18 +203,13 @@ def bent_model(cache, model, label, target):
     """The mesh of BENT_FROM[model] at this size, bent by bend_msh; cached beside it,
     keyed by the source mesh's hash and the radius."""
     src, src_meta = mesh_model(cache, BENT_FROM[model], 2, label, target)
-    digest = sha1_of(src)[:12]
-    meta_path = os.path.join(cache, "%s_%s.json" % (model, label))
-    msh = os.path.join(cache, "%s_%s.msh" % (model, label))
-    if os.path.exists(meta_path) and os.path.exists(msh):
-        with open(meta_path) as f:
-            meta = json.load(f)
-        if meta.get("source_sha1") == digest and meta.get("radius") == BEND_RADIUS:
-            return msh, meta
+    key = {"source_sha1": sha1_of(src)[:12], "radius": BEND_RADIUS}
+    msh, meta = cached_mesh(cache, model, label, key)
+    if meta:
+        return msh, meta
     bend_msh(src, msh, BEND_RADIUS)
-    meta = {"source_sha1": digest, "radius": BEND_RADIUS, "facets": src_meta["facets"], "model": model, "dim": 2,
-            "label": label, "bent_from": BENT_FROM[model]}
-    with open(meta_path, "w") as f:
+    meta = dict(key, facets=src_meta["facets"], model=model, dim=2, label=label, bent_from=BENT_FROM[model])
+    with open(os.path.join(cache, "%s_%s.json" % (model, label)), "w") as f:
         json.dump(meta, f)
     log("  %s %s: %s %s bent onto a cylinder of radius %g (%d triangles)" %
         (model, label, BENT_FROM[model], label, BEND_RADIUS, meta["facets"]))
@@ -217,12 +226,9 @@ def mesh_model(cache, model, dim, label, target):
     digest = sha1_of(geo)[:12]
     os.makedirs(cache, exist_ok=True)
     meta_path = os.path.join(cache, "%s_%s.json" % (model, label))
-    msh = os.path.join(cache, "%s_%s.msh" % (model, label))
-    if os.path.exists(meta_path) and os.path.exists(msh):
-        with open(meta_path) as f:
-            meta = json.load(f)
-        if meta.get("geo_sha1") == digest and meta.get("options") == GMSH_OPTIONS:
-            return msh, meta
+    msh, meta = cached_mesh(cache, model, label, {"geo_sha1": digest, "options": GMSH_OPTIONS})
+    if meta:
+        return msh, meta
     base_meta_path = os.path.join(cache, "%s_scale1.json" % model)
     base = None
     if os.path.exists(base_meta_path):
