@@ -46,7 +46,7 @@ double ConstrainedSolve::operator()(const std::vector<LinearRow>& rows, Eigen::V
 
 int greedy_round(Eigen::VectorXd& x, const std::vector<int>& candidates, const std::vector<int>& group,
                  std::vector<char>& fixed, std::vector<LinearRow>& rows, const std::function<double()>& solve,
-                 const std::function<int()>& count_flips) {
+                 const std::function<int()>& count_flips, int batch) {
   constexpr double kConflict = 1e-6;
   auto fix = [&](int j, double value) {
     fixed[j] = 1;
@@ -72,6 +72,33 @@ int greedy_round(Eigen::VectorXd& x, const std::vector<int>& candidates, const s
       }
     }
     if (best < 0) break;
+    if (batch > 1) {
+      // The `batch` unfixed candidates of the lowest group nearest to integers, fixed
+      // together and solved once; kept when the constraints hold and no more elements
+      // fold, else undone and the batch halved (the single rounding below goes on).
+      std::vector<std::pair<double, int>> near_ones;
+      for (int j : candidates)
+        if (!fixed[j] && group[j] == bg) near_ones.push_back({std::abs(x[j] - std::round(x[j])), j});
+      if (static_cast<int>(near_ones.size()) > 1) {
+        const int k = std::min(batch, static_cast<int>(near_ones.size()));
+        std::partial_sort(near_ones.begin(), near_ones.begin() + k, near_ones.end());
+        const Eigen::VectorXd x_before = x;
+        for (int i = 0; i < k; ++i) fix(near_ones[i].second, std::round(x[near_ones[i].second]));
+        const double residual = solve();
+        const int f = residual <= kConflict ? count_flips() : -1;
+        if (f >= 0 && f <= flips) {
+          flips = f;
+          ++steps;
+          continue;
+        }
+        for (int i = 0; i < k; ++i) {
+          rows.pop_back();
+          fixed[near_ones[i].second] = 0;
+        }
+        x = x_before;
+        batch /= 2;
+      }
+    }
     const double near = std::round(x[best]);
     const double other = x[best] > near ? near + 1 : near - 1;
     const Eigen::VectorXd x_before = x;

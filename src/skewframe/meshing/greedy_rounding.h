@@ -77,8 +77,12 @@ RowClasses row_classes(int n, const std::vector<LinearRow>& rows);
 // residual; `count_flips` counts the folded elements of the current x. `fixed` marks the
 // variables already rounded (or given up on). Returns the number of rounding steps;
 // x ends solved under the final rows.
+// batch > 1 (the 3D map, whose singular-edge vertices make thousands of candidates):
+// each step first tries to fix the `batch` candidates of the lowest group nearest to
+// integers together, with one solve; kept when the constraints hold and no more elements
+// fold than before, else undone, the batch halved and one candidate rounded as above.
 int greedy_round(Eigen::VectorXd& x, const std::vector<int>& candidates, const std::vector<int>& group,
                  std::vector<char>& fixed, std::vector<LinearRow>& rows, const std::function<double()>& solve,
-                 const std::function<int()>& count_flips);
+                 const std::function<int()>& count_flips, int batch = 1);
 
 }  // namespace skewframe

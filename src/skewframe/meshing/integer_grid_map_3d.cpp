@@ -296,10 +296,13 @@ void cut_map(const TetMesh& mesh, const TetTopology& topo, const std::vector<Mat
     for (int t = 0; t < nk; ++t) if (tet_det({corner(t, 0), corner(t, 1), corner(t, 2), corner(t, 3)}) <= 0) ++flips;
     return flips;
   };
+  // Batches of 2% of the candidates (rounded one at a time, a 14k-tet CAD part with 108
+  // singular edges took more than 300 s per size).
+  const int batch = std::max(1, static_cast<int>(candidates.size()) / 50);
   G.rounding_steps += greedy_round(x, candidates, group_of, fixed, rows, [&] {
     solve();
     return residual;
-  }, count_flips);
+  }, count_flips, batch);
   G.max_constraint_residual = residual;
   for (int j : candidates) if (std::abs(x[j] - std::round(x[j])) < 1e-6) x[j] = std::round(x[j]);
   for (std::size_t ci = 0; ci < cut_list.size(); ++ci) {
