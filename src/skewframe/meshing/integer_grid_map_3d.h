@@ -23,7 +23,9 @@
 //    feature curves and corners, where patches of different coordinates meet, become
 //    integer in two and three coordinates;
 //  - greedy rounding (MIQ Sec. 3.2): solve, fix the patch unknown closest to an integer
-//    (to the other neighbouring integer when the nearer one folds more tets), re-solve.
+//    (to the other neighbouring integer when the nearer one folds more tets), re-solve;
+//    the cut map first tries batches of its candidates nearest to integers, one solve
+//    per batch (greedy_rounding.h).
 // The constraints are imposed exactly by elimination: the unknowns are the classes of
 // (vertex, coordinate) pairs a patch ties together, rounded ones move to the right-hand
 // side, and every solve is a sparse SPD system factored by Eigen's SimplicialLDLT.
