@@ -41,6 +41,17 @@ class DepthGrid {
   std::vector<double> z_;
 };
 
+// Fills the current path without antialiasing (then restores it): a pixel goes to the
+// shape holding its centre, so triangles painted one by one leave no seam between
+// neighbours, where an antialiased fill needed a stroke in the fill colour around each
+// to hide them. For the shaded triangles of the 3D and surface pictures; their outlines
+// are drawn antialiased.
+inline void fill_seamless(cairo_t* cr) {
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
+  cairo_fill(cr);
+  cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+}
+
 class PngCanvas {
  public:
   // A width x height white canvas for `path`; throws OutputError if cairo cannot make it.

@@ -80,8 +80,8 @@ void draw_facets(cairo_t* cr, const FieldView2D& view, const PixelMap& px) {
   const auto& fc = view.constraints.facets;
   // One path per colour, filled once: the triangles of a colour are one region to
   // cairo, so no seam shows between them (filling and stroking each triangle on its own
-  // hid the seams at ten times the cost: 0.70 -> 0.07 s for the 36k-triangle plate).
-  // The whole domain first, then the fixed facets over it.
+  // hid the seams; the 36k-triangle plate's write phase went 0.71 -> 0.47 s on one
+  // thread, docs/benchmarks.md). The whole domain first, then the fixed facets over it.
   auto fill = [&](const Rgb& colour, auto&& take) {
     bool any = false;
     for (int t = 0; t < mesh.num_facets(); ++t) {

@@ -349,13 +349,8 @@ class PanelPainter {
 
   void fill_triangle(const ViewTri& t, const Rgb& c, double wire_alpha, double dx) {
     set_colour(cr_, c);
-    // Filled without antialiasing: a pixel belongs to the triangle holding its centre,
-    // so neighbours leave no seam (an antialiased fill needed a stroke in the fill
-    // colour around every triangle to hide them); the outlines are antialiased.
     triangle_path(cr_, t, dx);
-    cairo_set_antialias(cr_, CAIRO_ANTIALIAS_NONE);
-    cairo_fill(cr_);
-    cairo_set_antialias(cr_, CAIRO_ANTIALIAS_DEFAULT);
+    fill_seamless(cr_);
     if (wire_) {
       cairo_set_source_rgba(cr_, 0, 0, 0, wire_alpha);
       cairo_set_line_width(cr_, 0.7 * unit_);

@@ -105,13 +105,7 @@ void render_field_png_surface(const std::string& path, const FieldView2D& view, 
     cairo_line_to(cr, p[1].x(), p[1].y());
     cairo_line_to(cr, p[2].x(), p[2].y());
     cairo_close_path(cr);
-    // Filled without antialiasing: a pixel belongs to the triangle holding its centre,
-    // so neighbours leave no seam between them (an antialiased fill needed a stroke
-    // around every triangle to hide them, at three times the cost); the outlines drawn
-    // over the surface are antialiased.
-    cairo_set_antialias(cr, CAIRO_ANTIALIAS_NONE);
-    cairo_fill(cr);
-    cairo_set_antialias(cr, CAIRO_ANTIALIAS_DEFAULT);
+    fill_seamless(cr);
     if (!cross[t] || n.z() < 0.2) continue;  // back faces and grazing views: no cross
     cairo_set_line_width(cr, 1.4 * lw);
     for (int i = 0; i < 2; ++i) {
