@@ -335,8 +335,10 @@ TEST(SurfaceField, SkewedCornersGiveTheSameStartAsASurface) {
   // fan sectors must list a corner's two lines in the planar boundary loop's order
   // (incoming edge first): then both give the same cross field, and the same start,
   // smooth or PolyVector (whose fallback facets take it), to round-off, as the disk
-  // above (which has no corner). The plate fails on the former order.
-  for (const RawMesh& raw : {cad_plate(0.25), parallelogram(60.0, 0.1)}) {
+  // above (which has no corner); also for the plate turned in space and scaled by 3. The
+  // plate fails on the former order.
+  const RawMesh plate = cad_plate(0.25);
+  for (const RawMesh& raw : {plate, parallelogram(60.0, 0.1), transformed(plate, some_rotation(), 3.0, Vec3(1, -2, 0.5))}) {
     const TriMesh2D planar = build_tri_mesh(raw);
     ASSERT_FALSE(planar.is_surface());
     const TriMesh2D surface = as_surface(planar);
