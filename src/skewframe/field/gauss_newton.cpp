@@ -80,6 +80,18 @@ GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets
         nbr_rot_[e * K_ + 2 * q + 1] = std::sin(m_.transport_orders[q] * nbr_[e].angle);
       }
   }
+  nbr_j_.resize(nbr_.size());
+  nbr_w_.resize(nbr_.size());
+  for (std::size_t e = 0; e < nbr_.size(); ++e) {
+    nbr_j_[e] = nbr_[e].j;
+    nbr_w_[e] = nbr_[e].w;
+  }
+  plain_.assign(nf_, 1);
+  const int slots = V_ / dim_;
+  for (int t = 0; t < nf_; ++t) {
+    for (int a = 0; a < V_; ++a) plain_[t] &= free_[static_cast<Eigen::Index>(t) * V_ + a] != 0;
+    for (int s = 0; s < slots; ++s) plain_[t] &= !bnd_[static_cast<std::size_t>(t) * slots + s];
+  }
   c_.resize(static_cast<std::size_t>(nf_) * K_);
   u_.resize(static_cast<std::size_t>(nf_) * K_);
 }
@@ -214,6 +226,8 @@ struct GnKernels {
     const double* const fr = S.free_.data();
     const VecK bw = S.m_.band_weight;
     const bool par = S.parallel_;
+    const int* const nj = S.nbr_j_.data();
+    const double* const nw = S.nbr_w_.data();
     double part_a[kChunks], part_b[kChunks];
     auto Jf = [&](int t) { return Eigen::Map<const MatKVf>(S.Jf_.data() + static_cast<std::size_t>(t) * K * V); };
     auto Pf = [&](int t) { return Eigen::Map<const MatVVf>(S.Pf_.data() + static_cast<std::size_t>(t) * V * V); };
@@ -251,7 +265,8 @@ struct GnKernels {
           VecV pt = vec(z, t);
           if (it > 0) pt += beta * vec(p, t);
           vec(p, t) = pt;
-          umap(t) = Jf(t).template cast<double>() * pt.cwiseProduct(Eigen::Map<const VecV>(fr + static_cast<std::size_t>(t) * V));
+          if (S.plain_[t]) umap(t) = Jf(t).template cast<double>() * pt;
+          else umap(t) = Jf(t).template cast<double>() * pt.cwiseProduct(Eigen::Map<const VecV>(fr + static_cast<std::size_t>(t) * V));
         }
       }
       // Pass 2: q = H p, p.q.
@@ -261,18 +276,25 @@ struct GnKernels {
         for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
           const VecK ut = umap(t);
           VecK rr = VecK::Zero();
-          for (int e = S.nbr_start_[t]; e < S.nbr_start_[t + 1]; ++e) rr += S.nbr_[e].w * (ut - seen(S, e, umap(S.nbr_[e].j)));
-          const VecV pt = vec(p, t);
-          const Eigen::Map<const VecV> frt(fr + static_cast<std::size_t>(t) * V);
-          VecV qt = 2 * Jf(t).template cast<double>().transpose() * bw.cwiseProduct(rr) + 2 * tau * pt;
-          const VecV x = X.segment<V>(static_cast<Eigen::Index>(t) * V);
-          for (int s = 0; s < slots; ++s) {
-            if (!S.bnd_[static_cast<std::size_t>(t) * slots + s]) continue;
-            const auto xs = x.segment(dim * s, dim);
-            qt.segment(dim * s, dim) += (8 * S.b_ * xs.dot(pt.segment(dim * s, dim))) * xs;
+          const int e0 = S.nbr_start_[t], e1 = S.nbr_start_[t + 1];
+          if (S.nbr_rot_.empty()) {
+            for (int e = e0; e < e1; ++e) rr += nw[e] * (ut - umap(nj[e]));
+          } else {
+            for (int e = e0; e < e1; ++e) rr += nw[e] * (ut - seen(S, e, umap(nj[e])));
           }
-          for (int a = 0; a < V; ++a) {
-            if (frt[a] == 0) qt[a] = pt[a];  // fixed entries: identity rows (their step is 0)
+          const VecV pt = vec(p, t);
+          VecV qt = 2 * Jf(t).template cast<double>().transpose() * bw.cwiseProduct(rr) + 2 * tau * pt;
+          if (!S.plain_[t]) {
+            const Eigen::Map<const VecV> frt(fr + static_cast<std::size_t>(t) * V);
+            const VecV x = X.segment<V>(static_cast<Eigen::Index>(t) * V);
+            for (int s = 0; s < slots; ++s) {
+              if (!S.bnd_[static_cast<std::size_t>(t) * slots + s]) continue;
+              const auto xs = x.segment(dim * s, dim);
+              qt.segment(dim * s, dim) += (8 * S.b_ * xs.dot(pt.segment(dim * s, dim))) * xs;
+            }
+            for (int a = 0; a < V; ++a) {
+              if (frt[a] == 0) qt[a] = pt[a];  // fixed entries: identity rows (their step is 0)
+            }
           }
           vec(q, t) = qt;
           pq += pt.dot(qt);

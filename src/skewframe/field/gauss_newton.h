@@ -73,6 +73,12 @@ class GaussNewtonDiffusion {
   // each coefficient pair, t the entry's connection angle seen from its facet; empty
   // when every angle is 0 (planar domains, 3D).
   std::vector<double> nbr_rot_;
+  // The conjugate gradients' compact copies of nbr_: per entry the neighbour and its
+  // weight. plain_: per facet 1 when all its entries are free and none is in the E_b
+  // term, so the CG skips the masks (the same arithmetic: the masks multiply by 1).
+  std::vector<int> nbr_j_;
+  std::vector<double> nbr_w_;
+  std::vector<char> plain_;
   mutable std::vector<double> c_, J_, u_;
   mutable std::vector<float> Jf_, Pf_;      // float copies of J_ and the preconditioner blocks (CG)
   mutable std::vector<double> r_, z_, p_, q_;  // CG vectors
