@@ -10,6 +10,7 @@
 #include "skewframe/core/threads.h"
 #include "skewframe/mesh/components.h"
 #include "skewframe/mesh/curvature.h"
+#include "skewframe/mesh/facet_order.h"
 
 namespace skewframe {
 
@@ -95,28 +96,50 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& options) {
   if (!opt.constraints_file.empty()) apply_user_constraints_2d(opt.constraints_file, R.mesh, R.constraints);
   R.timings_s["constraints"] = sw.lap();
 
-  const auto pairs = facet_pairs_2d(R.mesh, R.topo, opt.weights);
-  SmoothnessEnergy2D energy(pairs, R.mesh.num_facets(), opt.lambda, opt.fourier);
-  R.initial = init_field_2d(R.mesh.num_facets(), pairs, R.constraints, opt.init,
+  const int nf = R.mesh.num_facets();
+  const auto input_pairs = facet_pairs_2d(R.mesh, R.topo, opt.weights);
+  R.initial = init_field_2d(nf, input_pairs, R.constraints, opt.init,
                             R.mesh.is_surface() ? principal_cross_4(R.mesh) : std::vector<std::complex<double>>{});
-  R.initial_bands = energy.bands(pack_field_2d(R.initial));
+
+  // The optimizer works on the facets in breadth-first order (mesh/facet_order.h): W
+  // holds the mesh, topology, constraints and start in that order, and every per-facet
+  // result goes back to the input's order. The start is solved in the input's order:
+  // from a spatially sorted order (Morton, measured) CHOLMOD's minimum-degree ordering
+  // of the PolyVector system fills more, 2.1 against 1.7 s of init on the 100k plate.
+  std::vector<std::pair<int, int>> adjacent;
+  adjacent.reserve(input_pairs.size());
+  for (const auto& p : input_pairs) adjacent.emplace_back(p.i, p.j);
+  const std::vector<int> order = breadth_first_order(nf, adjacent);
+  FieldResult2D W;
+  W.mesh = R.mesh;
+  W.mesh.triangles = gather(R.mesh.triangles, order);
+  if (!R.mesh.triangle_tags.empty()) W.mesh.triangle_tags = gather(R.mesh.triangle_tags, order);
+  if (R.mesh.is_surface()) W.mesh.basis = gather(R.mesh.basis, order);
+  W.topo = build_tri_topology(W.mesh);
+  W.constraints.facets = gather(R.constraints.facets, order);
+  W.initial = {gather(R.initial.ub, order), gather(R.initial.vb, order)};
+  const auto pairs = facet_pairs_2d(W.mesh, W.topo, opt.weights);
+  SmoothnessEnergy2D energy(pairs, nf, opt.lambda, opt.fourier);
+  R.initial_bands = energy.bands(pack_field_2d(W.initial));
   R.timings_s["init"] = sw.lap();
 
-  if (R.topo.num_components > 1) {
-    R.mbo = optimize_by_component_2d(R, opt);
+  if (W.topo.num_components > 1) {
+    R.mbo = optimize_by_component_2d(W, opt);
+    R.component_solves = std::move(W.component_solves);
   } else {
-    const auto bslots = boundary_free_slots_2d(R.topo, R.constraints);
-    R.mbo = optimize_mbo_2d(R.initial, energy, bslots, R.constraints, opt.mbo);
-    R.component_solves = {{R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
+    const auto bslots = boundary_free_slots_2d(W.topo, W.constraints);
+    R.mbo = optimize_mbo_2d(W.initial, energy, bslots, W.constraints, opt.mbo);
+    R.component_solves = {{nf, R.mbo.initial_energy, R.mbo.final_energy,
                            static_cast<int>(R.mbo.iterations.size()),
                            static_cast<int>(R.mbo.iterations.size()) + R.mbo.rejected_steps, R.mbo.stop_reason}};
   }
+  const Eigen::VectorXd X = pack_field_2d(R.mbo.field);
+  R.mbo.field = {scatter(R.mbo.field.ub, order), scatter(R.mbo.field.vb, order)};
   R.field = R.mbo.field;
   R.timings_s["optimize"] = sw.lap();
 
-  const Eigen::VectorXd X = pack_field_2d(R.field);
   R.final_bands = energy.bands(X);
-  R.energy_density = energy.facet_density(X);
+  R.energy_density = scatter(energy.facet_density(X), order);
   R.singularities = singularities_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices);
   for (int c : R.constraints.corner_vertices) {
     R.corner_terms += corner_term_quarters_2d(R.mesh, R.topo, R.field, c) / 4.0;
