@@ -7,9 +7,11 @@
 #include <random>
 
 #include "skewframe/field/pipeline_2d.h"
+#include "skewframe/field/pipeline_3d.h"
 #include "skewframe/mesh/facet_order.h"
 #include "skewframe/mesh/tri_topology.h"
 #include "support/test_domains.h"
+#include "support/tet_domains.h"
 
 namespace skewframe {
 namespace {
@@ -84,6 +86,35 @@ TEST(FacetOrder, ThePipelineReturnsEveryPerFacetResultInTheInputsOrder) {
   const std::vector<double> density = energy.facet_density(pack_field_2d(R.field));
   ASSERT_EQ(R.energy_density.size(), density.size());
   for (std::size_t t = 0; t < density.size(); ++t) EXPECT_NEAR(R.energy_density[t], density[t], 1e-9 * E) << t;
+}
+
+TEST(FacetOrder, The3DPipelineReturnsEveryPerTetResultInTheInputsOrder) {
+  // A twisted bar's tets shuffled: every boundary face's normal held, the reported
+  // energy and each tet's energy density over the input's own pairs.
+  RawMesh raw = test::twisted_bar(0.35);
+  std::vector<int> perm(raw.tets.size());
+  std::iota(perm.begin(), perm.end(), 0);
+  std::mt19937 rng(3);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  raw.tets = gather(raw.tets, perm);
+  const FieldResult3D R = compute_field_3d(build_tet_mesh(raw), FieldOptions3D{});
+  EXPECT_LT(R.stats.max_residual, 1e-12);
+  for (int k = 0; k < R.mesh.num_facets(); ++k) {
+    const auto& c = R.constraints.facets[k];
+    for (int i = 0; i < c.count; ++i) {
+      double best = 0;
+      for (const Vec3& d : R.field.dirs[k]) best = std::max(best, std::abs(d.dot(c.dir[i].normalized())));
+      EXPECT_NEAR(best, 1.0, 1e-12) << k;
+    }
+  }
+  const auto pairs = facet_pairs_3d(R.mesh, R.topo, PairWeighting::Uniform);
+  const SmoothnessEnergy3D energy(pairs, R.mesh.num_facets(), FieldOptions3D{}.lambda);
+  const Eigen::VectorXd X = pack_field_3d(R.field);
+  const double E = energy.evaluate(X, nullptr);
+  EXPECT_NEAR(E, R.mbo.final_energy, 1e-9 * E);
+  const std::vector<double> density = energy.facet_density(X);
+  ASSERT_EQ(R.energy_density.size(), density.size());
+  for (std::size_t k = 0; k < density.size(); ++k) EXPECT_NEAR(R.energy_density[k], density[k], 1e-9 * E) << k;
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include "skewframe/core/errors.h"
 #include "skewframe/field/polyvector_init_3d.h"
 #include "skewframe/core/threads.h"
+#include "skewframe/mesh/facet_order.h"
 #include "skewframe/mesh/components.h"
 
 namespace skewframe {
@@ -167,14 +168,31 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   if (!opt.constraints_file.empty()) apply_user_constraints_3d(opt.constraints_file, R.mesh, R.constraints);
   R.timings_s["constraints"] = lap(t);
 
-  const auto pairs = facet_pairs_3d(R.mesh, R.topo, opt.weights);
-  SmoothnessEnergy3D energy(pairs, R.mesh.num_facets(), opt.lambda);
+  // The start and the stages run on the tets in breadth-first order (mesh/facet_order.h):
+  // W holds the mesh, topology and constraints in that order (the tet graph's neighbours
+  // sit close in memory; gmsh's order scatters them), and the initial and final fields go
+  // back to the input's order.
+  FieldResult3D W;
+  std::vector<int> order;
+  const auto input_pairs = facet_pairs_3d(R.mesh, R.topo, opt.weights);
+  {
+    std::vector<std::pair<int, int>> adjacent;
+    adjacent.reserve(input_pairs.size());
+    for (const auto& p : input_pairs) adjacent.emplace_back(p.i, p.j);
+    order = breadth_first_order(R.mesh.num_facets(), adjacent);
+  }
+  W.mesh = R.mesh;
+  W.mesh.tets = gather(R.mesh.tets, order);
+  W.topo = build_tet_topology(W.mesh);
+  W.constraints.facets = gather(R.constraints.facets, order);
+  const auto pairs = facet_pairs_3d(W.mesh, W.topo, opt.weights);
+  SmoothnessEnergy3D energy(pairs, W.mesh.num_facets(), opt.lambda);
   R.start.requested = opt.init.kind;
   // The PolyVector start can only win where the fixed directions ask for skew: some tet
   // holds two of them further than 5 deg from perpendicular (sharp edges of a wedge or a
   // rhombus prism, skewed user constraints). Elsewhere it is not computed.
   bool skewed = false;
-  for (const FacetConstraint3D& c : R.constraints.facets)
+  for (const FacetConstraint3D& c : W.constraints.facets)
     for (int i = 0; i < c.count && !skewed; ++i)
       for (int j = i + 1; j < c.count && !skewed; ++j)
         skewed = std::abs(c.dir[i].normalized().dot(c.dir[j].normalized())) > std::sin(deg2rad(5.0));
@@ -182,14 +200,14 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     R.start.polyvector_skipped = true;
     InitOptions2D smooth = opt.init;
     smooth.kind = InitKind::Smooth;
-    R.initial = init_field_3d(R.mesh, R.topo, pairs, R.constraints, smooth);
+    W.initial = init_field_3d(W.mesh, W.topo, pairs, W.constraints, smooth);
     R.start.used = InitKind::Smooth;
-    R.start.orthogonal_energy = energy.evaluate(pack_field_3d(R.initial), nullptr);
+    R.start.orthogonal_energy = energy.evaluate(pack_field_3d(W.initial), nullptr);
   } else if (opt.init.kind == InitKind::PolyVector) {
     InitOptions2D smooth = opt.init;
     smooth.kind = InitKind::Smooth;
-    FrameField3D orthogonal = init_field_3d(R.mesh, R.topo, pairs, R.constraints, smooth);
-    PolyVectorStart3D pv = polyvector_start_3d(R.mesh.num_facets(), pairs, R.constraints, orthogonal);
+    FrameField3D orthogonal = init_field_3d(W.mesh, W.topo, pairs, W.constraints, smooth);
+    PolyVectorStart3D pv = polyvector_start_3d(W.mesh.num_facets(), pairs, W.constraints, orthogonal);
     R.start.fallback_tets = pv.fallback_facets;
     R.start.cg_iterations = pv.cg_iterations;
     R.start.orthogonal_energy = energy.evaluate(pack_field_3d(orthogonal), nullptr);
@@ -200,14 +218,19 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     const bool keep = R.start.orthogonal_energy > zero &&
                       R.start.polyvector_energy < (1 - 1e-3) * R.start.orthogonal_energy;
     R.start.used = keep ? InitKind::PolyVector : InitKind::Smooth;
-    R.initial = keep ? std::move(pv.field) : std::move(orthogonal);
-  } else {
-    R.initial = init_field_3d(R.mesh, R.topo, pairs, R.constraints, opt.init);
+    W.initial = keep ? std::move(pv.field) : std::move(orthogonal);
+  } else if (opt.init.kind == InitKind::Random || opt.init.kind == InitKind::RandomOrthogonal) {
+    // Drawn tet by tet in the input's order, so a seed gives each tet the same start
+    // whatever the working order.
+    W.initial.dirs = gather(init_field_3d(R.mesh, R.topo, input_pairs, R.constraints, opt.init).dirs, order);
     R.start.used = opt.init.kind;
-    if (opt.init.kind == InitKind::Smooth) R.start.orthogonal_energy = energy.evaluate(pack_field_3d(R.initial), nullptr);
+  } else {
+    W.initial = init_field_3d(W.mesh, W.topo, pairs, W.constraints, opt.init);
+    R.start.used = opt.init.kind;
+    if (opt.init.kind == InitKind::Smooth) R.start.orthogonal_energy = energy.evaluate(pack_field_3d(W.initial), nullptr);
   }
-  R.start.energy = energy.evaluate(pack_field_3d(R.initial), nullptr);
-  R.initial_bands = energy.bands(pack_field_3d(R.initial));
+  R.start.energy = energy.evaluate(pack_field_3d(W.initial), nullptr);
+  R.initial_bands = energy.bands(pack_field_3d(W.initial));
   R.timings_s["init"] = lap(t);
 
   // The paper's scheme as printed has no continuation.
@@ -215,23 +238,23 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     R.continuation_lambda = opt.continuation * opt.lambda;
     R.continuation_checkpoints = continuation_checkpoints(opt.continuation_check);
   }
-  if (R.topo.num_components > 1) {
+  if (W.topo.num_components > 1) {
     // Each connected component on its own (components.h), merged back.
     std::vector<std::vector<MboIteration>> histories, cont_histories;
     std::vector<double> finals, cont_finals;
     double g0 = 0, g1 = 0;
     R.continuation_accepted = R.continuation_lambda > 0;
-    R.field = R.initial;
-    for (const Component3D& c : split_components_3d(R.mesh, R.topo)) {
+    W.field = W.initial;
+    for (const Component3D& c : split_components_3d(W.mesh, W.topo)) {
       const TetTopology topo = build_tet_topology(c.mesh);
       Constraints3D C;
       FrameField3D start;
       for (int k : c.facets) {
-        C.facets.push_back(R.constraints.facets[k]);
-        start.dirs.push_back(R.initial.dirs[k]);
+        C.facets.push_back(W.constraints.facets[k]);
+        start.dirs.push_back(W.initial.dirs[k]);
       }
       MboStages3D s = run_mbo_3d(c.mesh, topo, C, start, opt, R.continuation_lambda);
-      for (std::size_t i = 0; i < c.facets.size(); ++i) R.field.dirs[c.facets[i]] = s.field.dirs[i];
+      for (std::size_t i = 0; i < c.facets.size(); ++i) W.field.dirs[c.facets[i]] = s.field.dirs[i];
       R.mbo.initial_energy += s.final.initial_energy;
       R.mbo.final_energy += s.final.final_energy;
       R.mbo.rejected_steps += s.final.rejected_steps;
@@ -265,24 +288,26 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     R.mbo.stop_reason = merge_stop_reasons(R.component_solves);
     R.continuation_mbo.iterations = merge_iterations(cont_histories, cont_finals);
   } else {
-    MboStages3D s = run_mbo_3d(R.mesh, R.topo, R.constraints, R.initial, opt, R.continuation_lambda);
+    MboStages3D s = run_mbo_3d(W.mesh, W.topo, W.constraints, W.initial, opt, R.continuation_lambda);
     R.mbo = std::move(s.final);
     R.continuation_mbo = std::move(s.continuation);
     R.continuation_accepted = s.continuation_accepted;
     R.direct_stage_run = s.direct_run;
     R.continued_stage_run = s.continued_run;
     R.discarded_iterations = s.discarded_iterations;
-    R.field = std::move(s.field);
-    R.component_solves = {{R.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
+    W.field = std::move(s.field);
+    R.component_solves = {{W.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
                            static_cast<int>(R.mbo.iterations.size()),
                            R.continuation_mbo.iterations_run() + R.mbo.iterations_run() + s.discarded_iterations,
                            R.mbo.stop_reason}};
   }
+  R.initial.dirs = scatter(W.initial.dirs, order);
+  R.field.dirs = scatter(W.field.dirs, order);
   R.timings_s["optimize"] = lap(t);
 
-  const Eigen::VectorXd X = pack_field_3d(R.field);
+  const Eigen::VectorXd X = pack_field_3d(W.field);
   R.final_bands = energy.bands(X);
-  R.energy_density = energy.facet_density(X);
+  R.energy_density = scatter(energy.facet_density(X), order);
   R.singular = singular_edges_3d(R.mesh, R.topo, R.field, opt.constraints.feature_angle_deg);
   R.stats = frame_stats_3d(R.field, R.constraints);
   R.alignment = face_alignment_3d(R.field, R.mesh, R.topo, opt.constraints.feature_angle_deg);
