@@ -9,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
+#include <random>
 
 #include <Eigen/Geometry>
 
@@ -312,3 +314,30 @@ void check_labelling_does_not_matter(const Case& c) {
 TEST(Descend, LbfgsDoesNotDependOnHowTheSlotsAreLabelled2D) { check_labelling_does_not_matter(plate_case(0.3, InitKind::PolyVector)); }
 TEST(Descend, LbfgsDoesNotDependOnHowTheSlotsAreLabelled3D) { check_labelling_does_not_matter(bar_case(InitKind::Smooth)); }
 TEST(Descend, LbfgsDoesNotDependOnHowTheSlotsAreLabelledOnACurvedSurface) { check_labelling_does_not_matter(sphere_case(InitKind::PolyVector)); }
+
+// MboProblem::factor_order only renumbers the Gauss-Newton descent's unknowns for the
+// factorization: from near a minimum (the descent's result turned by up to 0.05 rad),
+// the facets reversed or shuffled reach the same minimum as facet order, to the
+// tolerance of its stop test.
+TEST(Descend, GaussNewtonDoesNotDependOnTheFactorOrder) {
+  const Case c = plate_case(0.3, InitKind::PolyVector);
+  const DescendOptions o = with_method(DescendMethod::GaussNewton);
+  const DescendResult a = descend(c.X, c.P, o, 0.0);
+  const Case near = turned_start(c, a.X, 31);
+  const DescendResult ref = descend(near.X, near.P, o, 0.0);
+  ASSERT_EQ(ref.stop_reason, "converged");
+  const int nf = static_cast<int>(near.X.size() / 4);
+  std::vector<int> reversed(nf), shuffled(nf);
+  for (int t = 0; t < nf; ++t) reversed[t] = nf - 1 - t;
+  std::iota(shuffled.begin(), shuffled.end(), 0);
+  std::mt19937 rng(5);
+  std::shuffle(shuffled.begin(), shuffled.end(), rng);
+  for (const auto& order : {reversed, shuffled}) {
+    MboProblem P = near.P;
+    P.factor_order = order;
+    const DescendResult r = descend(near.X, P, o, 0.0);
+    EXPECT_EQ(r.stop_reason, "converged");
+    EXPECT_NEAR(r.final_energy, ref.final_energy, 1e-9 * ref.final_energy);
+    EXPECT_LT((r.X - ref.X).lpNorm<Eigen::Infinity>(), 1e-4);
+  }
+}

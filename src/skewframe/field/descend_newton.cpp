@@ -98,11 +98,20 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   const std::vector<char>& held = active.held;
   const int nf = static_cast<int>(R.X.size() / fv);
 
-  // Unknowns: td per free slot, in slot order.
+  // Unknowns: td per free slot, in slot order (facets in P.factor_order when given).
   const int nslots = nf * slots;
   std::vector<int> col(nslots, -1);
   int n = 0;
-  for (int s : P.free_slots) { col[s] = n; n += td; }
+  if (P.factor_order.empty()) {
+    for (int s : P.free_slots) { col[s] = n; n += td; }
+  } else {
+    SKEWFRAME_CHECK(static_cast<int>(P.factor_order.size()) == nf);
+    std::vector<char> is_free(nslots, 0);
+    for (int s : P.free_slots) is_free[s] = 1;
+    for (int t : P.factor_order)
+      for (int a = 0; a < slots; ++a)
+        if (is_free[t * slots + a]) { col[t * slots + a] = n; n += td; }
+  }
 
   // The fixed pattern of H: per facet its free slots' block, per pair the cross block.
   std::vector<Eigen::Triplet<double>> trip;

@@ -131,7 +131,12 @@ struct MboProblem {
   // orthogonal line), 3D Gram-Schmidt of the free directions against the others.
   // `fixed`: how many of its directions are fixed.
   std::function<void(double* frame, int fixed)> repair;
-
+  // The facets in the order the Gauss-Newton descent numbers its unknowns for CHOLMOD
+  // (empty: facet order). CHOLMOD's minimum-degree ordering fills more from some
+  // numberings than from others: the 2D pipeline, which optimizes in breadth-first facet
+  // order (mesh/facet_order.h), passes the input's order, whose factor on the 100k plate
+  // has 10% fewer entries.
+  std::vector<int> factor_order;
 };
 
 struct MboResult {

@@ -5,13 +5,14 @@ namespace skewframe {
 
 MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D& energy,
                             const std::vector<int>& bslots, const Constraints2D& C,
-                            const MboOptions2D& opt) {
+                            const MboOptions2D& opt, std::vector<int> factor_order) {
   MboProblem P;
   P.dim = 2;
   for (int t = 0; t < static_cast<int>(C.facets.size()); ++t) {
     for (int s = C.facets[t].count; s < 2; ++s) P.free_slots.push_back(2 * t + s);
   }
   P.boundary_slots = bslots;
+  P.factor_order = std::move(factor_order);
   P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
   P.model = energy.model();
   // A frame (ub, vb) whose lines are under 10 deg apart: ub.vb = cos(2 angle) > cos 20 deg.

@@ -29,6 +29,6 @@ struct MboResult2D {
 
 MboResult2D optimize_mbo_2d(const FrameField2D& start, const SmoothnessEnergy2D& energy,
                             const std::vector<int>& boundary_slots, const Constraints2D& constraints,
-                            const MboOptions2D& opt);
+                            const MboOptions2D& opt, std::vector<int> factor_order = {});
 
 }  // namespace skewframe

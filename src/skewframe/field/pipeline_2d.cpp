@@ -128,7 +128,13 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& options) {
     R.component_solves = std::move(W.component_solves);
   } else {
     const auto bslots = boundary_free_slots_2d(W.topo, W.constraints);
-    R.mbo = optimize_mbo_2d(W.initial, energy, bslots, W.constraints, opt.mbo);
+    W.topo = TriTopology();  // not needed past here: their memory goes to the optimizer
+    W.mesh = TriMesh2D();
+    // The descent's factorization numbers its unknowns in the input's order (MboProblem::
+    // factor_order): by_input[f] = the working index of input facet f.
+    std::vector<int> by_input(nf);
+    for (int k = 0; k < nf; ++k) by_input[order[k]] = k;
+    R.mbo = optimize_mbo_2d(W.initial, energy, bslots, W.constraints, opt.mbo, std::move(by_input));
     R.component_solves = {{nf, R.mbo.initial_energy, R.mbo.final_energy,
                            static_cast<int>(R.mbo.iterations.size()),
                            static_cast<int>(R.mbo.iterations.size()) + R.mbo.rejected_steps, R.mbo.stop_reason}};
