@@ -16,6 +16,15 @@
 namespace skewframe {
 namespace {
 
+// A random permutation of 0 .. n-1.
+std::vector<int> shuffled_ids(std::size_t n, unsigned seed) {
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  std::mt19937 rng(seed);
+  std::shuffle(perm.begin(), perm.end(), rng);
+  return perm;
+}
+
 std::vector<std::pair<int, int>> adjacent_facets(const TriMesh2D& mesh) {
   const TriTopology topo = build_tri_topology(mesh);
   std::vector<std::pair<int, int>> out;
@@ -65,10 +74,7 @@ TEST(FacetOrder, ThePipelineReturnsEveryPerFacetResultInTheInputsOrder) {
   // the reported energy over the input's pairs, and each facet's energy density is its
   // share of those pairs.
   RawMesh raw = test::cad_plate(0.25);
-  std::vector<int> perm(raw.triangles.size());
-  std::iota(perm.begin(), perm.end(), 0);
-  std::mt19937 rng(7);
-  std::shuffle(perm.begin(), perm.end(), rng);
+  const std::vector<int> perm = shuffled_ids(raw.triangles.size(), 7);
   raw.triangles = gather(raw.triangles, perm);
   if (!raw.triangle_tags.empty()) raw.triangle_tags = gather(raw.triangle_tags, perm);
   const FieldResult2D R = compute_field_2d(planar_tri_mesh(raw), FieldOptions2D{});
@@ -92,11 +98,7 @@ TEST(FacetOrder, The3DPipelineReturnsEveryPerTetResultInTheInputsOrder) {
   // A twisted bar's tets shuffled: every boundary face's normal held, the reported
   // energy and each tet's energy density over the input's own pairs.
   RawMesh raw = test::twisted_bar(0.35);
-  std::vector<int> perm(raw.tets.size());
-  std::iota(perm.begin(), perm.end(), 0);
-  std::mt19937 rng(3);
-  std::shuffle(perm.begin(), perm.end(), rng);
-  raw.tets = gather(raw.tets, perm);
+  raw.tets = gather(raw.tets, shuffled_ids(raw.tets.size(), 3));
   const FieldResult3D R = compute_field_3d(build_tet_mesh(raw), FieldOptions3D{});
   EXPECT_LT(R.stats.max_residual, 1e-12);
   for (int k = 0; k < R.mesh.num_facets(); ++k) {
