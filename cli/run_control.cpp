@@ -169,16 +169,18 @@ std::string human_seconds(double s) {
   return buf;
 }
 
-// Measured (docs/benchmarks.md, "Current figures", 2 cores): 2D about 1 ms per triangle for the
-// whole optimization near 36k triangles, growing as n^1.15; 3D about 1 ms per tet near
-// 13k tets, growing as n^1.2 (the continuation's three runs included).
+// Measured (docs/benchmarks.md, "Current figures", 2 cores): the 2D optimize phase of the
+// bench plate 0.53 s at 10k triangles, 2.46 s at 35k, 10.4 s at 95k (about 0.07 ms per
+// triangle near 36k, growing as n^1.3), in 78 to 109 iterations; 3D about 1.2 ms per tet
+// near 13k tets, growing as n^1.2 (the continuation's three runs included): the CAD parts
+// of 30k to 59k tets took 23 to 75 s, the 13k bench blocks 2.4 to 5 s.
 Progress::Progress(bool quiet, int dim, long facets, bool continuation, int max_iterations)
     : quiet_(quiet), tty_(::isatty(2) == 1), dim_(dim), continuation_(continuation) {
   const double n = static_cast<double>(facets);
-  estimate_s_ = dim == 2 ? 1e-3 * n * std::pow(n / 36000.0, 0.15) : 1.2e-3 * n * std::pow(n / 13000.0, 0.2);
+  estimate_s_ = dim == 2 ? 7e-5 * n * std::pow(n / 36000.0, 0.3) : 1.2e-3 * n * std::pow(n / 13000.0, 0.2);
   // Iterations a run of this kind usually takes (explore, settle and descend together;
   // 3D: the continuation's three runs), at most the cap.
-  const double usual = dim == 2 ? 300 : (continuation ? 220 : 80);
+  const double usual = dim == 2 ? 100 : (continuation ? 220 : 80);
   const double cap = static_cast<double>(std::max(max_iterations, 0)) * (continuation ? 3 : 1);
   expected_iterations_ = std::min(usual, cap);
   estimate_s_ *= usual > 0 ? expected_iterations_ / usual : 1.0;
