@@ -134,8 +134,8 @@ struct MboProblem {
   // The facets in the order the Gauss-Newton descent numbers its unknowns for CHOLMOD
   // (empty: facet order). CHOLMOD's minimum-degree ordering fills more from some
   // numberings than from others: the 2D pipeline, which optimizes in breadth-first facet
-  // order (mesh/facet_order.h), passes the input's order, whose factor on the 100k plate
-  // has 10% fewer entries.
+  // order (mesh/facet_order.h), passes the input's order (the 100k plate's peak RSS 366 ->
+  // 344 MB, the same result).
   std::vector<int> factor_order;
 };
 
