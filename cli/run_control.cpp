@@ -173,8 +173,8 @@ std::string human_seconds(double s) {
 // bench plate 0.53 s at 10k triangles, 2.46 s at 35k, 10.4 s at 95k (about 0.07 ms per
 // triangle near 36k, growing as n^1.3), in 78 to 109 iterations. 3D: 1.2 ms per tet at
 // 13k tets growing as n^1.2 (the continuation's three runs included), which fits the CAD
-// parts of 30k to 59k tets (23 to 75 s, 0.5 to 2.4 times the estimate) while the 13k
-// bench blocks (2.4 to 5 s) run 3 to 6 times faster than it says.
+// parts of 30k to 59k tets (23 to 75 s, 0.4 to 0.9 of the estimate) while the 13k
+// bench blocks (2.4 to 5 s) run 3 to 7 times faster than it says.
 Progress::Progress(bool quiet, int dim, long facets, bool continuation, int max_iterations)
     : quiet_(quiet), tty_(::isatty(2) == 1), dim_(dim), continuation_(continuation) {
   const double n = static_cast<double>(facets);
