@@ -60,31 +60,33 @@ GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets
   for (const auto& p : m_.pairs) { ++count[p.i + 1]; ++count[p.j + 1]; }
   for (int t = 0; t < nf_; ++t) count[t + 1] += count[t];
   nbr_start_ = count;
-  nbr_.resize(2 * m_.pairs.size());
+  const std::size_t entries = 2 * m_.pairs.size();
+  nbr_j_.resize(entries);
+  nbr_w_.resize(entries);
+  std::vector<double> angle(entries);  // the entry's connection angle seen from its facet
   wsum_.assign(nf_, 0.0);
   std::vector<int> fill(count.begin(), count.end() - 1);
   bool transport = false;
   for (const auto& p : m_.pairs) transport = transport || (p.angle != 0 && !m_.transport_orders.empty());
   for (const auto& p : m_.pairs) {
-    nbr_[fill[p.i]++] = {p.i, p.j, p.w, p.angle};
-    nbr_[fill[p.j]++] = {p.j, p.i, p.w, -p.angle};
+    const int a = fill[p.i]++, b = fill[p.j]++;
+    nbr_j_[a] = p.j;
+    nbr_w_[a] = p.w;
+    angle[a] = p.angle;
+    nbr_j_[b] = p.i;
+    nbr_w_[b] = p.w;
+    angle[b] = -p.angle;
     wsum_[p.i] += p.w;
     wsum_[p.j] += p.w;
   }
   if (transport) {
     SKEWFRAME_CHECK(2 * static_cast<int>(m_.transport_orders.size()) == K_);
-    nbr_rot_.resize(nbr_.size() * K_);
-    for (std::size_t e = 0; e < nbr_.size(); ++e)
+    nbr_rot_.resize(entries * K_);
+    for (std::size_t e = 0; e < entries; ++e)
       for (int q = 0; q < K_ / 2; ++q) {
-        nbr_rot_[e * K_ + 2 * q] = std::cos(m_.transport_orders[q] * nbr_[e].angle);
-        nbr_rot_[e * K_ + 2 * q + 1] = std::sin(m_.transport_orders[q] * nbr_[e].angle);
+        nbr_rot_[e * K_ + 2 * q] = std::cos(m_.transport_orders[q] * angle[e]);
+        nbr_rot_[e * K_ + 2 * q + 1] = std::sin(m_.transport_orders[q] * angle[e]);
       }
-  }
-  nbr_j_.resize(nbr_.size());
-  nbr_w_.resize(nbr_.size());
-  for (std::size_t e = 0; e < nbr_.size(); ++e) {
-    nbr_j_[e] = nbr_[e].j;
-    nbr_w_[e] = nbr_[e].w;
   }
   plain_.assign(nf_, 1);
   const int slots = V_ / dim_;
@@ -146,9 +148,9 @@ struct GnKernels {
       VecK r = VecK::Zero();
       double ft = 0;
       for (int e = S.nbr_start_[t]; e < S.nbr_start_[t + 1]; ++e) {
-        const VecK d = ct - seen(S, e, cmap(S.nbr_[e].j));
-        r += S.nbr_[e].w * d;
-        ft += 0.5 * S.nbr_[e].w * d.dot(bw.cwiseProduct(d));
+        const VecK d = ct - seen(S, e, cmap(S.nbr_j_[e]));
+        r += S.nbr_w_[e] * d;
+        ft += 0.5 * S.nbr_w_[e] * d.dot(bw.cwiseProduct(d));
       }
       const VecV fr = S.free_.segment<V>(static_cast<Eigen::Index>(t) * V);
       if (!relaxed) {

@@ -66,18 +66,16 @@ class GaussNewtonDiffusion {
   bool parallel_;                         // the per-facet loops run on the OpenMP team
   Eigen::VectorXd free_;                  // 1 on free entries, 0 on fixed ones
   std::vector<char> bnd_;                 // per slot: in the E_b term
-  std::vector<int> nbr_start_;            // CSR of facet neighbours
-  std::vector<WeightedPair> nbr_;         // (facet, neighbour, w) per entry
+  std::vector<int> nbr_start_;            // CSR of facet neighbours: entries of facet t
+  std::vector<int> nbr_j_;                // per entry: the neighbour
+  std::vector<double> nbr_w_;             // per entry: the pair's weight
   std::vector<double> wsum_;              // sum of pair weights per facet
   // Transport on curved surfaces (smoothness_model.h): per entry, (cos k t, sin k t) of
   // each coefficient pair, t the entry's connection angle seen from its facet; empty
   // when every angle is 0 (planar domains, 3D).
   std::vector<double> nbr_rot_;
-  // The conjugate gradients' compact copies of nbr_: per entry the neighbour and its
-  // weight. plain_: per facet 1 when all its entries are free and none is in the E_b
-  // term, so the CG skips the masks (the same arithmetic: the masks multiply by 1).
-  std::vector<int> nbr_j_;
-  std::vector<double> nbr_w_;
+  // Per facet 1 when all its entries are free and none is in the E_b term, so the CG
+  // skips the masks (the same arithmetic: the masks multiply by 1).
   std::vector<char> plain_;
   mutable std::vector<double> c_, J_, u_;
   mutable std::vector<float> Jf_, Pf_;      // float copies of J_ and the preconditioner blocks (CG)
