@@ -106,10 +106,7 @@ FieldResult2D compute_field_2d(TriMesh2D mesh, const FieldOptions2D& options) {
   // result goes back to the input's order. The start is solved in the input's order:
   // from a spatially sorted order (Morton, measured) CHOLMOD's minimum-degree ordering
   // of the PolyVector system fills more, 2.1 against 1.7 s of init on the 100k plate.
-  std::vector<std::pair<int, int>> adjacent;
-  adjacent.reserve(input_pairs.size());
-  for (const auto& p : input_pairs) adjacent.emplace_back(p.i, p.j);
-  const std::vector<int> order = breadth_first_order(nf, adjacent);
+  const std::vector<int> order = breadth_first_order(nf, input_pairs);
   FieldResult2D W;
   W.mesh = R.mesh;
   W.mesh.triangles = gather(R.mesh.triangles, order);

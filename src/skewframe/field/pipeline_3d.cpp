@@ -173,14 +173,8 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
   // sit close in memory; gmsh's order scatters them), and the initial and final fields go
   // back to the input's order.
   FieldResult3D W;
-  std::vector<int> order;
   const auto input_pairs = facet_pairs_3d(R.mesh, R.topo, opt.weights);
-  {
-    std::vector<std::pair<int, int>> adjacent;
-    adjacent.reserve(input_pairs.size());
-    for (const auto& p : input_pairs) adjacent.emplace_back(p.i, p.j);
-    order = breadth_first_order(R.mesh.num_facets(), adjacent);
-  }
+  const std::vector<int> order = breadth_first_order(R.mesh.num_facets(), input_pairs);
   W.mesh = R.mesh;
   W.mesh.tets = gather(R.mesh.tets, order);
   W.topo = build_tet_topology(W.mesh);

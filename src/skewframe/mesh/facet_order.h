@@ -17,6 +17,14 @@ namespace skewframe {
 // order[k] = the input index of the k-th facet; `pairs` are the adjacent facets, and
 // each facet's neighbours are visited in the order the pairs list them.
 std::vector<int> breadth_first_order(int n, const std::vector<std::pair<int, int>>& pairs);
+// The same from the field's pair lists (FacetPair, TetPair: members i and j).
+template <class Pair>
+std::vector<int> breadth_first_order(int n, const std::vector<Pair>& pairs) {
+  std::vector<std::pair<int, int>> adjacent;
+  adjacent.reserve(pairs.size());
+  for (const Pair& p : pairs) adjacent.emplace_back(p.i, p.j);
+  return breadth_first_order(n, adjacent);
+}
 
 // a[order[k]] for k = 0 .. n-1 (input order -> work order).
 template <class T>
