@@ -173,21 +173,34 @@ TEST(Optimizer3D, FinalDescentEndsAtAStationaryPointBelowTheMboResult) {
 
 // A 10 deg sector of a cylinder (the acute line of the HexMe set): its frames rightly
 // skew to about 10 deg across the whole wedge, and some fall under the 10 deg of the
-// degenerate count. Repairing those orthogonalizes them and raises E several-fold, so the
-// repair is rejected: the result is the unrepaired one and the descent's iterations count
-// as rejected steps.
-TEST(Optimizer3D, RepairIsRejectedWhereTheModelAsksForNarrowFrames) {
+// degenerate count. The repair turns each such frame's free direction the least that
+// makes it valid (frame_repair_3d.h). At the size of the HexMe file (0.07: 2,087 tets)
+// that costs 3% of E_s and the repaired field is kept, with no degenerate frame left.
+// At 0.1 (802 tets) the wedge is a tet or two wide over half its length, more than a
+// seventh of the frames are degenerate, the repaired field is 15% higher and it is
+// rejected: the result is the unrepaired one and the descent's iterations count as
+// rejected steps.
+TEST(Optimizer3D, RepairIsKeptOrRejectedOnTheNarrowSectorByItsCost) {
   const char* geo = "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 1, 0, 0, 1, 10 * Pi / 180};\n";
-  const RawMesh raw = mesh_geo_source(geo, ReadOptions{0.1, 3, 0}, "acute_line.geo");
-  FieldOptions3D plain = defaults();
-  plain.mbo.final_descent = false;
-  const FieldResult3D P = run(raw, "10 deg sector, no repair", plain);
-  ASSERT_GT(P.stats.degenerate, 0) << "nothing to repair: the test checks nothing";
-  const FieldResult3D R = run(raw, "10 deg sector");
-  EXPECT_EQ(R.mbo.repair, "rejected");
-  EXPECT_EQ(R.mbo.final_energy, P.mbo.final_energy);
-  EXPECT_EQ(R.stats.degenerate, P.stats.degenerate);
-  EXPECT_GT(R.mbo.rejected_steps, P.mbo.rejected_steps);
+  for (double h : {0.07, 0.1}) {
+    const RawMesh raw = mesh_geo_source(geo, ReadOptions{h, 3, 0}, "acute_line.geo");
+    FieldOptions3D plain = defaults();
+    plain.mbo.final_descent = false;
+    const FieldResult3D P = run(raw, "10 deg sector, no repair", plain);
+    ASSERT_GT(P.stats.degenerate, 0) << "h " << h << ": nothing to repair, the test checks nothing";
+    const FieldResult3D R = run(raw, "10 deg sector");
+    if (h == 0.07) {
+      EXPECT_EQ(R.mbo.repair, "kept");
+      EXPECT_EQ(R.stats.degenerate, 0) << "smallest frame angle " << R.stats.min_angle_deg;
+      EXPECT_LT(R.stats.max_residual, 1e-12);
+      EXPECT_LE(R.mbo.final_energy, 1.05 * P.mbo.final_energy);
+    } else {
+      EXPECT_EQ(R.mbo.repair, "rejected");
+      EXPECT_EQ(R.mbo.final_energy, P.mbo.final_energy);
+      EXPECT_EQ(R.stats.degenerate, P.stats.degenerate);
+      EXPECT_GT(R.mbo.rejected_steps, P.mbo.rejected_steps);
+    }
+  }
 }
 
 TEST(Optimizer3D, DescendTauIsNotHalvedAgainOnceAHalvingIsUndone) {

@@ -25,8 +25,9 @@
 // restarts.
 // The stationarity test then holds on the other facets; `held_facets` counts them.
 // A frame already degenerate when the descent starts (left so by the MBO steps, e.g.
-// from a random start) is first repaired (MboProblem::repair: its free directions
-// made orthogonal to the others), `repaired_facets`.
+// from a random start) is first repaired (MboProblem::repair: in 2D its free line
+// made orthogonal, in 3D its free directions turned the least that makes the frame
+// valid, frame_repair_3d.h), `repaired_facets`.
 // Written by hand: the L-BFGS libraries Debian ships (LBFGSpp) are Euclidean, without
 // retraction and transport, and give no per-iteration record.
 //

@@ -38,7 +38,7 @@ void project_tangent(const Eigen::VectorXd& X, const MboProblem& P, Eigen::Vecto
 void retract(Eigen::VectorXd& X, const MboProblem& P);
 
 // Repairs the frames of X that are degenerate at the start (MboProblem::repair: their
-// free directions made orthogonal to the others); `mask` is 1 on the free entries.
+// free directions turned the least that makes them valid); `mask` is 1 on the free entries.
 // Sets was_degenerate[t] for the facets still degenerate after it (fully fixed or
 // unrepairable: left alone). Returns the number repaired.
 int repair_degenerate(Eigen::VectorXd& X, const MboProblem& P, const Eigen::VectorXd& mask,

@@ -36,8 +36,11 @@ inline double sin_to_plane(const Vec3& x, const Vec3& a, const Vec3& b) {
 
 // A frame a hex mesher cannot use (MATH.md sec. 6): two of its lines closer than
 // `angle` (radians), or a direction within `angle` of the plane of the other two (a
-// flat frame, whose pairwise angles may all be large).
+// flat frame, whose pairwise angles may all be large). "Closer" by more than round-off
+// (1e-9 rad): the frames a 10 deg wedge's constraints fix are 10 deg wide, and their
+// computed angle comes out at 9.99999999999998 deg or 10.00000000000002 deg.
 inline bool degenerate_frame_3d(const std::array<Vec3, 3>& f, double angle) {
+  angle -= 1e-9;
   const auto a = frame_angles_3d(f);
   if (a[0] < angle || a[1] < angle || a[2] < angle) return true;
   const double s = std::sin(angle);

@@ -294,7 +294,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   // (descend.h). The descended field is kept when it has no degenerate frame (it is a
   // descent: its E is lower) or, where it repaired some, when it has fewer and an
   // energy at most repair_energy_slack above the MBO result's: where the model asks for
-  // frames that narrow, orthogonalizing them is no repair (MboResult::repair).
+  // frames that narrow, even the least repair may cost too much (MboResult::repair).
   auto count_degenerate = [&](const Eigen::VectorXd& Y) {
     const int facet_size = P.dim * P.dim, nfacets = static_cast<int>(Y.size()) / facet_size;
     int n = 0;

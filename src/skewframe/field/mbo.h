@@ -128,7 +128,7 @@ struct MboProblem {
   std::function<bool(const double* frame)> degenerate;
   // Makes a degenerate frame valid again by changing its free directions only (the
   // fixed ones come first in a facet, as the constraints store them): 2D vb = -ub (the
-  // orthogonal line), 3D Gram-Schmidt of the free directions against the others.
+  // orthogonal line), 3D the least turn of the free directions (frame_repair_3d.h).
   // `fixed`: how many of its directions are fixed.
   std::function<void(double* frame, int fixed)> repair;
   // The facets in the order the Gauss-Newton descent numbers its unknowns for CHOLMOD
@@ -157,7 +157,7 @@ struct MboResult {
   // and the descent's iterations count as rejected steps).
   std::string repair = "none";
   int held_facets = 0;      // facets the descent held at the edge of degeneracy
-  int repaired_facets = 0;  // degenerate frames the descent found and made orthogonal
+  int repaired_facets = 0;  // degenerate frames the descent found and repaired (MboProblem::repair)
   // The Riemannian gradient norm of E_s (over the free directions, at unit vectors) at
   // the start and at the returned field: the stationarity measure.
   double initial_gradient_norm = 0, gradient_norm = 0;

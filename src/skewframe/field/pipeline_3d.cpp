@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "skewframe/core/errors.h"
+#include "skewframe/field/frame_repair_3d.h"
 #include "skewframe/field/polyvector_init_3d.h"
 #include "skewframe/core/threads.h"
 #include "skewframe/mesh/facet_order.h"
@@ -54,16 +55,7 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
   P.degenerate = [](const double* x) {
     return degenerate_frame_3d({Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5]), Vec3(x[6], x[7], x[8])}, deg2rad(10.0));
   };
-  // Gram-Schmidt in slot order: the fixed directions come first and are kept (two fixed
-  // ones are not degenerate: constraints are at least the feature angle apart).
-  P.repair = [](double* x, int fixed) {
-    Eigen::Map<Vec3> u(x), v(x + 3), w(x + 6);
-    if (fixed < 2) {
-      const Vec3 vp = v - v.dot(u) * u;
-      v = vp.norm() > 1e-6 ? Vec3(vp.normalized()) : u.unitOrthogonal();
-    }
-    w = u.cross(v).normalized();
-  };
+  P.repair = [](double* x, int fixed) { repair_frame_3d(x, fixed); };
   const Eigen::VectorXd X0 = pack_field_3d(initial);
   auto at_target = [&] {
     P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
