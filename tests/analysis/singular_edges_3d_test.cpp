@@ -411,19 +411,37 @@ FrameOf diagonal_third_turn() {
   };
 }
 
-// Five unrelated skewed frames, one per fifth of the loop: across each boundary the
-// matching pairs directions that are far apart, and these five compose to an improper
-// matching (u and v exchanged, every sign kept: a mirror image, which no continuous
-// field of non-degenerate frames gives).
-FrameOf five_unrelated_frames() {
+// Five unrelated skewed frames, one per fifth of the loop; with `flat` >= 0 that frame's
+// third direction is put in the plane of its first two (no orientation).
+FrameOf five_unrelated_frames(int flat = -1) {
   static const double d[5][3][3] = {
       {{-0.381, -0.504, -0.775}, {-0.192, 0.647, -0.738}, {-0.143, 0.597, 0.79}},
       {{0.729, 0.222, -0.647}, {-0.671, 0.027, -0.741}, {-0.463, 0.613, 0.64}},
       {{-0.062, 0.935, -0.349}, {-0.176, 0.241, 0.954}, {-0.669, 0.615, 0.418}},
       {{0.829, -0.275, -0.487}, {-0.648, -0.513, 0.563}, {0.208, 0.817, 0.538}},
       {{-0.411, -0.207, 0.888}, {0.715, 0.54, 0.445}, {-0.335, -0.796, 0.505}}};
-  return [](double phi) {
+  return [flat](double phi) {
     const int r = std::min(4, static_cast<int>(phi / (2 * kPi / 5)));
+    std::array<Vec3, 3> f;
+    for (int i = 0; i < 3; ++i) f[i] = Vec3(d[r][i][0], d[r][i][1], d[r][i][2]).normalized();
+    if (r == flat) f[2] = (f[0] + f[1]).normalized();
+    return f;
+  };
+}
+
+// Four valid narrow frames (two directions 15 to 21 deg apart, the third across), one
+// per quarter of the loop: the same frame with every direction moved by a few degrees.
+// The largest dots alone exchange the two narrow directions on the way round and
+// compose to a mirror image (u and v exchanged, every sign kept); matched as frames,
+// by orientation, the loop closes on the identity.
+FrameOf four_noisy_narrow_frames() {
+  static const double d[4][3][3] = {
+      {{0.9818, -0.046, -0.1845}, {0.9685, 0.2488, -0.0021}, {0.1706, 0.0102, 0.9853}},
+      {{0.9955, 0.0437, -0.0837}, {0.939, 0.3375, 0.0664}, {-0.051, -0.0382, 0.998}},
+      {{0.9909, -0.0214, 0.1332}, {0.9809, 0.1929, -0.0239}, {0.0135, 0.12, 0.9927}},
+      {{0.9353, -0.0764, 0.3456}, {0.9931, 0.1128, 0.0324}, {0.0981, 0.0526, 0.9938}}};
+  return [](double phi) {
+    const int r = std::min(3, static_cast<int>(phi / (kPi / 2)));
     std::array<Vec3, 3> f;
     for (int i = 0; i < 3; ++i) f[i] = Vec3(d[r][i][0], d[r][i][1], d[r][i][2]).normalized();
     return f;
@@ -455,7 +473,8 @@ TEST(SingularEdges3D, OtherEdgesAreTypedByTheirComposedMatching) {
   EXPECT_EQ(axis_other_type(f, field_on(f.mesh, quarter_turns(4))), OtherEdgeType::WholeTurn);
   EXPECT_EQ(axis_other_type(f, field_on(f.mesh, sheared(quarter_turns(4)))), OtherEdgeType::WholeTurn);
   EXPECT_EQ(axis_other_type(f, field_on(f.mesh, diagonal_third_turn())), OtherEdgeType::ThreeCycle);
-  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, five_unrelated_frames())), OtherEdgeType::Jump);
+  // An improper composition needs a frame without orientation on the ring.
+  EXPECT_EQ(axis_other_type(f, field_on(f.mesh, five_unrelated_frames(1))), OtherEdgeType::Jump);
   // A valence 3 or 5 edge, or a regular one, has no type.
   for (int k : {0, 1, -1}) {
     OtherEdgeType t = OtherEdgeType::HalfTurn;
@@ -464,4 +483,25 @@ TEST(SingularEdges3D, OtherEdgesAreTypedByTheirComposedMatching) {
   }
   EXPECT_STREQ(other_edge_type_name(OtherEdgeType::ThreeCycle), "three_cycle");
   EXPECT_STREQ(other_edge_type_name(OtherEdgeType::Jump), "jump");
+}
+
+// The matching keeps the orientation of valid frames (singular_edges_3d.cpp), so no ring
+// of them composes to a mirror image: narrow frames that each direction's largest dot
+// would exchange close on the identity, and even unrelated valid frames compose to a
+// proper matching.
+TEST(SingularEdges3D, FramesAreMatchedWholeSoNarrowFramesDoNotJump) {
+  const Fan f = make_fan(test::prism_fan(16), 1);
+  const FrameField3D narrow = field_on(f.mesh, four_noisy_narrow_frames());
+  for (const auto& fr : narrow.dirs) ASSERT_FALSE(degenerate_frame_3d(fr, deg2rad(10.0)));
+  EXPECT_EQ(axis_kind(f, narrow), EdgeKind::Regular);
+  // The same under a rotation and a scaling of the whole (the matching uses the frames
+  // alone).
+  const Eigen::Matrix3d R = 2.5 * Eigen::AngleAxisd(0.7, Vec3(1, -2, 0.5).normalized()).toRotationMatrix();
+  RawMesh moved = test::prism_fan(16);
+  for (auto& p : moved.points) p = R * p + Vec3(3, -1, 2);
+  const Fan g = make_fan(moved, 1);
+  EXPECT_EQ(axis_kind(g, field_on(g.mesh, four_noisy_narrow_frames(), R, Vec3(3, -1, 2))), EdgeKind::Regular);
+  OtherEdgeType t = OtherEdgeType::None;
+  classify_edge_3d(f.mesh, f.topo, field_on(f.mesh, five_unrelated_frames()), f.axis_edges.at(0), &t);
+  EXPECT_NE(t, OtherEdgeType::Jump);
 }

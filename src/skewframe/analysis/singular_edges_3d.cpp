@@ -3,10 +3,15 @@
 //
 // Walk: start with the frame of edge_tets[e][0] as the tracked frame T; step to each
 // next tet of the ring and back to the start, each time replacing T by the next tet's
-// directions, re-ordered and sign-flipped by the matching (the permutation pi of
-// {0,1,2} maximizing sum_i |<T_i, B_pi(i)>|, signs of <T_i, B_pi(i)>; ties go to the
-// first permutation in lexicographic order). At the end T_i = s_i A_pi(i) for the start
-// frame A: the composed signed permutation P (column i = s_i e_pi(i)).
+// directions, re-ordered and sign-flipped by the matching: the signed permutation
+// (pi, s) maximizing sum_i s_i <T_i, B_pi(i)> among those that keep the frames'
+// orientation (det = sign det T x sign det B; every one when a frame is too flat to
+// have an orientation); ties go to the first permutation in lexicographic order. At the
+// end T_i = s_i A_pi(i) for the start frame A: the composed signed permutation P
+// (column i = s_i e_pi(i)). Matching whole frames by orientation, rather than each
+// direction by its largest |dot| alone, is what resolves narrow frames: two directions
+// 10 deg apart that turn by half that between two tets were exchanged by the dots,
+// a mirror image ("jump") that no continuous field of valid frames makes.
 //
 // Classification:
 //  - P = I: regular, unless the two directions most transverse to the edge turned by
@@ -21,7 +26,8 @@
 //    sense is read from the winding of the tets' centroids about the edge), +pi/2 is
 //    index +1/4: valence 3; -pi/2 is index -1/4: valence 5; any other multiple
 //    (e.g. 3/4 turns) is "other";
-//  - anything else (half turns, three-cycles, improper P from a field that jumps): other.
+//  - anything else (half turns, three-cycles, improper P, which only a ring with a
+//    frame too flat to have an orientation can compose to): other.
 // An "other" edge also gets its type (OtherEdgeType, singular_edges_3d.h) from det P and
 // the permutation: what report.json counts under singular_edges.other_by_type.
 // Boundary edges: classify_boundary_edge_3d (the hexes around the edge from the turn of
@@ -45,18 +51,52 @@ struct Match {
   std::array<int, 3> sign;
 };
 
+// The orientation of a frame (the sign of det [f0 f1 f2]); 0 when it is too flat to
+// tell (|det| under 1e-6, far below a valid frame's: sin^2 10 deg at least).
+int orientation(const std::array<Vec3, 3>& f) {
+  const double d = f[0].dot(f[1].cross(f[2]));
+  return d > 1e-6 ? 1 : d < -1e-6 ? -1 : 0;
+}
+
+// det of the signed permutation (column i = sign_i e_pi(i)).
+int match_det(const std::array<int, 3>& pi, const std::array<int, 3>& sign) {
+  int fixed = 0;
+  for (int i = 0; i < 3; ++i) fixed += pi[i] == i;
+  return (fixed == 1 ? -1 : 1) * sign[0] * sign[1] * sign[2];
+}
+
 Match best_match(const std::array<Vec3, 3>& A, const std::array<Vec3, 3>& B) {
+  // Frame matching: between two valid frames only the signed permutations that keep
+  // the orientation are candidates (det = orientation(A) orientation(B)). The matched
+  // frame then turns continuously into A's, while the best per-direction dots alone can
+  // exchange two directions of a narrow frame (10 deg wide) that turned by half its
+  // width, a mirror image no continuous field of such frames makes. Too flat a frame
+  // has no orientation: then every signed permutation is a candidate.
+  const int want = orientation(A) * orientation(B);
   Match m{{0, 1, 2}, {1, 1, 1}};
   double best = -1;
   for (const auto& p : kPerms) {
     double s = 0;
-    for (int i = 0; i < 3; ++i) s += std::abs(A[i].dot(B[p[i]]));
+    std::array<int, 3> sign{};
+    for (int i = 0; i < 3; ++i) {
+      const double d = A[i].dot(B[p[i]]);
+      s += std::abs(d);
+      sign[i] = d >= 0 ? 1 : -1;
+    }
+    std::array<int, 3> pi{p[0], p[1], p[2]};
+    if (want != 0 && match_det(pi, sign) != want) {
+      // The sign of the least aligned pair flipped: the best candidate of this
+      // permutation with the wanted orientation.
+      int worst = 0;
+      for (int i = 1; i < 3; ++i)
+        if (std::abs(A[i].dot(B[p[i]])) < std::abs(A[worst].dot(B[p[worst]]))) worst = i;
+      s -= 2 * std::abs(A[worst].dot(B[p[worst]]));
+      sign[worst] = -sign[worst];
+    }
     if (s > best + 1e-12) {
       best = s;
-      for (int i = 0; i < 3; ++i) {
-        m.pi[i] = p[i];
-        m.sign[i] = A[i].dot(B[p[i]]) >= 0 ? 1 : -1;
-      }
+      m.pi = pi;
+      m.sign = sign;
     }
   }
   return m;

@@ -1,8 +1,8 @@
 // Singular edges of a 3D frame field (MATH.md sec. 6). For each interior edge, compose
 // the matchings around its ring of tets: across each face, the signed permutation P
 // that best aligns the next frame's directions with the current one's (maximizing
-// sum_i |<a_i, b_pi(i)>|, signs from the dot products). The composition around the
-// ring is classified:
+// sum_i s_i <a_i, b_pi(i)>) among those that keep the two frames' orientation (a frame
+// matching: see singular_edges_3d.cpp). The composition around the ring is classified:
 //  - identity: regular, unless the directions turned by whole turns about the edge
 //    (index +-1): other;
 //  - a quarter turn (P^4 = I, P^2 != I) keeping one direction (the one running along
@@ -41,9 +41,9 @@ enum class EdgeKind { Regular = 0, Valence3 = 3, Valence5 = 5, Other = -1 };
 //  - ThreeCycle: a 120 deg turn about a diagonal of the frame (the three directions
 //    cyclically exchanged): the product of two quarter turns about different
 //    directions, as where two singular lines of different axes share an edge;
-//  - Jump: an improper P (det -1), which no continuous field of non-degenerate frames
-//    gives: the frames are not resolved across some face of the ring (nearly
-//    degenerate, or turning by more than half their smallest angle between two tets).
+//  - Jump: an improper P (det -1). The matching keeps the orientation of frames that
+//    have one, so only a ring through a frame too flat to have one (|det| < 1e-6)
+//    composes to it: the frames are not resolved there.
 enum class OtherEdgeType { None = 0, WholeTurn, HalfTurn, ThreeQuarterTurn, QuarterTurnOffEdge, ThreeCycle, Jump };
 const char* other_edge_type_name(OtherEdgeType t);  // "whole_turn", "half_turn", ...
 
