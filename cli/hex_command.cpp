@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <cstdio>
 #include <fstream>
 
@@ -37,6 +38,10 @@ int run_hex(HexArgs h) {
   apply_common_field_options(a);
   check_weights(a);
   FieldOptions3D o = field_options_3d(a);
+  // A hex mesh needs valid frames: the repair descent's field is kept whenever it has
+  // fewer degenerate frames, whatever its energy (`skewframe field` keeps it only within
+  // 5% of the MBO result's, MboOptions::repair_energy_slack).
+  o.mbo.repair_energy_slack = std::numeric_limits<double>::infinity();
   ReadOptions ro;
   parse_size(a.size, ro);
   ro.dim = 3;

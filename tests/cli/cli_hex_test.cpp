@@ -241,6 +241,27 @@ TEST(CliHex, FailuresWriteNothing) {
   skewframe::test::expect_clean_failure(SKEWFRAME_CLI, planar, dir, "2D input");
 }
 
+TEST(CliHex, RepairsDegenerateFramesWhateverTheirCost) {
+  // A 10 deg sector of a cylinder at size 0.1: `skewframe field` keeps 117 degenerate
+  // frames there, because repairing them raises E_s by 15%, over the 5% it allows
+  // (Optimizer3D.RepairIsKeptOrRejectedOnTheNarrowSectorByItsCost). A hex mesh cannot
+  // follow a degenerate frame at all, so `skewframe hex` keeps the repaired field: it
+  // gets to the parametrization, which folds on so thin a wedge (exit 4, nothing
+  // written), instead of stopping at a degenerate frame.
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(
+      dir, "sector.geo", "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 1, 0, 0, 1, 10 * Pi / 180};\n");
+  const std::string field_out = dir.file("field"), hex_out = dir.file("hex");
+  const CliRun f = run_cli("field " + geo + " --size 0.1 -q -o " + field_out, dir);
+  ASSERT_EQ(f.code, 0) << f.err;
+  ASSERT_GT(report(field_out)["frames"]["degenerate"].get<int>(), 0) << "nothing to repair: the test checks nothing";
+  const CliRun h = run_cli("hex " + geo + " --size 0.1 -q -o " + hex_out, dir);
+  EXPECT_EQ(h.code, 4) << h.err;
+  EXPECT_EQ(h.err.find("degenerate frame"), std::string::npos) << h.err;
+  EXPECT_NE(h.err.find("flipped"), std::string::npos) << h.err;
+  EXPECT_FALSE(fs::exists(hex_out));
+}
+
 TEST(CliHex, GeoTooCoarseForHexesIsMeshedAgain) {
   // A box whose .geo point sizes (1) give a few dozen tets: hex meshes it again at the
   // CAD default size (ReadOptions::min_elements) and says so; --size keeps the user's.
