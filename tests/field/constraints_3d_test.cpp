@@ -11,6 +11,7 @@
 #include "skewframe/core/errors.h"
 #include "skewframe/field/constraints_3d.h"
 #include "skewframe/field/frame_field_3d.h"
+#include "skewframe/io/read_mesh.h"
 #include "support/test_domains.h"
 #include "support/tet_domains.h"
 
@@ -342,6 +343,29 @@ TEST(Constraints3D, AcuteWedgesKeepBothFaceNormals) {
       EXPECT_EQ(moved.C.dropped.count(), 0) << what << " moved";
       EXPECT_EQ(moved.C.fixed_directions(), s.C.fixed_directions()) << what << " moved";
     }
+  }
+}
+
+// Corner tets on twisted (ruled) faces: a corner's cluster normal is the mean of all
+// the faces of that cluster around the vertex, up to 6 deg off a given tet's own face on
+// the transition prism (apex angle 80 to 150 deg along its length). Such a tet holds its
+// own face's normal instead, so every boundary face is a frame direction of its tet
+// within 1 deg (within 0.5 deg the shared mean is kept), at the file's own size and
+// finer, and after a rotation and scaling. Without the substitution 12 of the coarse
+// prism's faces were 1.7 to 6.1 deg off.
+TEST(Constraints3D, CornerTetsHoldTheirOwnFaceNormals) {
+  const std::string geo = test::transition_prism_geo();
+  for (double h : {0.0, 0.5, 0.3}) {  // 0: the .geo file's own sizes (139 tets)
+    const RawMesh raw = mesh_geo_source(geo, ReadOptions{h, 3, 0}, "transition_prism.geo");
+    const std::string what = "h " + std::to_string(h);
+    const Solid s = make(raw);
+    ASSERT_FALSE(s.C.corner_vertices.empty()) << what;
+    EXPECT_EQ(s.C.dropped.count(), 0) << what;
+    EXPECT_EQ(faces_off_their_tet(s, 1.0), 0) << what;
+    const Eigen::Matrix3d M = 0.3 * Eigen::AngleAxisd(-1.1, Vec3(0.4, 1, 2).normalized()).toRotationMatrix();
+    const Solid moved = make(test::affine(raw, M, Vec3(-4, 1, 0.5)));
+    EXPECT_EQ(faces_off_their_tet(moved, 1.0), 0) << what << " moved";
+    EXPECT_EQ(moved.C.fixed_directions(), s.C.fixed_directions()) << what << " moved";
   }
 }
 

@@ -11,7 +11,10 @@
 // Per tet, candidate directions in order of priority: the three most distinct cluster
 // normals of each corner it touches (the triple of largest |det|; corners in vertex
 // order), the two face normals of each sharp edge it contains, its own boundary normals
-// (merged as vectors when closer than the feature angle, area-weighted). A candidate
+// (merged as vectors when closer than the feature angle, area-weighted). A corner or
+// edge normal more than 0.5 deg off one of the tet's own boundary faces in that
+// direction is replaced by that face's normal (so every face is held within 1 deg,
+// also where a corner's faces twist). A candidate
 // within the feature angle (at least 1 deg) of an accepted direction, as vectors, or on
 // its line within 1 deg, is absorbed; one on its line within 9.5 deg (the faces of a
 // wedge or slab too thin for a non-degenerate frame) is dropped; at most three are kept,
@@ -37,6 +40,7 @@ namespace skewframe {
 
 namespace {
 constexpr double kThinWedgeDeg = 9.5;
+constexpr double kOwnFaceDeg = 0.5;
 }  // namespace
 
 int Constraints3D::fixed_directions() const {
@@ -242,10 +246,29 @@ Constraints3D boundary_constraints_3d(const TetMesh& mesh, const TetTopology& to
   for (int k = 0; k < nk; ++k) {
     if (tet_corners[k].empty() && tet_edges[k].empty() && tet_bfaces[k].empty()) continue;
     std::vector<Candidate> cand;
+    // A corner's cluster normal is the mean of every face of that cluster around the
+    // vertex, and a sharp edge's normal may be the face of the tet across it: where the
+    // tet has a boundary face of its own in that direction (within the feature angle, as
+    // vectors) more than kOwnFaceDeg off it, it holds its own face's normal instead, so
+    // that each of its faces is a frame direction within 1 deg (frame_stats_3d.h,
+    // face_alignment_3d). Closer than that, the tets around the corner or edge keep one
+    // shared direction. Each own face stands in for one candidate at most.
+    std::vector<char> own_used(tet_bfaces[k].size(), 0);
+    auto own_normal = [&](const Vec3& n) {
+      int best = -1;
+      double best_angle = merge_angle;
+      for (std::size_t i = 0; i < tet_bfaces[k].size(); ++i) {
+        const double a = vec_angle(topo.boundary_normal[tet_bfaces[k][i]], n);
+        if (a < best_angle) { best_angle = a; best = static_cast<int>(i); }
+      }
+      if (best < 0 || own_used[best] || best_angle <= deg2rad(kOwnFaceDeg)) return n;
+      own_used[best] = 1;
+      return topo.boundary_normal[tet_bfaces[k][best]];
+    };
     for (int c : tet_corners[k])
-      for (const Vec3& n : corner_normals[c]) cand.push_back({n, true});
+      for (const Vec3& n : corner_normals[c]) cand.push_back({own_normal(n), true});
     for (int e : tet_edges[k])
-      for (const Vec3& n : edge_normals[e]) cand.push_back({n, true});
+      for (const Vec3& n : edge_normals[e]) cand.push_back({own_normal(n), true});
     {
       // Own boundary normals, merged as vectors (faces turning less than the feature
       // angle), area-weighted. As vectors, not lines: the two faces of a wedge narrower
