@@ -4,9 +4,9 @@
 
 #include <chrono>
 #include <cmath>
-#include <limits>
 #include <cstdio>
 #include <fstream>
+#include <limits>
 
 #include "skewframe/analysis/run_warnings.h"
 #include "skewframe/core/errors.h"

@@ -58,7 +58,8 @@ int orientation(const std::array<Vec3, 3>& f) {
   return d > 1e-6 ? 1 : d < -1e-6 ? -1 : 0;
 }
 
-// det of the signed permutation (column i = sign_i e_pi(i)).
+// det of the signed permutation (column i = sign_i e_pi(i)): the permutation's sign (-1
+// for a transposition, one fixed point) times the signs.
 int match_det(const std::array<int, 3>& pi, const std::array<int, 3>& sign) {
   int fixed = 0;
   for (int i = 0; i < 3; ++i) fixed += pi[i] == i;
@@ -167,8 +168,7 @@ EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo, const Fr
   int fixed = -1, nfixed = 0;
   for (int i = 0; i < 3; ++i)
     if (pi[i] == i) { fixed = i; ++nfixed; }
-  // det P: the permutation's sign (-1 for a transposition, nfixed = 1) times the signs.
-  const int det = (nfixed == 1 ? -1 : 1) * sg[0] * sg[1] * sg[2];
+  const int det = match_det(pi, sg);
   if (det < 0) {
     why = OtherEdgeType::Jump;
     return EdgeKind::Other;
