@@ -176,7 +176,7 @@ TEST(Optimizer3D, FinalDescentEndsAtAStationaryPointBelowTheMboResult) {
 // degenerate count. The repair turns each such frame's free direction the least that
 // makes it valid (frame_repair_3d.h). At the size of the HexMe file (0.07: 2,087 tets)
 // that costs 3% of E_s and the repaired field is kept, with no degenerate frame left.
-// At 0.1 (802 tets) the wedge is a tet or two wide over half its length, more than a
+// At 0.1 (802 tets) the wedge is a tet or two wide over half its radius, more than a
 // seventh of the frames are degenerate, the repaired field is 15% higher and it is
 // rejected: the result is the unrepaired one and the descent's iterations count as
 // rejected steps.
