@@ -18,7 +18,7 @@ struct FrameStats3D {
 };
 
 FrameStats3D frame_stats_3d(const FrameField3D& field, const Constraints3D& constraints,
-                            double degenerate_deg = 10.0);
+                            double degenerate_deg = kDegenerateFrameDeg);
 
 // How well the frames follow the mesh's own boundary faces, not the merged targets the
 // constraints hold (MATH.md sec. 5: a boundary face's normal is a frame direction of

@@ -78,11 +78,12 @@ Match best_match(const std::array<Vec3, 3>& A, const std::array<Vec3, 3>& B) {
   double best = -1;
   for (const auto& p : kPerms) {
     double s = 0;
+    std::array<double, 3> dots{};
     std::array<int, 3> sign{};
     for (int i = 0; i < 3; ++i) {
-      const double d = A[i].dot(B[p[i]]);
-      s += std::abs(d);
-      sign[i] = d >= 0 ? 1 : -1;
+      dots[i] = A[i].dot(B[p[i]]);
+      s += std::abs(dots[i]);
+      sign[i] = dots[i] >= 0 ? 1 : -1;
     }
     std::array<int, 3> pi{p[0], p[1], p[2]};
     if (want != 0 && match_det(pi, sign) != want) {
@@ -90,8 +91,8 @@ Match best_match(const std::array<Vec3, 3>& A, const std::array<Vec3, 3>& B) {
       // permutation with the wanted orientation.
       int worst = 0;
       for (int i = 1; i < 3; ++i)
-        if (std::abs(A[i].dot(B[p[i]])) < std::abs(A[worst].dot(B[p[worst]]))) worst = i;
-      s -= 2 * std::abs(A[worst].dot(B[p[worst]]));
+        if (std::abs(dots[i]) < std::abs(dots[worst])) worst = i;
+      s -= 2 * std::abs(dots[worst]);
       sign[worst] = -sign[worst];
     }
     if (s > best + 1e-12) {

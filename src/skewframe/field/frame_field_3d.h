@@ -34,6 +34,10 @@ inline double sin_to_plane(const Vec3& x, const Vec3& a, const Vec3& b) {
   return std::abs(nrm.dot(x)) / (nn * x.norm());
 }
 
+// The angle under which a frame is degenerate (MATH.md sec. 6), in degrees: every 3D
+// stage that tells valid frames from degenerate ones uses it.
+constexpr double kDegenerateFrameDeg = 10.0;
+
 // A frame a hex mesher cannot use (MATH.md sec. 6): two of its lines closer than
 // `angle` (radians), or a direction within `angle` of the plane of the other two (a
 // flat frame, whose pairwise angles may all be large). "Closer" by more than round-off

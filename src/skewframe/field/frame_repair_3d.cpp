@@ -19,7 +19,7 @@ void repair_frame_3d(double* x, int fixed) {
   if (fixed >= 3) return;
   std::array<Eigen::Map<Vec3>, 3> d{Eigen::Map<Vec3>(x), Eigen::Map<Vec3>(x + 3), Eigen::Map<Vec3>(x + 6)};
   const double a = deg2rad(kRepairAngleDeg), ca = std::cos(a), sa = std::sin(a);
-  const double degenerate_angle = deg2rad(10.0);
+  const double degenerate_angle = deg2rad(kDegenerateFrameDeg);
   auto frame = [&] { return std::array<Vec3, 3>{Vec3(d[0]), Vec3(d[1]), Vec3(d[2])}; };
   for (int round = 0; round < 4 && degenerate_frame_3d(frame(), degenerate_angle); ++round) {
     for (int i = fixed; i < 3; ++i) {

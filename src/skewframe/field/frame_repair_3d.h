@@ -7,8 +7,9 @@
 
 namespace skewframe {
 
-// The angle a repaired frame keeps, in degrees: above the 10 deg of the degenerate
-// test, so that the descent's first steps do not make it degenerate again at once.
+// The angle a repaired frame keeps, in degrees: above kDegenerateFrameDeg
+// (frame_field_3d.h), so that the descent's first steps do not make it degenerate again
+// at once.
 constexpr double kRepairAngleDeg = 12.0;
 
 // x: the frame's three directions (9 values, unit vectors), the `fixed` first ones fixed

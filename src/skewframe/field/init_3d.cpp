@@ -326,7 +326,7 @@ Mat3 nearest_rotation_to_directions(const std::array<Vec3, 3>& dirs, int count) 
 
 namespace {
 
-const double kDegenerateAngle = deg2rad(10.0);
+const double kDegenerateAngle = deg2rad(kDegenerateFrameDeg);
 
 bool degenerate_frame(const Vec3& u, const Vec3& v, const Vec3& w) {
   return degenerate_frame_3d({u, v, w}, kDegenerateAngle);

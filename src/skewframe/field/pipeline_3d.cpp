@@ -34,7 +34,7 @@ struct MboStages3D {
 int degenerate_frames(const Eigen::VectorXd& X) {
   const FrameField3D F = unpack_field_3d(X);
   int n = 0;
-  for (const auto& f : F.dirs) n += degenerate_frame_3d(f, deg2rad(10.0));
+  for (const auto& f : F.dirs) n += degenerate_frame_3d(f, deg2rad(kDegenerateFrameDeg));
   return n;
 }
 
@@ -53,9 +53,9 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
   }
   P.boundary_slots = boundary_free_slots_3d(topo, C);
   P.degenerate = [](const double* x) {
-    return degenerate_frame_3d({Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5]), Vec3(x[6], x[7], x[8])}, deg2rad(10.0));
+    return degenerate_frame_3d({Vec3(x[0], x[1], x[2]), Vec3(x[3], x[4], x[5]), Vec3(x[6], x[7], x[8])}, deg2rad(kDegenerateFrameDeg));
   };
-  P.repair = [](double* x, int fixed) { repair_frame_3d(x, fixed); };
+  P.repair = repair_frame_3d;
   const Eigen::VectorXd X0 = pack_field_3d(initial);
   auto at_target = [&] {
     P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };

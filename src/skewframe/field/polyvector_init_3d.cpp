@@ -17,7 +17,7 @@ constexpr double kCgTolerance = 1e-7;  // relative residual of the normal equati
 constexpr int kFitIterations = 60;
 constexpr int kFitEarlyIterations = 8;  // then a fit still 2x over the tolerance stops
 constexpr double kFitTolerance = 0.15;  // fit residual relative to |f| (Bombieri norm)
-const double kDegenerate = deg2rad(10.0);
+const double kDegenerate = deg2rad(kDegenerateFrameDeg);
 constexpr int kRetryPasses = 8;  // neighbour-started fits
 constexpr int kParallelTets = 2000;  // below this the loops stay on one thread
 
