@@ -37,6 +37,35 @@ constexpr long long kParallelWork3D = 100000;
 // between parallel kernels moved the data between cores and made two threads slower
 // than one).
 
+// The inverse of a small SPD matrix from its Cholesky factor L, in plain loops:
+// A^-1 = L^-T L^-1. Written by hand because Eigen's LLT::solve against a matrix and its
+// products at 9 x 9 take the generic blocked paths (GEMM and TRSM with packing), which
+// cost more than the arithmetic: with them the block-Jacobi setup was about 10% of a 3D
+// run (perf, the 13k notched block).
+template <int N>
+Eigen::Matrix<double, N, N> spd_inverse(const Eigen::Matrix<double, N, N>& A) {
+  Eigen::Matrix<double, N, N> L = Eigen::Matrix<double, N, N>::Zero(), W = Eigen::Matrix<double, N, N>::Zero();
+  for (int j = 0; j < N; ++j) {
+    double s = A(j, j);
+    for (int k = 0; k < j; ++k) s -= L(j, k) * L(j, k);
+    L(j, j) = std::sqrt(s);
+    for (int i = j + 1; i < N; ++i) {
+      double v = A(i, j);
+      for (int k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
+      L(i, j) = v / L(j, j);
+    }
+  }
+  for (int j = 0; j < N; ++j) {  // W = L^-1, lower triangular, column by column
+    W(j, j) = 1 / L(j, j);
+    for (int i = j + 1; i < N; ++i) {
+      double v = 0;
+      for (int k = j; k < i; ++k) v -= L(i, k) * W(k, j);
+      W(i, j) = v / L(i, i);
+    }
+  }
+  return W.transpose().lazyProduct(W);
+}
+
 double dot(const Eigen::VectorXd& a, const Eigen::VectorXd& b, bool parallel) {
   return chunked_sum(static_cast<int>(a.size()), parallel, [&](int k) { return a[k] * b[k]; });
 }
@@ -171,7 +200,8 @@ struct GnKernels {
       if (g) {
         const Eigen::Map<const MatKV> J(S.J_.data() + static_cast<std::size_t>(t) * K * V);
         VecV gt = 2 * J.transpose() * bw.cwiseProduct(r) + 2 * tau * (x - xn);
-        MatVV D = (2 * S.wsum_[t]) * J.transpose() * bw.asDiagonal() * J;
+        const MatKV BJ = bw.asDiagonal() * J;
+        MatVV D = (2 * S.wsum_[t]) * J.transpose().lazyProduct(BJ);
         D.diagonal().array() += 2 * tau;
         for (int s = 0; s < slots; ++s) {
           if (!S.bnd_[static_cast<std::size_t>(t) * slots + s]) continue;
@@ -188,11 +218,12 @@ struct GnKernels {
           D(a, a) = 1;
         }
         grad->segment<V>(static_cast<Eigen::Index>(t) * V) = gt;
-        // D is SPD (the 2 tau shift); 4 x 4: Eigen's closed-form inverse (the LLT's
-        // solve against the identity takes the generic triangular-solve path).
+        // D is SPD (the 2 tau shift); 4 x 4: Eigen's closed-form inverse, else
+        // spd_inverse (the LLT's solve against the identity takes the generic
+        // triangular-solve path).
         MatVV Dinv;
         if constexpr (V == 4) Dinv = D.inverse();
-        else Dinv = D.llt().solve(MatVV::Identity());
+        else Dinv = spd_inverse(D);
         Eigen::Map<Eigen::Matrix<float, V, V>>(S.Pf_.data() + static_cast<std::size_t>(t) * V * V) =
             Dinv.template cast<float>();
         Eigen::Map<Eigen::Matrix<float, K, V>>(S.Jf_.data() + static_cast<std::size_t>(t) * K * V) =
