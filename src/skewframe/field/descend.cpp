@@ -93,13 +93,25 @@ class LaplacePreconditioner {
     }
     const double shift = 1e-4 * (m > 0 ? diag.sum() / m : 1.0);
     for (int r = 0; r < m; ++r) trip.emplace_back(r, r, diag[r] + shift);
-    Eigen::SparseMatrix<double> M(m, m);
-    M.setFromTriplets(trip.begin(), trip.end());
-    ldlt_.compute(M);
+    M_.resize(m, m);
+    M_.setFromTriplets(trip.begin(), trip.end());
+    ldlt_.compute(M_);
     ok_ = ldlt_.info() == Eigen::Success;
     rhs_.resize(m, dim_);
   }
   bool ok() const { return ok_; }
+  // Whether quadratic_form() is available (not on curved surfaces).
+  bool has_matrix() const { return !connection_ && ok_; }
+  // v^T M v over the free slots, each ambient component on its own.
+  double quadratic_form(const Eigen::VectorXd& v) const {
+    Eigen::VectorXd w(static_cast<Eigen::Index>(slot_.size()));
+    double sum = 0;
+    for (int c = 0; c < dim_; ++c) {
+      for (std::size_t r = 0; r < slot_.size(); ++r) w[static_cast<Eigen::Index>(r)] = v[dim_ * slot_[r] + c];
+      sum += w.dot(M_ * w);
+    }
+    return sum;
+  }
   // out = M^-1 v on the free slots (other entries 0).
   void apply(const Eigen::VectorXd& v, Eigen::VectorXd& out) const {
     if (connection_) return connection_->apply(v, out);
@@ -115,6 +127,7 @@ class LaplacePreconditioner {
   int dim_;
   bool ok_ = false;
   std::vector<int> row_, slot_;
+  Eigen::SparseMatrix<double> M_;
   Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt_;
   mutable Eigen::MatrixXd rhs_;
   std::unique_ptr<ConnectionLaplacian2D> connection_;  // curved surfaces (connection_laplacian.h)
@@ -288,8 +301,17 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
   std::deque<Eigen::VectorXd> ss, ys;
   std::deque<double> rhos;
   const LaplacePreconditioner M(P, R.X);
-  Eigen::VectorXd My;      // M^-1 y of the newest pair
-  double gamma = 0;        // s.y / y.M^-1 y of the newest pair
+  // The scale of the initial inverse Hessian gamma M^-1, from the newest pair: where M
+  // is at hand (planar domains, 3D), gamma = s.M s / s.y, which takes one sparse
+  // product; else (the connection Laplacian of curved surfaces) gamma = s.y / y.M^-1 y,
+  // which takes a second solve with the factor per iteration. They are the two
+  // Barzilai-Borwein scalings in the metric M. Measured on the 3D default (whose final
+  // descent this is): the solves with the factor were most of the descent's time; with
+  // the first scaling s17o_sphere's descent ran 79 iterations in 6.6 s against 85 in
+  // 10.0 s, to the same energy, and the 14 CAD models and the four 3D bench meshes
+  // ended at the same energies within 0.1% (docs/design-3d.md).
+  Eigen::VectorXd My;      // M^-1 y of the newest pair (second scaling)
+  double gamma = 0;
   Eigen::VectorXd p, Xt, gt, q;
   std::vector<double> alpha;
   R.stop_reason = "iteration cap";
@@ -371,8 +393,12 @@ DescendResult descend(const Eigen::VectorXd& X0, const MboProblem& P, const Desc
     const double sy = s.dot(y);
     if (sy > 1e-12 * s.norm() * y.norm()) {
       if (M.ok()) {
-        M.apply(y, My);
-        gamma = sy / y.dot(My);
+        if (M.has_matrix()) {
+          gamma = M.quadratic_form(s) / sy;
+        } else {
+          M.apply(y, My);
+          gamma = sy / y.dot(My);
+        }
       }
       ss.push_back(std::move(s));
       ys.push_back(std::move(y));
