@@ -107,6 +107,11 @@ TEST(CliHex, UnitBoxGivesTheUnitLattice) {
   EXPECT_NEAR(h.at("fit").at("volume").get<double>(), 1.0, 1e-9);
   for (const char* s : {"parametrization", "extraction", "quality", "field", "write", "total"}) EXPECT_TRUE(h.at("time_s").contains(s)) << s;
   for (const char* f : {"field.txt", "mesh.msh"}) EXPECT_TRUE(fs::is_regular_file(fs::path(out) / f)) << f;
+  // The repair rule in effect: the field step keeps the repaired field whatever its
+  // energy (no slack: null), where `skewframe field` allows 5%.
+  const auto repair = report(out)["parameters"]["repair"];
+  EXPECT_TRUE(repair["energy_slack"].is_null()) << repair;
+  EXPECT_EQ(repair["final_descent"], true) << repair;
   // The MEDIT file: 125 vertices on the 0.25 lattice, 64 hexes, positively oriented.
   std::istringstream in(skewframe::test::read_bytes(out + "/hex.mesh"));
   std::string word;
