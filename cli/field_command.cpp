@@ -58,10 +58,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
     p["continuation_tolerance"] = a.continuation_tolerance;
     // The final descent's repair rule in effect (MboOptions::repair_energy_slack):
     // `skewframe hex` keeps the repaired field whatever its energy (null).
-    p["repair"] = {{"final_descent", mbo.final_descent},
-                   {"max_iterations", mbo.repair_iterations},
-                   {"energy_slack", std::isfinite(mbo.repair_energy_slack) ? nlohmann::json(mbo.repair_energy_slack)
-                                                                           : nlohmann::json(nullptr)}};
+    p["repair"] = repair_parameters_json(mbo);
   }
   return p;
 }

@@ -177,6 +177,7 @@ nlohmann::json parameters_json(const Options& a, const std::string& input, int d
     p["printed_lambda"] = kGeometricBand2Weight * lambda;
     p["continuation_check"] = a.continuation_check;
     p["continuation_tolerance"] = a.continuation_tolerance;
+    p["repair"] = repair_parameters_json(mbo);
   }
   return p;
 }

@@ -247,19 +247,22 @@ TEST(CliHex, FailuresWriteNothing) {
 }
 
 TEST(CliHex, RepairsDegenerateFramesWhateverTheirCost) {
-  // A 10 deg sector of a cylinder at size 0.1: `skewframe field` keeps 117 degenerate
-  // frames there, because repairing them raises E_s by 15%, over the 5% it allows
-  // (Optimizer3D.RepairIsKeptOrRejectedOnTheNarrowSectorByItsCost). A hex mesh cannot
-  // follow a degenerate frame at all, so `skewframe hex` keeps the repaired field: it
-  // gets to the parametrization, which folds on so thin a wedge (exit 4, nothing
-  // written), instead of stopping at a degenerate frame.
+  // A 10 deg sector of a cylinder at size 0.1: in `skewframe field` the repair descent
+  // leaves 117 degenerate frames there, because repairing them raises E_s by 15%, over
+  // the 5% it allows (Optimizer3D.RepairIsKeptOrRejectedOnTheNarrowSectorByItsCost); the
+  // field then comes from its final stage on valid frames. A hex mesh cannot follow a
+  // degenerate frame at all, so `skewframe hex` keeps the repaired field: it gets to the
+  // parametrization, which folds on so thin a wedge (exit 4, nothing written), instead
+  // of stopping at a degenerate frame.
   TempDir dir;
   const std::string geo = skewframe::test::write_temp_file(
       dir, "sector.geo", "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 1, 0, 0, 1, 10 * Pi / 180};\n");
   const std::string field_out = dir.file("field"), hex_out = dir.file("hex");
   const CliRun f = run_cli("field " + geo + " --size 0.1 -q -o " + field_out, dir);
   ASSERT_EQ(f.code, 0) << f.err;
-  ASSERT_GT(report(field_out)["frames"]["degenerate"].get<int>(), 0) << "nothing to repair: the test checks nothing";
+  ASSERT_EQ(report(field_out)["continuation"]["final_stage_on_valid_frames"], "kept")
+      << "the repair was kept within 5%: the test checks nothing";
+  EXPECT_EQ(report(field_out)["frames"]["degenerate"].get<int>(), 0);
   const CliRun h = run_cli("hex " + geo + " --size 0.1 -q -o " + hex_out, dir);
   EXPECT_EQ(h.code, 4) << h.err;
   EXPECT_EQ(h.err.find("degenerate frame"), std::string::npos) << h.err;

@@ -14,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <tuple>
 
 #include "skewframe/field/pipeline_3d.h"
 #include "skewframe/io/read_mesh.h"
@@ -123,6 +124,33 @@ TEST(Optimizer3D, BallHasNoDegenerateFrameNorInvalidSingularEdge) {
   expect_valid_round_field(run(test::ball(1.0, 0.2), what), what);
 }
 
+// A solid torus at lambda 1 (size 0.5, 655 tets). The default MBO steps flatten its
+// frames (the three directions into one plane: such a frame is symmetric about the
+// plane's normal, so it varies around the torus as smoothly as a line field), and
+// repairing them all costs more than the repair descent's 5%: the default stage ends
+// with hundreds of degenerate frames. The final stage on valid frames
+// (MboOptions::valid_frames, pipeline_3d.cpp) then runs and is kept: no degenerate
+// frame, every boundary normal held exactly, its iterations and the default stage's all
+// counted. Also rotated and scaled by 3.
+TEST(Optimizer3D, TorusFramesDoNotFlatten) {
+  const char* torus = "SetFactory(\"OpenCASCADE\");\nTorus(1) = {0, 0, 0, 2, 0.6};\n";
+  const std::string moved = std::string(torus) + "Rotate {{1, 2, 0.5}, {0, 0, 0}, 0.7} { Volume{1}; }\n" +
+                            "Dilate {{0, 0, 0}, 3} { Volume{1}; }\n";
+  for (const auto& [geo, size, what] : {std::tuple<std::string, double, std::string>{torus, 0.5, "torus"},
+                                        {moved, 1.5, "torus rotated and scaled by 3"}}) {
+    const FieldResult3D R = run(mesh_geo_source(geo, ReadOptions{size, 3, 0}, "torus.geo"), what);
+    EXPECT_EQ(R.valid_frames_stage, "kept") << what << ": the default stage left no degenerate frame, the test checks nothing";
+    EXPECT_EQ(R.stats.degenerate, 0) << what << ": smallest frame angle " << R.stats.min_angle_deg;
+    EXPECT_GT(R.stats.min_angle_deg, 10.0) << what;
+    EXPECT_LT(R.stats.max_residual, 1e-12) << what;
+    EXPECT_GT(R.discarded_iterations, 0) << what;
+    ASSERT_EQ(R.component_solves.size(), 1u);
+    EXPECT_EQ(R.component_solves[0].iterations_run, R.continuation_mbo.iterations_run() + R.mbo.iterations_run() +
+                                                        R.discarded_iterations)
+        << what;
+  }
+}
+
 // A wedge whose apex angle turns from 80 to 150 deg along its length (the transition
 // prism of the HexMe set), coarse (its file's own size: about 140 tets). The MBO steps
 // leave free directions within a few degrees of a fixed one on some tets; the repair
@@ -134,6 +162,7 @@ TEST(Optimizer3D, TransitionPrismEndsWithoutDegenerateFrames) {
   const RawMesh raw = mesh_geo_source(geo, ReadOptions{0, 3, 0}, "transition_prism.geo");
   FieldOptions3D plain = defaults();
   plain.mbo.final_descent = false;
+  plain.valid_frames_stage = false;
   const FieldResult3D P = run(raw, "transition prism, no repair", plain);
   ASSERT_GT(P.stats.degenerate, 0) << "nothing to repair: the test checks nothing";
   EXPECT_EQ(P.mbo.repair, "none");
@@ -178,17 +207,21 @@ TEST(Optimizer3D, FinalDescentEndsAtAStationaryPointBelowTheMboResult) {
 // that costs 3% of E_s and the repaired field is kept, with no degenerate frame left.
 // At 0.1 (802 tets) the wedge is a tet or two wide over half its radius, more than a
 // seventh of the frames are degenerate, the repaired field is 15% higher and it is
-// rejected: the result is the unrepaired one and the descent's iterations count as
-// rejected steps.
+// rejected: the stage's result is the unrepaired one and the descent's iterations count
+// as rejected steps (both checked without the stage on valid frames). The default then
+// runs the final stage on valid frames and keeps it (0 degenerate frames, E 31% higher).
 TEST(Optimizer3D, RepairIsKeptOrRejectedOnTheNarrowSectorByItsCost) {
   const char* geo = "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 1, 0, 0, 1, 10 * Pi / 180};\n";
   for (double h : {0.07, 0.1}) {
     const RawMesh raw = mesh_geo_source(geo, ReadOptions{h, 3, 0}, "acute_line.geo");
     FieldOptions3D plain = defaults();
     plain.mbo.final_descent = false;
+    plain.valid_frames_stage = false;
     const FieldResult3D P = run(raw, "10 deg sector, no repair", plain);
     ASSERT_GT(P.stats.degenerate, 0) << "h " << h << ": nothing to repair, the test checks nothing";
-    const FieldResult3D R = run(raw, "10 deg sector");
+    FieldOptions3D repair_only = defaults();
+    repair_only.valid_frames_stage = false;
+    const FieldResult3D R = run(raw, "10 deg sector, without the stage on valid frames", repair_only);
     if (h == 0.07) {
       EXPECT_EQ(R.mbo.repair, "kept");
       EXPECT_EQ(R.stats.degenerate, 0) << "smallest frame angle " << R.stats.min_angle_deg;
@@ -199,6 +232,13 @@ TEST(Optimizer3D, RepairIsKeptOrRejectedOnTheNarrowSectorByItsCost) {
       EXPECT_EQ(R.mbo.final_energy, P.mbo.final_energy);
       EXPECT_EQ(R.stats.degenerate, P.stats.degenerate);
       EXPECT_GT(R.mbo.rejected_steps, P.mbo.rejected_steps);
+      // The default then runs the final stage on valid frames (pipeline_3d.cpp), whose
+      // field has none degenerate, and keeps it: fewer faults come before energy.
+      const FieldResult3D V = run(raw, "10 deg sector");
+      EXPECT_EQ(V.valid_frames_stage, "kept");
+      EXPECT_EQ(V.stats.degenerate, 0) << "smallest frame angle " << V.stats.min_angle_deg;
+      EXPECT_LT(V.stats.max_residual, 1e-12);
+      std::printf("10 deg sector at h 0.1: E %.6g on valid frames against %.6g\n", V.mbo.final_energy, R.mbo.final_energy);
     }
   }
 }

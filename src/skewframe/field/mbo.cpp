@@ -111,6 +111,19 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
                                                     P.free_slots, P.boundary_slots, opt.b);
   }
 
+  // Per facet: its leading fixed directions (the constraints store them first).
+  const int facet_vars = P.dim * P.dim, nfacets = static_cast<int>(X.size()) / facet_vars;
+  std::vector<int> fixed_of(nfacets, P.dim);
+  for (int s : P.free_slots) fixed_of[s / P.dim] = std::min(fixed_of[s / P.dim], s % P.dim);
+  // MboOptions::valid_frames: the renormalization also repairs the frames the step made
+  // degenerate (MboProblem::repair), so every MBO iterate has valid frames.
+  auto make_valid = [&](Eigen::VectorXd& Y) {
+    if (!opt.valid_frames || !P.degenerate || !P.repair) return;
+    for (int f = 0; f < nfacets; ++f) {
+      double* y = Y.data() + static_cast<std::size_t>(f) * facet_vars;
+      if (fixed_of[f] < P.dim && P.degenerate(y)) P.repair(y, fixed_of[f]);
+    }
+  };
   // One MBO iteration from X at the given tau: diffusion (Eq. 6) then renormalization.
   int inner = 0;
   auto mbo_step = [&](const Eigen::VectorXd& Xc, double tau, int it) {
@@ -118,6 +131,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
       Eigen::VectorXd Xn = Xc;
       inner = newton->solve(Xn, tau, opt.gauss_newton);
       renormalize(Xn, P);
+      make_valid(Xn);
       const double En = P.energy(Xn, nullptr);
       if (!std::isfinite(En)) throw NumericalError("MBO iteration " + std::to_string(it) + ": the energy became non-finite");
       return std::pair{Xn, En};
@@ -144,6 +158,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
     Eigen::VectorXd Xn = Xc;
     for (std::size_t k = 0; k < free_idx.size(); ++k) Xn[free_idx[k]] = obj.best_x[k];
     renormalize(Xn, P);
+    make_valid(Xn);
     const double En = P.energy(Xn, nullptr);
     if (!std::isfinite(En)) throw NumericalError("MBO iteration " + std::to_string(it) + ": the energy became non-finite");
     return std::pair{Xn, En};

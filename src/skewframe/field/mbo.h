@@ -97,6 +97,13 @@ struct MboOptions {
   // iterations; its iterations are descend iterations and its stop reason the run's,
   // when it is kept (MboResult::repair; mbo.cpp says when).
   bool final_descent = false;
+  // Each MBO step's renormalization also repairs every frame the step left degenerate
+  // (MboProblem::repair, the least turn of its free directions in 3D): the steps then
+  // stay on valid frames. Off by default: the MBO path often passes through degenerate
+  // frames on its way to a valid minimum, and holding it to valid ones ends higher
+  // (docs/design-3d.md, "Frames that flatten"); the 3D pipeline runs a stage with it
+  // where the default leaves degenerate frames (field/pipeline_3d.cpp).
+  bool valid_frames = false;
   int repair_iterations = 300;
   double repair_energy_slack = 0.05;
 };

@@ -28,6 +28,7 @@ struct MboStages3D {
   bool continuation_accepted = false;
   bool continued_run = false;    // a final stage ran from the continuation's field
   bool direct_run = false;       // a final stage ran from the initial field
+  std::string valid_stage = "none";  // the final stage on valid frames: none, kept, rejected
   int discarded_iterations = 0;  // iterations of a final stage run and not kept
 };
 
@@ -61,15 +62,15 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     P.energy = [&energy](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return energy.evaluate(X, g); };
     P.model = energy.model();
   };
+  auto faults = [&](const Eigen::VectorXd& X) {
+    return degenerate_frames(X) + singular_edges_3d(mesh, topo, unpack_field_3d(X)).other;
+  };
   if (continuation_lambda > 0) {
     const SmoothnessEnergy3D relaxed(pairs, mesh.num_facets(), continuation_lambda);
     P.energy = [&relaxed](const Eigen::VectorXd& X, Eigen::VectorXd* g) { return relaxed.evaluate(X, g); };
     P.model = relaxed.model();
     auto run = [&](const char* name) { if (opt.mbo.on_run) opt.mbo.on_run(name); };
     run("continuation 1/2");
-    auto faults = [&](const Eigen::VectorXd& X) {
-      return degenerate_frames(X) + singular_edges_3d(mesh, topo, unpack_field_3d(X)).other;
-    };
     const int initial_faults = faults(X0);
     MboOptions stage = opt.mbo;
     stage.checkpoint_iterations = continuation_checkpoints(opt.continuation_check);
@@ -124,6 +125,30 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
   } else {
     at_target();
     S.final = optimize_mbo(X0, P, opt.mbo);
+  }
+  // Frames that flatten: where the final stage still has degenerate frames (its repair
+  // descent rejected for its cost, or not reached at the iteration cap), a final stage
+  // on valid frames (MboOptions::valid_frames) runs from the initial field, and the one
+  // with fewer faults is kept, then the lower energy. On a solid torus at lambda 1 the
+  // default's MBO steps flatten almost every frame (its three directions into one plane:
+  // such a frame is symmetric about the plane's normal, so it varies as smoothly as a
+  // line field) and stop at the iteration cap with 8,673 of 8,704 frames degenerate;
+  // the stage on valid frames ends with none (docs/design-3d.md, "Frames that flatten").
+  if (opt.valid_frames_stage && opt.mbo.solver != MboSolver::Paper && degenerate_frames(S.final.X) > 0) {
+    if (opt.mbo.on_run) opt.mbo.on_run("final stage on valid frames");
+    MboOptions v = opt.mbo;
+    v.valid_frames = true;
+    MboResult valid = optimize_mbo(X0, P, v);
+    const int f_default = faults(S.final.X), f_valid = faults(valid.X);
+    const bool keep = f_valid < f_default || (f_valid == f_default && valid.final_energy < S.final.final_energy);
+    S.valid_stage = keep ? "kept" : "rejected";
+    if (keep) {
+      S.continuation_accepted = false;
+      const double t_before = S.final.iterations.empty() ? 0.0 : S.final.iterations.back().seconds;
+      for (auto& it : valid.iterations) it.seconds += t_before;
+      std::swap(S.final, valid);
+    }
+    S.discarded_iterations += valid.iterations_run();
   }
   // Iteration times count from the start of the optimization, continuation included.
   const double t_continuation = S.continuation.iterations.empty() ? 0.0 : S.continuation.iterations.back().seconds;
@@ -255,6 +280,7 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
       R.continuation_accepted = R.continuation_accepted && s.continuation_accepted;
       R.direct_stage_run = R.direct_stage_run || s.direct_run;
       R.continued_stage_run = R.continued_stage_run || s.continued_run;
+      if (s.valid_stage != "none" && R.valid_frames_stage != "kept") R.valid_frames_stage = s.valid_stage;  // "kept" if any component kept it
       R.discarded_iterations += s.discarded_iterations;
       R.continuation_mbo.initial_energy += s.continuation.initial_energy;
       R.continuation_mbo.final_energy += s.continuation.final_energy;
@@ -281,6 +307,7 @@ FieldResult3D compute_field_3d(TetMesh mesh, const FieldOptions3D& opt) {
     R.direct_stage_run = s.direct_run;
     R.continued_stage_run = s.continued_run;
     R.discarded_iterations = s.discarded_iterations;
+    R.valid_frames_stage = s.valid_stage;
     W.field = std::move(s.field);
     R.component_solves = {{W.mesh.num_facets(), R.mbo.initial_energy, R.mbo.final_energy,
                            static_cast<int>(R.mbo.iterations.size()),

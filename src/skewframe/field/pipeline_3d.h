@@ -68,6 +68,10 @@ struct FieldOptions3D {
   // (docs/design-3d.md): s09o_bridge 527 -> 188 continuation iterations, 127 -> 83 s on
   // one thread, at a lower final energy.
   double continuation_tolerance = 1e-4;
+  // Where the final stage leaves degenerate frames, run a final stage on valid frames
+  // from the initial field (pipeline_3d.cpp, "Frames that flatten"); false: never (for
+  // tests that look at the default stage alone).
+  bool valid_frames_stage = true;
 };
 
 // Which start the MBO ran from. A requested PolyVector start (polyvector_init_3d.h) is
@@ -107,6 +111,10 @@ struct FieldResult3D {
   bool continued_stage_run = false, direct_stage_run = false;
   int threads = 0;  // OpenMP threads the computation ran with (read back)
   int discarded_iterations = 0;  // iterations of the final stage run and not kept (summed)
+  // The final stage on valid frames (MboOptions::valid_frames), run from the initial
+  // field where the final stage left degenerate frames: "none" (not run), "kept" (it
+  // had fewer faults, or as few and a lower energy), "rejected" (pipeline_3d.cpp).
+  std::string valid_frames_stage = "none";
   EnergyBands initial_bands, final_bands;
   std::vector<double> energy_density;
   SingularEdges3D singular;

@@ -74,6 +74,13 @@ void add_run(nlohmann::json& j, const Mbo& mbo, const std::vector<ComponentSolve
 
 }  // namespace
 
+nlohmann::json repair_parameters_json(const MboOptions& mbo) {
+  return {{"final_descent", mbo.final_descent},
+          {"max_iterations", mbo.repair_iterations},
+          {"energy_slack", std::isfinite(mbo.repair_energy_slack) ? nlohmann::json(mbo.repair_energy_slack)
+                                                                  : nlohmann::json(nullptr)}};
+}
+
 void add_mesh_size(nlohmann::json& p, double mesh_size, const std::string& rule) {
   p["mesh_size"] = mesh_size > 0 ? nlohmann::json(mesh_size) : nlohmann::json(nullptr);
   p["mesh_size_rule"] = rule.empty() ? "the input mesh" : rule;
@@ -163,6 +170,7 @@ nlohmann::json report_3d(const FieldResult3D& R, const nlohmann::json& parameter
                        {"final_stage_from_continuation_run", R.continued_stage_run},
                        {"final_stage_from_initial_field_run", R.direct_stage_run},
                        {"discarded_final_iterations", R.discarded_iterations},
+                       {"final_stage_on_valid_frames", R.valid_frames_stage},
                        {"checkpoints", R.continuation_checkpoints},
                        {"iterations_run", R.continuation_mbo.iterations_run()},
                        {"stop_reason", R.continuation_mbo.stop_reason},

@@ -17,5 +17,9 @@ nlohmann::json report_3d(const FieldResult3D& result, const nlohmann::json& para
 // Adds parameters.mesh_size (the target edge length the model was meshed at, null for
 // an input mesh or a .geo file's own sizes) and parameters.mesh_size_rule (why).
 void add_mesh_size(nlohmann::json& parameters, double mesh_size, const std::string& rule);
+// The 3D final descent's repair rule in effect (MboOptions::final_descent,
+// repair_iterations, repair_energy_slack; an unbounded slack is null), the "repair"
+// entry of report.json's 3D parameters: {final_descent, max_iterations, energy_slack}.
+nlohmann::json repair_parameters_json(const MboOptions& mbo);
 
 }  // namespace skewframe
