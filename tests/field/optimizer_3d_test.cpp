@@ -151,6 +151,25 @@ TEST(Optimizer3D, TorusFramesDoNotFlatten) {
   }
 }
 
+// An interrupted stage is the run's result (the best field so far, MboOptions::
+// should_stop): on the torus above, stopped after 150 polls, where its frames have
+// flattened (506 degenerate), no final stage on valid frames follows (it would stop at
+// once and hand back the initial field, which has fewer faults), and the field is the
+// interrupted stage's.
+TEST(Optimizer3D, AnInterruptedRunRunsNoFurtherStage) {
+  const char* torus = "SetFactory(\"OpenCASCADE\");\nTorus(1) = {0, 0, 0, 2, 0.6};\n";
+  FieldOptions3D o = defaults();
+  int polls = 0;
+  o.mbo.should_stop = [&polls] { return ++polls > 150; };
+  const FieldResult3D R = run(mesh_geo_source(torus, ReadOptions{0.5, 3, 0}, "torus.geo"), "torus, interrupted", o);
+  ASSERT_GT(R.stats.degenerate, 0) << "stopped before the frames flatten: the test checks nothing";
+  EXPECT_EQ(R.mbo.stop_reason, "interrupted");
+  EXPECT_EQ(R.valid_frames_stage, "none");
+  EXPECT_EQ(R.discarded_iterations, 0);
+  EXPECT_GT(R.mbo.iterations.size(), 0u);
+  EXPECT_LT(R.mbo.final_energy, R.mbo.initial_energy);
+}
+
 // A wedge whose apex angle turns from 80 to 150 deg along its length (the transition
 // prism of the HexMe set), coarse (its file's own size: about 140 tets). The MBO steps
 // leave free directions within a few degrees of a fixed one on some tets; the repair

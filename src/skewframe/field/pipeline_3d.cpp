@@ -105,7 +105,8 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
       S.final = optimize_mbo(S.continuation.X, P, opt.mbo);
       S.continuation_accepted = true;
       const int continued_faults = faults(S.final.X);
-      if (continued_faults > 0) {
+      // An interrupted stage is the run's result (the best field so far): no other runs.
+      if (continued_faults > 0 && S.final.stop_reason != "interrupted") {
         S.direct_run = true;
         run("final stage from the initial field");
         MboResult direct = optimize_mbo(X0, P, opt.mbo);
@@ -134,7 +135,8 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
   // such a frame is symmetric about the plane's normal, so it varies as smoothly as a
   // line field) and stop at the iteration cap with 8,673 of 8,704 frames degenerate;
   // the stage on valid frames ends with none (docs/design-3d.md, "Frames that flatten").
-  if (opt.valid_frames_stage && opt.mbo.solver != MboSolver::Paper && degenerate_frames(S.final.X) > 0) {
+  if (opt.valid_frames_stage && opt.mbo.solver != MboSolver::Paper && S.final.stop_reason != "interrupted" &&
+      degenerate_frames(S.final.X) > 0) {
     if (opt.mbo.on_run) opt.mbo.on_run("final stage on valid frames");
     MboOptions v = opt.mbo;
     v.valid_frames = true;
