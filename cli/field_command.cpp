@@ -351,6 +351,7 @@ int run_field(FieldArgs a) {
 }
 
 int report_exception(std::exception_ptr e) {
+  park_if_aborting();  // an interrupt is ending the run: its exit code, not this error's
   try {
     std::rethrow_exception(e);
   } catch (const UsageError& e) {

@@ -30,6 +30,7 @@ std::time_t g_started = 0;
 
 std::atomic<int> g_signal{0};
 std::atomic<bool> g_save{false}, g_optimizing{false}, g_stop{false}, g_live_line{false};
+std::atomic<bool> g_aborting{false};  // abort_run has begun: the process is ending
 std::mutex g_state;   // g_staging, g_hook
 std::mutex g_commit;  // held during a commit
 std::vector<fs::path> g_staging;
@@ -41,6 +42,7 @@ void say(const char* s) {
 }
 
 [[noreturn]] void abort_run(int sig) {
+  g_aborting.store(true);
   std::function<void()> hook;
   {
     std::lock_guard<std::mutex> l(g_state);
@@ -123,6 +125,11 @@ void start_signal_watch() {
 void set_save_on_interrupt(bool save) { g_save.store(save); }
 void set_optimizing(bool optimizing) { g_optimizing.store(optimizing); }
 bool stop_requested() { return g_stop.load(); }
+
+void park_if_aborting() {
+  if (!g_aborting.load()) return;
+  for (;;) ::usleep(100000);
+}
 
 int interrupt_exit_code() {
   const int s = g_signal.load();
