@@ -17,17 +17,20 @@ namespace skewframe {
 namespace {
 
 // The per-facet loops run on the OpenMP team only when the problem holds at least
-// this many Jacobian entries (facets x K x V): below it the fork-join and the moves of
-// the vectors between the cores' caches cost more than the second core gives. Measured
-// on 2 cores: 2D (16 entries per facet, bench/micro BM_GaussNewtonStep2D) 35k
-// triangles 11.9 ms a step on one thread, 20.8 ms on two, 140k 113 / 109 ms; 3D (126
-// per tet), the optimize phase of whole runs with these loops on one core / on two: the bracket at 913
-// tets 0.214 / 0.183 s, at 2.6k 0.79 / 0.68 s, the 5k twisted bar 1.12 / 0.98 s, the
-// 13k notched block 9.54 / 7.84 s. The 2D kernel (4 x 4 blocks) streams its vectors
-// and gains nothing from the second core below about 100k triangles; the 3D one
-// (14 x 9) computes enough per byte to gain from a few hundred tets. Results do not
-// depend on it (the same energies and iteration counts in every run above).
-constexpr long long kParallelWork2D = 2500000;
+// this many Jacobian entries (facets x K x V): below it the fork-join costs more than
+// the second core gives. 3D (126 per tet), the optimize phase of whole runs with these
+// loops on one core / on two: the bracket at 913 tets 0.214 / 0.183 s, at 2.6k 0.79 /
+// 0.68 s, the 5k twisted bar 1.12 / 0.98 s, the 13k notched block 9.54 / 7.84 s. 2D (16
+// per facet), the same measure: 1.6k triangles 0.084 / 0.073 s, the 5.9k demo plate
+// 0.304 / 0.223 s, the 10k plate 0.517 / 0.360 s, its bend 0.801 / 0.516 s, the 36k
+// plate 2.38 / 1.76 s, the 100k plate 10.3 / 7.5 s. (The threshold was 2.5M entries,
+// 156k triangles, from a micro-benchmark of one Gauss-Newton step, BM_GaussNewtonStep2D,
+// where two threads were slower at 35k; whole runs were not measured then.) 2D stays serial under about 3k
+// triangles, where the gain is a few ms and two runs sharing the two cores (the test
+// suite) would make the threads wait for each other. Results do not depend on it (the
+// same energies and iteration counts in every run above; field.txt of the 36k plate is
+// byte-identical serial and on two threads).
+constexpr long long kParallelWork2D = 50000;
 constexpr long long kParallelWork3D = 100000;
 
 // Loops and sums run over the fixed blocks of core/chunked_sum.h, statically scheduled:
