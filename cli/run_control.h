@@ -34,12 +34,12 @@ void set_save_on_interrupt(bool save);
 void set_optimizing(bool optimizing);
 bool stop_requested();
 // 130 (SIGINT) or 143 (SIGTERM) once a signal arrived, else 0.
+int interrupt_exit_code();
 // Once a signal is ending the process (its files being removed, then _exit with 128 +
 // the signal), waits for that end instead of returning: an error the removal caused in
 // this thread (gmsh reading a private copy that is gone) must not be reported, nor exit
 // with its own code first.
 void park_if_aborting();
-int interrupt_exit_code();
 
 // Staging folders the abort path removes (StagedOutput registers its own), and a hook
 // the abort path runs first (batch: stop its children).

@@ -24,12 +24,12 @@ namespace {
 // per facet), the same measure: 1.6k triangles 0.084 / 0.073 s, the 5.9k demo plate
 // 0.304 / 0.223 s, the 10k plate 0.517 / 0.360 s, its bend 0.801 / 0.516 s, the 36k
 // plate 2.38 / 1.76 s, the 100k plate 10.3 / 7.5 s. (The threshold was 2.5M entries,
-// 156k triangles, from a micro-benchmark of one Gauss-Newton step, BM_GaussNewtonStep2D,
-// where two threads were slower at 35k; whole runs were not measured then.) 2D stays serial under about 3k
-// triangles, where the gain is a few ms and two runs sharing the two cores (the test
-// suite) would make the threads wait for each other. Results do not depend on it (the
-// same energies and iteration counts in every run above; field.txt of the 36k plate is
-// byte-identical serial and on two threads).
+// 156k triangles, from a micro-benchmark of one Gauss-Newton step,
+// BM_GaussNewtonStep2D, where two threads were slower at 35k.) 2D stays serial under
+// about 3k triangles, where the gain is a few ms and two runs sharing the two cores
+// (the test suite) would make the threads wait for each other. Results do not depend
+// on it (the same energies and iteration counts in every run above; field.txt of the
+// 36k plate is byte-identical serial and on two threads).
 constexpr long long kParallelWork2D = 50000;
 constexpr long long kParallelWork3D = 100000;
 
