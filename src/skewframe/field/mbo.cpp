@@ -16,6 +16,7 @@
 
 #include "skewframe/core/errors.h"
 #include "skewframe/field/descend.h"
+#include "skewframe/field/descend_detail.h"
 #include "skewframe/field/energy_2d.h"
 
 namespace skewframe {
@@ -111,18 +112,17 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
                                                     P.free_slots, P.boundary_slots, opt.b);
   }
 
-  // Per facet: its leading fixed directions (the constraints store them first).
-  const int facet_vars = P.dim * P.dim, nfacets = static_cast<int>(X.size()) / facet_vars;
-  std::vector<int> fixed_of(nfacets, P.dim);
-  for (int s : P.free_slots) fixed_of[s / P.dim] = std::min(fixed_of[s / P.dim], s % P.dim);
   // MboOptions::valid_frames: the renormalization also repairs the frames the step made
-  // degenerate (MboProblem::repair), so every MBO iterate has valid frames.
+  // degenerate, as the descent repairs those it starts from (descend_detail.h).
+  Eigen::VectorXd free_mask;
+  std::vector<char> still_degenerate;
+  if (opt.valid_frames && P.degenerate && P.repair) {
+    free_mask.setZero(X.size());
+    for (int i : free_idx) free_mask[i] = 1;
+    still_degenerate.assign(X.size() / (P.dim * P.dim), 0);
+  }
   auto make_valid = [&](Eigen::VectorXd& Y) {
-    if (!opt.valid_frames || !P.degenerate || !P.repair) return;
-    for (int f = 0; f < nfacets; ++f) {
-      double* y = Y.data() + static_cast<std::size_t>(f) * facet_vars;
-      if (fixed_of[f] < P.dim && P.degenerate(y)) P.repair(y, fixed_of[f]);
-    }
+    if (free_mask.size() > 0) descend_detail::repair_degenerate(Y, P, free_mask, still_degenerate);
   };
   // One MBO iteration from X at the given tau: diffusion (Eq. 6) then renormalization.
   int inner = 0;

@@ -97,6 +97,8 @@ struct MboOptions {
   // iterations; its iterations are descend iterations and its stop reason the run's,
   // when it is kept (MboResult::repair; mbo.cpp says when).
   bool final_descent = false;
+  int repair_iterations = 300;
+  double repair_energy_slack = 0.05;
   // Each MBO step's renormalization also repairs every frame the step left degenerate
   // (MboProblem::repair, the least turn of its free directions in 3D): the steps then
   // stay on valid frames. Off by default: the MBO path often passes through degenerate
@@ -104,8 +106,6 @@ struct MboOptions {
   // (docs/design-3d.md, "Frames that flatten"); the 3D pipeline runs a stage with it
   // where the default leaves degenerate frames (field/pipeline_3d.cpp).
   bool valid_frames = false;
-  int repair_iterations = 300;
-  double repair_energy_slack = 0.05;
 };
 
 struct MboIteration {

@@ -32,6 +32,12 @@ struct MboStages3D {
   int discarded_iterations = 0;  // iterations of a final stage run and not kept
 };
 
+// A final stage run after `earlier`: its iteration times count from earlier's end.
+void start_clock_after(MboResult& later, const MboResult& earlier) {
+  const double t = earlier.iterations.empty() ? 0.0 : earlier.iterations.back().seconds;
+  for (auto& it : later.iterations) it.seconds += t;
+}
+
 int degenerate_frames(const Eigen::VectorXd& X) {
   const FrameField3D F = unpack_field_3d(X);
   int n = 0;
@@ -115,8 +121,7 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
                                   (continued_faults == direct_faults && S.final.final_energy <= direct.final_energy);
         if (!S.continuation_accepted) {
           // The direct run started after the continued one: its clock starts that much later.
-          const double t_continued = S.final.iterations.empty() ? 0.0 : S.final.iterations.back().seconds;
-          for (auto& it : direct.iterations) it.seconds += t_continued;
+          start_clock_after(direct, S.final);
           std::swap(S.final, direct);
         }
         S.discarded_iterations = direct.iterations_run();
@@ -146,8 +151,7 @@ MboStages3D run_mbo_3d(const TetMesh& mesh, const TetTopology& topo, const Const
     S.valid_stage = keep ? "kept" : "rejected";
     if (keep) {
       S.continuation_accepted = false;
-      const double t_before = S.final.iterations.empty() ? 0.0 : S.final.iterations.back().seconds;
-      for (auto& it : valid.iterations) it.seconds += t_before;
+      start_clock_after(valid, S.final);
       std::swap(S.final, valid);
     }
     S.discarded_iterations += valid.iterations_run();
