@@ -46,7 +46,7 @@ nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const
       {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init.empty() ? (dim == 3 && mbo.solver == MboSolver::Paper ? "smooth" : "polyvector") : a.init},
       {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
       {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
-      {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"momentum", mbo.momentum}, {"inner_iterations", mbo.inner_max_iterations},
+      {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"momentum", mbo.momentum}, {"warm_start", mbo.warm_start}, {"inner_iterations", mbo.inner_max_iterations},
       {"solver", solver_name(mbo.solver)}, {"descent", descent_name(mbo.descend.method)}};
   if (dim == 2) {
     p["surface"] = a.surface;

@@ -200,3 +200,93 @@ TEST(GaussNewton, NonFiniteEnergyAwayFromTheStartIsReported) {
   Eigen::VectorXd X = p.X;
   EXPECT_THROW(gn.solve(X, 0.5, GaussNewtonOptions{}), NumericalError);
 }
+
+// GaussNewtonOptions::warm_start: the CG starts from the solver's last accepted step,
+// scaled to the minimizer of the quadratic model along it. Solving the same diffusion
+// problem again from the same field, the last step is the answer: the warm solve needs
+// no CG iteration and takes the same step (to the first solve's CG tolerance). A solve
+// without warm_start ignores the stored step (the same bits as a fresh solver).
+TEST(GaussNewton, WarmStartFromTheLastStepIsThatStep) {
+  for (const Problem& p : {plate_problem(), bar_problem()}) {
+    const GaussNewtonDiffusion gn(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, 10);
+    const GaussNewtonDiffusion fresh(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, 10);
+    const Eigen::VectorXd Xn = perturbed(p, 0.2);
+    GaussNewtonOptions tight;
+    tight.cg_max_iterations = 2000;
+    tight.cg_tolerance = 1e-9;
+    tight.warm_start = true;
+    Eigen::VectorXd A = Xn;
+    const int first = gn.solve(A, 0.5, tight);
+    ASSERT_GT(first, 5) << "the cold solve did no work: the test checks nothing";
+    GaussNewtonOptions warm;
+    warm.warm_start = true;
+    Eigen::VectorXd B = Xn;
+    EXPECT_EQ(gn.solve(B, 0.5, warm), 0);
+    EXPECT_LT((B - A).norm(), 1e-6 * (A - Xn).norm());
+    for (int e : p.fixed_entries) EXPECT_EQ(B[e], Xn[e]);
+    Eigen::VectorXd C = Xn, D = Xn;
+    const int cold = gn.solve(C, 0.5, GaussNewtonOptions{});
+    EXPECT_EQ(cold, fresh.solve(D, 0.5, GaussNewtonOptions{}));
+    EXPECT_GT(cold, 0);
+    EXPECT_EQ(C, D);
+  }
+}
+
+// A warm-started sequence of solves, as in the MBO's monotone steps: the same bits on
+// one thread and two, and serial.
+TEST(GaussNewton, WarmStartResultsDoNotDependOnTheThreadCount) {
+  for (const Problem& p : {plate_problem(), bar_problem()}) {
+    GaussNewtonOptions warm;
+    warm.warm_start = true;
+    auto run = [&](ParallelLoops loops, int threads) {
+      const GaussNewtonDiffusion gn(p.model, p.facets, p.dim, p.free_slots, p.boundary_slots, 10, loops);
+      const int before = omp_get_max_threads();
+      omp_set_num_threads(threads);
+      Eigen::VectorXd X = perturbed(p, 0.2);
+      int cg = 0;
+      for (int k = 0; k < 4; ++k) {
+        cg += gn.solve(X, 0.5, warm);
+        for (int s : p.free_slots) X.segment(p.dim * s, p.dim).normalize();
+      }
+      omp_set_num_threads(before);
+      return std::pair{X, cg};
+    };
+    const auto [A, na] = run(ParallelLoops::Always, 1);
+    const auto [B, nb] = run(ParallelLoops::Always, 2);
+    const auto [C, nc] = run(ParallelLoops::Never, 1);
+    EXPECT_EQ(A, B);
+    EXPECT_EQ(A, C);
+    EXPECT_EQ(na, nb);
+    EXPECT_EQ(na, nc);
+  }
+}
+
+// MboOptions::warm_start in a whole run: the monotone steps' CG iterations fall (the
+// point of it), the explore steps' are the same (they never start warm), and the field
+// is as good: the same minimum on the demo plate within 0.1%, and on the twisted bar.
+TEST(GaussNewton, WarmMonotoneStepsNeedFewerCgIterations) {
+  auto inner = [](const auto& R, bool descend) {
+    long n = 0;
+    for (const auto& it : R.iterations) if (it.descend == descend) n += it.inner_iterations;
+    return n;
+  };
+  const RawMesh plate = test::cad_plate(0.2);
+  FieldOptions2D cold2;
+  cold2.mbo.warm_start = false;
+  const auto C2 = compute_field_2d(planar_tri_mesh(plate), cold2);
+  const auto W2 = compute_field_2d(planar_tri_mesh(plate), FieldOptions2D{});
+  ASSERT_GT(inner(C2.mbo, true), 0) << "no monotone step ran";
+  EXPECT_LT(inner(W2.mbo, true), inner(C2.mbo, true));
+  EXPECT_EQ(inner(W2.mbo, false), inner(C2.mbo, false));
+  EXPECT_LE(W2.mbo.final_energy, 1.001 * C2.mbo.final_energy);
+
+  FieldOptions3D cold3;
+  cold3.mbo.warm_start = false;
+  const RawMesh bar = test::twisted_bar(0.3);
+  const auto C3 = compute_field_3d(build_tet_mesh(bar), cold3);
+  const auto W3 = compute_field_3d(build_tet_mesh(bar), FieldOptions3D{});
+  ASSERT_GT(inner(C3.mbo, true), 0) << "no monotone step ran";
+  EXPECT_LT(inner(W3.mbo, true), inner(C3.mbo, true));
+  EXPECT_LE(W3.mbo.final_energy, 1.001 * C3.mbo.final_energy);
+  EXPECT_EQ(W3.stats.degenerate, 0);
+}

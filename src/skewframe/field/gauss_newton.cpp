@@ -245,7 +245,7 @@ struct GnKernels {
   // preconditioner blocks (half the memory traffic; the step is an inexact Newton step
   // stopped at cg_tolerance, far above float round-off). Returns the iterations done.
   static int cg(const GaussNewtonDiffusion& S, const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& g,
-                const GaussNewtonOptions& opt, Eigen::VectorXd& d) {
+                const GaussNewtonOptions& opt, Eigen::VectorXd& d, const Eigen::VectorXd* d0) {
     using MatKVf = Eigen::Matrix<float, K, V>;
     using MatVVf = Eigen::Matrix<float, V, V>;
     const int nf = S.nf_, dim = S.dim_, slots = V / S.dim_;
@@ -274,23 +274,92 @@ struct GnKernels {
       for (int c = 0; c < kChunks; ++c) s += parts[c];
       return s;
     };
-    // r = -g, z = P r, r.z and g.g.
+    // u = J p of facet t (its free entries).
+    auto j_times = [&](int t, const VecV& pt) {
+      if (S.plain_[t]) umap(t) = Jf(t).template cast<double>() * pt;
+      else umap(t) = Jf(t).template cast<double>() * pt.cwiseProduct(Eigen::Map<const VecV>(fr + static_cast<std::size_t>(t) * V));
+    };
+    // (H p)_t from u = J p (every facet's) and p_t.
+    auto h_times = [&](int t, const VecV& pt) -> VecV {
+      const VecK ut = umap(t);
+      VecK rr = VecK::Zero();
+      const int e0 = S.nbr_start_[t], e1 = S.nbr_start_[t + 1];
+      if (S.nbr_rot_.empty()) {
+        for (int e = e0; e < e1; ++e) rr += nw[e] * (ut - umap(nj[e]));
+      } else {
+        for (int e = e0; e < e1; ++e) rr += nw[e] * (ut - seen(S, e, umap(nj[e])));
+      }
+      VecV qt = 2 * Jf(t).template cast<double>().transpose() * bw.cwiseProduct(rr) + 2 * tau * pt;
+      if (!S.plain_[t]) {
+        const Eigen::Map<const VecV> frt(fr + static_cast<std::size_t>(t) * V);
+        const VecV x = X.segment<V>(static_cast<Eigen::Index>(t) * V);
+        for (int s = 0; s < slots; ++s) {
+          if (!S.bnd_[static_cast<std::size_t>(t) * slots + s]) continue;
+          const auto xs = x.segment(dim * s, dim);
+          qt.segment(dim * s, dim) += (8 * S.b_ * xs.dot(pt.segment(dim * s, dim))) * xs;
+        }
+        for (int a = 0; a < V; ++a) {
+          if (frt[a] == 0) qt[a] = pt[a];  // fixed entries: identity rows (their step is 0)
+        }
+      }
+      return qt;
+    };
+    // The warm start (GaussNewtonOptions::warm_start): d = c d0, c minimizing the
+    // quadratic model along d0 (c = -g.d0 / d0.H d0), so the model is never higher than
+    // at d = 0; the residual is then r = -g - c H d0. Without it (or where d0 is no
+    // descent direction of the model) d = 0 and r = -g.
+    double c0 = 0;
+    if (d0 && d0->size() == static_cast<Eigen::Index>(n)) {
+#pragma omp parallel for schedule(static) if (par)
+      for (int c = 0; c < kChunks; ++c) {
+        for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
+          VecV pt = d0->segment<V>(static_cast<Eigen::Index>(t) * V);
+          if (!S.plain_[t]) pt = pt.cwiseProduct(Eigen::Map<const VecV>(fr + static_cast<std::size_t>(t) * V));
+          vec(p, t) = pt;
+          j_times(t, pt);
+        }
+      }
+#pragma omp parallel for schedule(static) if (par)
+      for (int c = 0; c < kChunks; ++c) {
+        double pq = 0, gp = 0;
+        for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
+          const VecV pt = vec(p, t);
+          const VecV qt = h_times(t, pt);
+          vec(q, t) = qt;
+          pq += pt.dot(qt);
+          gp += g.segment<V>(static_cast<Eigen::Index>(t) * V).dot(pt);
+        }
+        part_a[c] = pq;
+        part_b[c] = gp;
+      }
+      const double pq = sum_parts(part_a), gp = sum_parts(part_b);
+      if (pq > 0 && gp < 0) c0 = -gp / pq;
+    }
+    // r = -g - c0 H d0, d = c0 d0, z = P r, r.z, r.r and g.g.
+    double part_c[kChunks];
 #pragma omp parallel for schedule(static) if (par)
     for (int c = 0; c < kChunks; ++c) {
-      double rz = 0, gg = 0;
+      double rz = 0, gg = 0, rr = 0;
       for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
-        const VecV rt = -g.segment<V>(static_cast<Eigen::Index>(t) * V);
+        VecV rt = -g.segment<V>(static_cast<Eigen::Index>(t) * V);
+        gg += rt.squaredNorm();
+        if (c0 != 0) {
+          rt -= c0 * vec(q, t);
+          d.segment<V>(static_cast<Eigen::Index>(t) * V) = c0 * vec(p, t);
+          rr += rt.squaredNorm();
+        }
         vec(r, t) = rt;
         const VecV zt = Pf(t).template cast<double>() * rt;
         vec(z, t) = zt;
         rz += rt.dot(zt);
-        gg += rt.squaredNorm();
       }
       part_a[c] = rz;
       part_b[c] = gg;
+      part_c[c] = rr;
     }
     double rz = sum_parts(part_a);
     const double stop = opt.cg_tolerance * opt.cg_tolerance * sum_parts(part_b);
+    if (c0 != 0 && sum_parts(part_c) <= stop) return 0;  // the warm start already meets the tolerance
     double beta = 0;
     int it = 0;
     while (it < opt.cg_max_iterations) {
@@ -301,8 +370,7 @@ struct GnKernels {
           VecV pt = vec(z, t);
           if (it > 0) pt += beta * vec(p, t);
           vec(p, t) = pt;
-          if (S.plain_[t]) umap(t) = Jf(t).template cast<double>() * pt;
-          else umap(t) = Jf(t).template cast<double>() * pt.cwiseProduct(Eigen::Map<const VecV>(fr + static_cast<std::size_t>(t) * V));
+          j_times(t, pt);
         }
       }
       // Pass 2: q = H p, p.q.
@@ -310,28 +378,8 @@ struct GnKernels {
       for (int c = 0; c < kChunks; ++c) {
         double pq = 0;
         for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
-          const VecK ut = umap(t);
-          VecK rr = VecK::Zero();
-          const int e0 = S.nbr_start_[t], e1 = S.nbr_start_[t + 1];
-          if (S.nbr_rot_.empty()) {
-            for (int e = e0; e < e1; ++e) rr += nw[e] * (ut - umap(nj[e]));
-          } else {
-            for (int e = e0; e < e1; ++e) rr += nw[e] * (ut - seen(S, e, umap(nj[e])));
-          }
           const VecV pt = vec(p, t);
-          VecV qt = 2 * Jf(t).template cast<double>().transpose() * bw.cwiseProduct(rr) + 2 * tau * pt;
-          if (!S.plain_[t]) {
-            const Eigen::Map<const VecV> frt(fr + static_cast<std::size_t>(t) * V);
-            const VecV x = X.segment<V>(static_cast<Eigen::Index>(t) * V);
-            for (int s = 0; s < slots; ++s) {
-              if (!S.bnd_[static_cast<std::size_t>(t) * slots + s]) continue;
-              const auto xs = x.segment(dim * s, dim);
-              qt.segment(dim * s, dim) += (8 * S.b_ * xs.dot(pt.segment(dim * s, dim))) * xs;
-            }
-            for (int a = 0; a < V; ++a) {
-              if (frt[a] == 0) qt[a] = pt[a];  // fixed entries: identity rows (their step is 0)
-            }
-          }
+          const VecV qt = h_times(t, pt);
           vec(q, t) = qt;
           pq += pt.dot(qt);
         }
@@ -376,8 +424,9 @@ double GaussNewtonDiffusion::evaluate(const Eigen::VectorXd& X, const Eigen::Vec
 
 int GaussNewtonDiffusion::cg(const Eigen::VectorXd& X, double tau, const Eigen::VectorXd& g,
                              const GaussNewtonOptions& opt, Eigen::VectorXd& d) const {
-  if (K_ == 4 && V_ == 4) return GnKernels<4, 4>::cg(*this, X, tau, g, opt, d);
-  return GnKernels<14, 9>::cg(*this, X, tau, g, opt, d);
+  const Eigen::VectorXd* d0 = opt.warm_start && d_prev_.size() == g.size() ? &d_prev_ : nullptr;
+  if (K_ == 4 && V_ == 4) return GnKernels<4, 4>::cg(*this, X, tau, g, opt, d, d0);
+  return GnKernels<14, 9>::cg(*this, X, tau, g, opt, d, d0);
 }
 
 double GaussNewtonDiffusion::smoothness(const Eigen::VectorXd& X, Eigen::VectorXd* grad) const {
@@ -414,7 +463,8 @@ int GaussNewtonDiffusion::solve(Eigen::VectorXd& X, double tau, const GaussNewto
       if (std::isfinite(ft) && ft <= f + 1e-4 * a * slope) { accepted = true; break; }
     }
     if (all_nonfinite) throw NumericalError("Gauss-Newton: the diffusion energy is not finite near the current field");
-    if (!accepted) break;
+    if (!accepted) { d_prev_.resize(0); break; }
+    if (opt.warm_start) d_prev_ = a * d;
     X = std::move(Xt);
     if (a == 1 && -slope <= 1e-12 * (1 + std::abs(f))) break;
   }

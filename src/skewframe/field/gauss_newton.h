@@ -26,6 +26,12 @@ struct GaussNewtonOptions {
   int max_steps = 1;             // Gauss-Newton steps per diffusion solve
   int cg_max_iterations = 60;    // conjugate-gradient iterations per step
   double cg_tolerance = 1e-2;    // relative residual the CG stops at
+  // The CG starts from the last accepted step of this solver, scaled to the multiple
+  // that minimizes the quadratic model (gauss_newton.cpp), instead of from d = 0: in a
+  // run of slow MBO steps the next step is close to the last. The stop test stays
+  // relative to |g|, so a good start needs fewer iterations (none when it already meets
+  // the tolerance) and the step is as accurate as from 0.
+  bool warm_start = false;
 };
 
 // Whether the per-facet loops run on the OpenMP team: Auto by the problem's size
@@ -80,6 +86,7 @@ class GaussNewtonDiffusion {
   mutable std::vector<double> c_, J_, u_;
   mutable std::vector<float> Jf_, Pf_;      // float copies of J_ and the preconditioner blocks (CG)
   mutable std::vector<double> r_, z_, p_, q_;  // CG vectors
+  mutable Eigen::VectorXd d_prev_;             // the last accepted step (warm_start)
 };
 
 }  // namespace skewframe

@@ -126,10 +126,13 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   };
   // One MBO iteration from X at the given tau: diffusion (Eq. 6) then renormalization.
   int inner = 0;
+  bool monotone_phase = false;  // MboOptions::warm_start
   auto mbo_step = [&](const Eigen::VectorXd& Xc, double tau, int it) {
     if (gn) {
       Eigen::VectorXd Xn = Xc;
-      inner = newton->solve(Xn, tau, opt.gauss_newton);
+      GaussNewtonOptions go = opt.gauss_newton;
+      go.warm_start = go.warm_start || (opt.warm_start && monotone_phase);
+      inner = newton->solve(Xn, tau, go);
       renormalize(Xn, P);
       make_valid(Xn);
       const double En = P.energy(Xn, nullptr);
@@ -259,6 +262,7 @@ MboResult optimize_mbo(const Eigen::VectorXd& X0, const MboProblem& P, const Mbo
   bool just_halved = false, halving_done = false;
   Eigen::VectorXd X_prev;  // the field before the last accepted step (MboOptions::momentum)
   if (it < opt.max_iterations) stage(manifold ? "settle" : "descend");
+  monotone_phase = true;
   while (it < opt.max_iterations) {
     if (stop_requested()) { R.stop_reason = "interrupted"; break; }
     ++it;
