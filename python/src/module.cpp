@@ -146,6 +146,7 @@ FieldOptions3D options_3d(const Options& a) {
   if (a.solver.empty()) o.mbo.solver = defaults.solver;
   if (a.descent.empty()) o.mbo.descend.method = defaults.descend.method;
   o.mbo.final_descent = defaults.final_descent;  // 3D: the final L-BFGS descent (repairs degenerate frames)
+  o.mbo.warm_start = defaults.warm_start;  // 3D: the monotone steps' CG starts warm
   // The 3D default start: the PolyVector one where it is lower (pipeline_3d.h); the
   // paper's scheme starts from the smooth orthogonal field.
   if (a.init.empty()) o.init.kind = o.mbo.solver == MboSolver::Paper ? InitKind::Smooth : InitKind::PolyVector;

@@ -236,6 +236,7 @@ TEST(CliOptimizer, IterationsRun3DCountsTheContinuation) {
   EXPECT_EQ(j["parameters"]["continuation_check"].get<int>(), 100);
   EXPECT_DOUBLE_EQ(j["parameters"]["repair"]["energy_slack"].get<double>(), 0.05);  // the field's repair rule
   EXPECT_EQ(j["parameters"]["repair"]["max_iterations"].get<int>(), 300);
+  EXPECT_TRUE(j["parameters"]["warm_start"].get<bool>());  // 3D: the monotone steps' CG starts warm
   EXPECT_GE(cont_run, static_cast<int>(j["continuation"]["iterations"].size()));
   // One component: the continuation stage, then the final stage's kept and rejected steps.
   EXPECT_EQ(j["mbo"]["iterations_run"].get<int>(),

@@ -95,6 +95,7 @@ TEST(CliQuad, TakesTheSolverOption) {
     // The settings in effect, as the field command records them.
     EXPECT_DOUBLE_EQ(rep.at("parameters").at("tolerance").get<double>(), 1e-5);
     EXPECT_DOUBLE_EQ(rep.at("parameters").at("momentum").get<double>(), 0.5);
+    EXPECT_FALSE(rep.at("parameters").at("warm_start").get<bool>());  // 2D: the CG starts from 0
     EXPECT_EQ(rep.at("parameters").at("max_iterations").get<int>(), 1000);
     EXPECT_EQ(rep.at("quad").at("quads").get<int>(), 200);
   }

@@ -261,9 +261,10 @@ TEST(GaussNewton, WarmStartResultsDoNotDependOnTheThreadCount) {
   }
 }
 
-// MboOptions::warm_start in a whole run: the monotone steps' CG iterations fall (the
-// point of it), the explore steps' are the same (they never start warm), and the field
-// is as good: the same minimum on the demo plate within 0.1%, and on the twisted bar.
+// MboOptions::warm_start in a whole run (on by default in 3D, off in 2D): the monotone
+// steps' CG iterations fall (the point of it), the explore steps' are the same (they
+// never start warm), and the field is as good: the same minimum within 0.1% on the
+// demo plate and on the twisted bar.
 TEST(GaussNewton, WarmMonotoneStepsNeedFewerCgIterations) {
   auto inner = [](const auto& R, bool descend) {
     long n = 0;
@@ -271,16 +272,18 @@ TEST(GaussNewton, WarmMonotoneStepsNeedFewerCgIterations) {
     return n;
   };
   const RawMesh plate = test::cad_plate(0.2);
-  FieldOptions2D cold2;
-  cold2.mbo.warm_start = false;
+  FieldOptions2D cold2, warm2;
+  ASSERT_FALSE(cold2.mbo.warm_start) << "2D default";
+  warm2.mbo.warm_start = true;
   const auto C2 = compute_field_2d(planar_tri_mesh(plate), cold2);
-  const auto W2 = compute_field_2d(planar_tri_mesh(plate), FieldOptions2D{});
+  const auto W2 = compute_field_2d(planar_tri_mesh(plate), warm2);
   ASSERT_GT(inner(C2.mbo, true), 0) << "no monotone step ran";
   EXPECT_LT(inner(W2.mbo, true), inner(C2.mbo, true));
   EXPECT_EQ(inner(W2.mbo, false), inner(C2.mbo, false));
   EXPECT_LE(W2.mbo.final_energy, 1.001 * C2.mbo.final_energy);
 
   FieldOptions3D cold3;
+  ASSERT_TRUE(cold3.mbo.warm_start) << "3D default";
   cold3.mbo.warm_start = false;
   const RawMesh bar = test::twisted_bar(0.3);
   const auto C3 = compute_field_3d(build_tet_mesh(bar), cold3);

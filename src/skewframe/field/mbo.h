@@ -74,11 +74,13 @@ struct MboOptions {
   GaussNewtonOptions gauss_newton;  // Gauss-Newton steps, CG iterations and tolerance
   // The monotone steps (Manifold's settle, the two-phase descend) start each diffusion
   // solve's CG from the last accepted step (GaussNewtonOptions::warm_start); the explore
-  // phase always starts from 0. Measured in docs/design-3d.md ("A warm start in the
-  // monotone steps"): s17o_sphere 66 -> 41 s, the same or lower E_s on the bench meshes.
-  // Warm explore steps were faster still but took other paths (n13o 456 -> 522, the
-  // 36k plate 513.7 -> 519.9).
-  bool warm_start = true;
+  // phase always starts from 0. On in 3D (default_mbo_options_3d), off here (2D):
+  // measured in docs/design-3d.md ("A warm start in the monotone steps"), 3D runs take
+  // 25 to 40% less time on the larger CAD models (s17o_sphere 66 -> 41 s) at the same
+  // or lower E_s on every 3D bench mesh; 2D runs gain about 10% but the 36k bent plate
+  // ends 0.85% higher. Warm explore steps were faster still but took other paths (n13o
+  // 456 -> 522, the 36k plate 513.7 -> 519.9).
+  bool warm_start = false;
   int inner_max_iterations = 50;    // L-BFGS iterations per diffusion step (Lbfgs)
   double inner_tolerance = 1e-8;    // L-BFGS relative gradient tolerance (Lbfgs, Paper)
   std::function<void(int iter, double energy, double rel_change, double seconds)> on_iteration;

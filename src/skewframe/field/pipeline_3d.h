@@ -37,6 +37,8 @@ inline MboOptions default_mbo_options_3d() {
   // few degrees of another (i01o_m1 of the HexMe set: 57 frames down to 0.7 deg).
   // docs/design-3d.md.
   o.final_descent = true;
+  // The monotone steps' CG starts from the last accepted step (MboOptions::warm_start).
+  o.warm_start = true;
   return o;
 }
 
