@@ -236,8 +236,9 @@ struct GnKernels {
     });
   }
 
-  // Preconditioned CG on H d = -g from d = 0 (H at the linearization of the last
-  // evaluate with gradient), in three fused passes per iteration over the facet blocks:
+  // Preconditioned CG on H d = -g from d = 0, or from c d0 when d0 (the warm start) is
+  // given (H at the linearization of the last evaluate with gradient), in three fused
+  // passes per iteration over the facet blocks:
   //   1. p = z + beta p and u = J p (the coefficient change of every facet);
   //   2. q = H p and the partial sums of p.q;
   //   3. d += alpha p, r -= alpha q, z = P r and the partial sums of r.r and r.z.
