@@ -41,13 +41,11 @@ namespace {
 
 nlohmann::json parameters_json(const FieldArgs& a, int dim, double lambda, const MboOptions& mbo,
                                double feature_angle) {
-  nlohmann::json p = {
-      {"input", a.input}, {"dim", dim}, {"size", a.size.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.size)}, {"lambda", lambda},
-      {"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"weights", a.weights}, {"init", a.init.empty() ? (dim == 3 && mbo.solver == MboSolver::Paper ? "smooth" : "polyvector") : a.init},
-      {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints},
-      {"max_iterations", mbo.max_iterations}, {"tolerance", mbo.tolerance}, {"window", mbo.window},
-      {"explore_iterations", mbo.explore_iterations}, {"settle_tolerance", mbo.settle_tolerance}, {"momentum", mbo.momentum}, {"warm_start", mbo.warm_start}, {"inner_iterations", mbo.inner_max_iterations},
-      {"solver", solver_name(mbo.solver)}, {"descent", descent_name(mbo.descend.method)}};
+  nlohmann::json p = mbo_parameters_json(mbo);
+  p.update({{"input", a.input}, {"dim", dim}, {"size", a.size.empty() ? nlohmann::json(nullptr) : nlohmann::json(a.size)},
+            {"lambda", lambda}, {"weights", a.weights},
+            {"init", a.init.empty() ? (dim == 3 && mbo.solver == MboSolver::Paper ? "smooth" : "polyvector") : a.init},
+            {"seed", a.seed}, {"feature_angle_deg", feature_angle}, {"constraints", a.constraints}});
   if (dim == 2) {
     p["surface"] = a.surface;
     p["c4"] = a.c4;
@@ -128,17 +126,8 @@ FieldOptions3D field_options_3d(const FieldArgs& a) {
   o.constraints.feature_angle_deg = a.opt.constraints.feature_angle_deg;
   o.constraints_file = a.constraints;
   o.init = a.opt.init;
-  const MboOptions defaults = default_mbo_options_3d();
   o.mbo = a.opt.mbo;  // iteration controls from the command line
-  if (a.solver.empty()) o.mbo.solver = defaults.solver;  // the 3D default
-  if (a.descent.empty()) o.mbo.descend.method = defaults.descend.method;
-  o.mbo.final_descent = defaults.final_descent;  // 3D: the final L-BFGS descent (repairs degenerate frames)
-  o.mbo.warm_start = defaults.warm_start;  // 3D: the monotone steps' CG starts warm
-  // The 3D default start: the PolyVector one where it is lower (pipeline_3d.h); the
-  // paper's scheme starts from the smooth orthogonal field.
-  if (a.init.empty()) o.init.kind = o.mbo.solver == MboSolver::Paper ? InitKind::Smooth : InitKind::PolyVector;
-  o.mbo.tau = a.tau ? *a.tau : defaults.tau;
-  o.mbo.b = a.b ? *a.b : defaults.b;
+  apply_mbo_defaults_3d(o, !a.solver.empty(), !a.descent.empty(), !a.init.empty(), a.tau, a.b);
   if (a.lambda) o.lambda = *a.lambda;
   o.continuation = a.continuation;
   o.continuation_check = a.continuation_check;

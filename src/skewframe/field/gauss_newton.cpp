@@ -314,8 +314,7 @@ struct GnKernels {
 #pragma omp parallel for schedule(static) if (par)
       for (int c = 0; c < kChunks; ++c) {
         for (int t = chunk_begin(nf, c); t < chunk_begin(nf, c + 1); ++t) {
-          VecV pt = d0->segment<V>(static_cast<Eigen::Index>(t) * V);
-          if (!S.plain_[t]) pt = pt.cwiseProduct(Eigen::Map<const VecV>(fr + static_cast<std::size_t>(t) * V));
+          const VecV pt = d0->segment<V>(static_cast<Eigen::Index>(t) * V);  // 0 on fixed entries (solve)
           vec(p, t) = pt;
           j_times(t, pt);
         }

@@ -3,6 +3,7 @@
 #pragma once
 #include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -75,6 +76,22 @@ struct FieldOptions3D {
   // tests that look at the default stage alone).
   bool valid_frames_stage = true;
 };
+
+// The 3D defaults over MBO options parsed for either dimension (the CLI's and the
+// Python module's options): the solver and the descent unless given, the final descent
+// and the warm start, the start (the smooth orthogonal field for the paper's scheme,
+// else PolyVector) unless given, tau and b unless given.
+inline void apply_mbo_defaults_3d(FieldOptions3D& o, bool solver_given, bool descent_given, bool init_given,
+                                  std::optional<double> tau, std::optional<double> b) {
+  const MboOptions defaults = default_mbo_options_3d();
+  if (!solver_given) o.mbo.solver = defaults.solver;
+  if (!descent_given) o.mbo.descend.method = defaults.descend.method;
+  o.mbo.final_descent = defaults.final_descent;  // the final L-BFGS descent (repairs degenerate frames)
+  o.mbo.warm_start = defaults.warm_start;        // the monotone steps' CG starts warm
+  if (!init_given) o.init.kind = o.mbo.solver == MboSolver::Paper ? InitKind::Smooth : InitKind::PolyVector;
+  o.mbo.tau = tau ? *tau : defaults.tau;
+  o.mbo.b = b ? *b : defaults.b;
+}
 
 // Which start the MBO ran from. A requested PolyVector start (polyvector_init_3d.h) is
 // kept only when its energy at lambda is clearly below the smooth orthogonal start's

@@ -74,6 +74,14 @@ void add_run(nlohmann::json& j, const Mbo& mbo, const std::vector<ComponentSolve
 
 }  // namespace
 
+nlohmann::json mbo_parameters_json(const MboOptions& mbo) {
+  return {{"tau", mbo.tau}, {"boundary_weight", mbo.b}, {"max_iterations", mbo.max_iterations},
+          {"tolerance", mbo.tolerance}, {"window", mbo.window}, {"explore_iterations", mbo.explore_iterations},
+          {"settle_tolerance", mbo.settle_tolerance}, {"momentum", mbo.momentum}, {"warm_start", mbo.warm_start},
+          {"inner_iterations", mbo.inner_max_iterations}, {"solver", solver_name(mbo.solver)},
+          {"descent", descent_name(mbo.descend.method)}};
+}
+
 nlohmann::json repair_parameters_json(const MboOptions& mbo) {
   return {{"final_descent", mbo.final_descent},
           {"max_iterations", mbo.repair_iterations},

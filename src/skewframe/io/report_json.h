@@ -21,5 +21,8 @@ void add_mesh_size(nlohmann::json& parameters, double mesh_size, const std::stri
 // repair_iterations, repair_energy_slack; an unbounded slack is null), the "repair"
 // entry of report.json's 3D parameters: {final_descent, max_iterations, energy_slack}.
 nlohmann::json repair_parameters_json(const MboOptions& mbo);
+// report.json "parameters": the optimizer's settings in effect (tau, b, the stop rules,
+// phases, warm start, solver and descent), as the CLI and the Python module write them.
+nlohmann::json mbo_parameters_json(const MboOptions& mbo);
 
 }  // namespace skewframe
