@@ -3,6 +3,7 @@
 #include "skewframe/field/connection_laplacian.h"
 
 #include "skewframe/field/descend_detail.h"
+#include "skewframe/field/sparse_cholesky.h"
 
 namespace skewframe {
 
@@ -47,6 +48,7 @@ ConnectionLaplacian2D::ConnectionLaplacian2D(const SmoothnessModel& model, const
   for (int k = 0; k < m; ++k) trip.emplace_back(k, k, diag[k] + shift);
   Eigen::SparseMatrix<Cx> M(m, m);
   M.setFromTriplets(trip.begin(), trip.end());
+  configure_cholmod(ldlt_, kSupernodalSwitch);
   ldlt_.compute(M);
   ok_ = ldlt_.info() == Eigen::Success;
 }

@@ -36,7 +36,8 @@ class ConnectionLaplacian2D {
  private:
   bool ok_ = false;
   std::vector<int> row_, slot_;
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<std::complex<double>>> ldlt_;  // CHOLMOD: faster than Eigen's own
+  // CHOLMOD (faster than Eigen's own), simplicial or supernodal (sparse_cholesky.h).
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<std::complex<double>>> ldlt_;
 };
 
 }  // namespace skewframe

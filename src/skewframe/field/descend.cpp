@@ -2,7 +2,6 @@
 #include "skewframe/field/descend.h"
 
 #include <Eigen/CholmodSupport>
-#include <dlfcn.h>
 
 #include <algorithm>
 #include <chrono>
@@ -13,6 +12,7 @@
 #include "skewframe/core/errors.h"
 #include "skewframe/field/connection_laplacian.h"
 #include "skewframe/field/descend_detail.h"
+#include "skewframe/field/sparse_cholesky.h"
 
 namespace skewframe {
 
@@ -47,30 +47,6 @@ void match_slots(const Eigen::VectorXd& X, int dim, int vars, int i, int j, doub
 }  // namespace descend_detail
 
 namespace {
-
-// CHOLMOD factors simplicially (LDL^T, column by column) or supernodally (LL^T, dense
-// blocks through BLAS), by the factor's flops per nonzero of L against this switch
-// (Common->supernodal_switch; CHOLMOD's default is 40). Measured on the descent's slot
-// Laplacians (below) with Debian's OpenBLAS (libopenblas0-serial), factor time and the
-// whole descent, simplicial against supernodal: the 13k notched block (ratio 203)
-// 0.18 / 0.79 s against 0.21 / 0.95 s; s11o_cube_cyl (324) 1.63 / 3.92 against 1.30 /
-// 3.92; i14o_s7 (429) 1.07 / 3.30 against 0.61 / 3.17; s09o_bridge (457) 1.74 / 2.96
-// against 0.75 / 2.07; s17o_sphere (915, 159k unknowns) 10.0 / 16.4 against 2.6 / 9.7.
-// With the reference BLAS the supernodal factor of s17o takes 5.4 s.
-constexpr double kSupernodalSwitch = 400;
-
-// BLAS (the supernodal factor's dense blocks) on one thread: an OpenBLAS built with
-// threads would otherwise start one per core, whatever --threads says, and its sums
-// would then depend on that count. Found at run time, since the BLAS behind CHOLMOD is
-// whichever the system's libblas.so.3 is.
-void single_threaded_blas() {
-  static const bool done = [] {
-    using SetThreads = void (*)(int);
-    if (auto* f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
-    return true;
-  }();
-  (void)done;
-}
 
 // The initial inverse Hessian of the L-BFGS, a Sobolev metric (the preconditioned
 // L-BFGS of e.g. Nocedal and Wright, Numerical Optimization, Sec. 7.2): the graph
@@ -120,8 +96,7 @@ class LaplacePreconditioner {
     for (int r = 0; r < m; ++r) trip.emplace_back(r, r, diag[r] + shift);
     M_.resize(m, m);
     M_.setFromTriplets(trip.begin(), trip.end());
-    single_threaded_blas();
-    ldlt_.cholmod().supernodal_switch = kSupernodalSwitch;
+    configure_cholmod(ldlt_, kSupernodalSwitchSlotLaplacian);
     ldlt_.compute(M_);
     ok_ = ldlt_.info() == Eigen::Success;
     rhs_.resize(m, dim_);
@@ -155,7 +130,7 @@ class LaplacePreconditioner {
   bool ok_ = false;
   std::vector<int> row_, slot_;
   Eigen::SparseMatrix<double> M_;
-  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>> ldlt_;  // simplicial or supernodal: kSupernodalSwitch
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<double>> ldlt_;  // simplicial or supernodal (sparse_cholesky.h)
   mutable Eigen::MatrixXd rhs_;
   std::unique_ptr<ConnectionLaplacian2D> connection_;  // curved surfaces (connection_laplacian.h)
 };

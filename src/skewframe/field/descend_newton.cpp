@@ -36,6 +36,7 @@
 #include "skewframe/core/errors.h"
 #include "skewframe/field/descend.h"
 #include "skewframe/field/descend_detail.h"
+#include "skewframe/field/sparse_cholesky.h"
 
 namespace skewframe {
 
@@ -65,21 +66,6 @@ void tangent_basis(const double* x, int dim, double* U) {
   U[4] = x[2] * a[0] - x[0] * a[2];
   U[5] = x[0] * a[1] - x[1] * a[0];
 }
-
-// CHOLMOD's simplicial LDL^T with its pivots readable: by Sylvester's law of inertia
-// the factored matrix is positive definite exactly when every pivot D_jj is positive.
-class InertiaLdlt : public Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> {
- public:
-  bool positive_definite() const {
-    const cholmod_factor* L = m_cholmodFactor;
-    if (L == nullptr || L->is_super || L->is_ll) return false;
-    const auto* p = static_cast<const int*>(L->p);
-    const auto* x = static_cast<const double*>(L->x);
-    for (std::size_t j = 0; j < L->n; ++j)
-      if (!(x[p[j]] > 0)) return false;  // simplicial LDL^T: D_jj leads column j
-    return true;
-  }
-};
 
 }  // namespace
 
@@ -362,7 +348,7 @@ DescendResult descend_gauss_newton(const Eigen::VectorXd& X0, const MboProblem& 
   // factorization 140 ms, one solve 5 ms).
   constexpr int kMaxPcg = 8;
   constexpr double kPcgTolerance = 1e-3;
-  InertiaLdlt ldlt;
+  DefiniteCholesky ldlt(kSupernodalSwitch);
   ldlt.analyzePattern(H);
   bool factored = false, refactor = true;
   Eigen::SparseMatrix<double> A = H;  // H + mu D, same pattern

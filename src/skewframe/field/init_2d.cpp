@@ -14,6 +14,7 @@
 
 #include "skewframe/core/errors.h"
 #include "skewframe/field/polyvector_init_2d.h"
+#include "skewframe/field/sparse_cholesky.h"
 
 namespace skewframe {
 
@@ -41,7 +42,9 @@ template <class Scalar, class Rhs>
 Rhs solve_ldlt(int n, const std::vector<Eigen::Triplet<Scalar>>& trip, const Rhs& rhs) {
   Eigen::SparseMatrix<Scalar> A(n, n);
   A.setFromTriplets(trip.begin(), trip.end());
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Scalar>> solver(A);
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<Scalar>> solver;
+  configure_cholmod(solver, kSupernodalSwitch);
+  solver.compute(A);
   if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
   Rhs x = solver.solve(rhs);
   if (!x.allFinite()) throw NumericalError("cross field initialization: the solve produced NaN");
@@ -71,7 +74,9 @@ void free_component_cross_field(int nf, const std::vector<FacetPair>& pairs, con
   for (int k = 0; k < nfree; ++k) trip.emplace_back(k, k, shift);
   Eigen::SparseMatrix<Cx> L(nfree, nfree);
   L.setFromTriplets(trip.begin(), trip.end());
-  Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(L);
+  Eigen::CholmodDecomposition<Eigen::SparseMatrix<Cx>> solver;
+  configure_cholmod(solver, kSupernodalSwitch);
+  solver.compute(L);
   if (solver.info() != Eigen::Success) throw NumericalError("cross field initialization: factorization failed");
   // Components among the free facets, to normalize each on its own.
   std::vector<int> parent(nfree);

@@ -13,6 +13,7 @@
 
 #include "skewframe/core/errors.h"
 #include "skewframe/field/init_2d.h"
+#include "skewframe/field/sparse_cholesky.h"
 
 namespace skewframe {
 
@@ -155,9 +156,12 @@ PolyVectorStart2D polyvector_start_2d(int nf, const std::vector<FacetPair>& pair
     }
     Eigen::SparseMatrix<Cx> H(n, n);
     H.setFromTriplets(trip.begin(), trip.end());
-    // CHOLMOD's simplicial LDL^T (Hermitian): the 36k plate's init 0.55 -> 0.39 s against
-    // Eigen's SimplicialLDLT, the same start to 1e-14.
-    Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<Cx>> solver(H);
+    // CHOLMOD (Hermitian): its simplicial LDL^T took the 36k plate's init 0.55 -> 0.39 s
+    // against Eigen's SimplicialLDLT, the same start to 1e-14; its supernodal LL^T above
+    // kSupernodalSwitch (large meshes: the 256k plate's factor 7.8 -> 3.1 s).
+    Eigen::CholmodDecomposition<Eigen::SparseMatrix<Cx>> solver;
+    configure_cholmod(solver, kSupernodalSwitch);
+    solver.compute(H);
     if (solver.info() != Eigen::Success) throw NumericalError("PolyVector initialization: factorization failed");
     const Eigen::VectorXcd sol = solver.solve(rhs);
     if (!sol.allFinite()) throw NumericalError("PolyVector initialization: the solve produced NaN");
