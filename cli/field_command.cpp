@@ -90,9 +90,11 @@ int run_field_2d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::stea
   TriMesh2D mesh = build_tri_mesh(raw);  // a planar domain or a curved surface
   const double mesh_size = raw.mesh_size;
   const std::string mesh_size_rule = raw.mesh_size_rule;
+  const std::vector<std::string> read_warnings = input_warnings(a.input, raw, 2);
   raw = RawMesh();
   const double t_read = seconds_since(t_start);
   Warnings w(a.quiet);
+  for (const std::string& m : read_warnings) w.add(m);
   auto progress = install_progress(o.mbo, a, 2, mesh.num_facets(), false);
   announce_size(a, 2, mesh.num_facets(), mesh.num_vertices(), progress->estimate_s(), w);
 
@@ -146,9 +148,11 @@ int run_field_3d(FieldArgs& a, RawMesh raw, StagedOutput& out, std::chrono::stea
   TetMesh mesh = build_tet_mesh(raw);
   const double mesh_size = raw.mesh_size;
   const std::string mesh_size_rule = raw.mesh_size_rule;
+  const std::vector<std::string> read_warnings = input_warnings(a.input, raw, 3);
   raw = RawMesh();
   const double t_read = seconds_since(t_start);
   Warnings w(a.quiet);
+  for (const std::string& m : read_warnings) w.add(m);
   if (mesh.reoriented > 0) w.add(std::to_string(mesh.reoriented) + " inverted tetrahedra were reoriented");
   const bool continuation = o.continuation > 0 && o.lambda > 0 && o.mbo.solver != MboSolver::Paper;
   auto progress = install_progress(o.mbo, a, 3, mesh.num_facets(), continuation);
@@ -192,7 +196,7 @@ int run_field_impl(FieldArgs& a) {
   set_save_on_interrupt(a.save_on_interrupt);
   announce_read(a.input, a.quiet);
   RawMesh raw = read_mesh(a.input, ro);
-  const bool three_d = a.dim == 3 || (a.dim == 0 && !a.surface && !raw.tets.empty());
+  const bool three_d = a.dim == 3 || (a.dim == 0 && !a.surface && has_volume(raw));
   return three_d ? run_field_3d(a, std::move(raw), out, t_start) : run_field_2d(a, std::move(raw), out, t_start);
 }
 

@@ -50,13 +50,15 @@ int run_hex(HexArgs h) {
   set_save_on_interrupt(a.save_on_interrupt);
   announce_read(a.input, a.quiet);
   RawMesh raw = read_mesh(a.input, ro);
-  if (raw.tets.empty()) throw InputError(a.input + ": the mesh has no tetrahedra: hex meshes solids (a tet mesh or a model with volumes)");
+  if (!has_volume(raw)) throw InputError(a.input + ": the mesh has no tetrahedra: hex meshes solids (a tet mesh or a model with volumes)");
   TetMesh mesh = build_tet_mesh(raw);
   const double mesh_size = raw.mesh_size;
   const std::string mesh_size_rule = raw.mesh_size_rule;
+  const std::vector<std::string> read_warnings = input_warnings(a.input, raw, 3);
   raw = RawMesh();
   const double t_read = seconds_since(t_start);
   Warnings w(a.quiet);
+  for (const std::string& m : read_warnings) w.add(m);
   for (const std::string& m : remesh_warnings(a.input, mesh_size, mesh_size_rule)) w.add(m);
   if (mesh.reoriented > 0) w.add(std::to_string(mesh.reoriented) + " inverted tetrahedra were reoriented");
 

@@ -68,7 +68,8 @@ int run_quad(QuadArgs q) {
   RawMesh raw = read_mesh(a.input, ro);
   const char* volume = "quad meshes triangle surfaces, and this is a volume: --surface quad-meshes its boundary surface; "
                        "for a volume use `skewframe field` (its 3D frame field)";
-  if (!raw.tets.empty() && !a.surface) throw InputError(a.input + ": the mesh has tetrahedra: " + volume);
+  if (has_volume(raw) && !a.surface)
+    throw InputError(a.input + ": the mesh has " + (raw.tets.empty() ? "volume elements" : "tetrahedra") + ": " + volume);
   raw.tets.clear();
   TriMesh2D mesh = build_tri_mesh(raw);
   if (mesh.is_surface() && !a.surface) {
@@ -82,9 +83,11 @@ int run_quad(QuadArgs q) {
   }
   const double mesh_size = raw.mesh_size;
   const std::string mesh_size_rule = raw.mesh_size_rule;
+  const std::vector<std::string> read_warnings = input_warnings(a.input, raw, 2);
   raw = RawMesh();
   const double t_read = seconds_since(t_start);
   Warnings w(a.quiet);
+  for (const std::string& m : read_warnings) w.add(m);
   for (const std::string& m : remesh_warnings(a.input, mesh_size, mesh_size_rule)) w.add(m);
   auto progress = install_progress(o.mbo, a, 2, mesh.num_facets(), false);
   if (q.field_file.empty()) {

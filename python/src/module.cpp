@@ -247,7 +247,7 @@ RawMesh read_input(const py::object& source, const py::object& elements, const O
 }
 
 bool is_3d(const RawMesh& raw, const Options& a) {
-  return (a.dim && *a.dim == 3) || (!a.dim && !a.surface && !raw.tets.empty());
+  return (a.dim && *a.dim == 3) || (!a.dim && !a.surface && has_volume(raw));
 }
 
 // ---------------------------------------------------------------------------------
@@ -306,7 +306,8 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
   std::string input;
   FieldOptions2D o2 = options_2d(a);  // checks every option before reading
   RawMesh raw = read_input(source, elements, a, input);
-  if (a.reject_tets && !raw.tets.empty()) throw InputError(input + ": the mesh has tetrahedra: quad meshing is 2D only");
+  if (a.reject_tets && has_volume(raw))
+    throw InputError(input + ": the mesh has " + (raw.tets.empty() ? "volume elements" : "tetrahedra") + ": quad meshing is 2D only");
   auto F = std::make_shared<Field>();
   F->start = t_start;
   std::vector<std::string> warnings;
@@ -334,7 +335,8 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
     nlohmann::json params = parameters_json(a, input, 3, o.lambda, o.mbo, o.constraints.feature_angle_deg, o.init.kind == InitKind::Smooth ? "smooth" : "polyvector");
     add_mesh_size(params, raw.mesh_size, raw.mesh_size_rule);
     F->report = report_3d(R, params);
-    warnings = size_warnings(3, R.mesh.num_facets());
+    warnings = input_warnings(input, raw, 3);
+    for (auto& m : size_warnings(3, R.mesh.num_facets())) warnings.push_back(std::move(m));
     for (auto& m : result_warnings_3d(R, input, o.mbo.solver, o.mbo.max_iterations)) warnings.push_back(std::move(m));
     F->result = std::move(R);
   } else {
@@ -350,7 +352,8 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
     nlohmann::json params = parameters_json(a, input, 2, o2.lambda, o2.mbo, o2.constraints.feature_angle_deg, "polyvector");
     add_mesh_size(params, raw.mesh_size, raw.mesh_size_rule);
     F->report = report_2d(R, params);
-    warnings = remesh_warnings(input, raw.mesh_size, raw.mesh_size_rule);
+    warnings = input_warnings(input, raw, 2);
+    for (auto& m : remesh_warnings(input, raw.mesh_size, raw.mesh_size_rule)) warnings.push_back(std::move(m));
     for (auto& m : size_warnings(2, R.mesh.num_facets())) warnings.push_back(std::move(m));
     for (auto& m : result_warnings_2d(R, input, o2.mbo.solver, o2.mbo.max_iterations)) warnings.push_back(std::move(m));
     F->result = std::move(R);

@@ -132,6 +132,28 @@ TEST(CliBadInput3D, IndicesAndCoordinates) {
             "", {}});
 }
 
+// Volume cells other than tets (a prism layer, hexahedra) are refused whole, beside
+// tets or alone, by the field and hex commands: no field on the tets with holes where
+// the other cells were, nor on the boundary faces of a prism mesh.
+TEST(CliBadInput3D, VolumeCellsOtherThanTetsAreRefused) {
+  auto p = cube_points();
+  for (int v = 0; v < 4; ++v) p.push_back({p[v][0], p[v][1], -1.0});  // 8..11: a slab under the cube
+  std::ostringstream hex;
+  hex << "Hexahedra\n1\n9 10 12 11 1 2 4 3 1\n";
+  std::string mixed = medit(p, cube_tets());
+  mixed.insert(mixed.rfind("End"), hex.str());
+  run_case({"tets and a hexahedron", "mixed.mesh", mixed, "", {"1 volume elements are not tetrahedra", "beside 6 tetrahedra"}});
+  const std::string geo = "Point(1) = {0,0,0,0.5}; Point(2) = {1,0,0,0.5}; Point(3) = {1,1,0,0.5}; Point(4) = {0,1,0,0.5};\n"
+                          "Line(1) = {1,2}; Line(2) = {2,3}; Line(3) = {3,4}; Line(4) = {4,1};\n"
+                          "Curve Loop(1) = {1,2,3,4}; Plane Surface(1) = {1};\n"
+                          "Extrude {0,0,0.5} { Surface{1}; Layers{2}; Recombine; }\n";
+  run_case({"a prism mesh", "prisms.geo", geo, "", {"volume elements are not tetrahedra", "only tetrahedral meshes"}});
+  TempDir dir;
+  const std::string input = write_temp_file(dir, "prisms.geo", geo);
+  const std::string out = dir.file("out_hex");
+  expect_clean_failure(kCli, {"hex " + input + " -q -o " + out, 3, {input, "not tetrahedra"}, {input}, out}, dir, "hex");
+}
+
 TEST(CliBadInput3D, Constraints) {
   TempDir dir;
   const std::string mesh = write_temp_file(dir, "cube.mesh", medit(cube_points(), cube_tets()));

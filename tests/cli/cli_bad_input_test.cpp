@@ -180,13 +180,15 @@ TEST(CliBadInput, NoUsableElements) {
 }
 
 TEST(CliBadInput, MixedElementsWithNothingToWorkOn) {
-  run_case({"quads and lines only", "quads.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\nl 1 2\n", "", 3,
-            {"no triangles to work on", "1 lines", "1 other elements"}});
+  run_case({"lines only", "lines.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nl 1 2\n", "", 3,
+            {"no triangles to work on", "1 lines"}});
+  run_case({"a two-corner face only", "edge.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n2 0 1\n", "", 3,
+            {"no triangles to work on", "1 other elements"}});
   run_case({"--dim 3 on triangles", "tris.off", kSquareOff, "--dim 3", 3, {"no tetrahedra to work on", "2 triangles"}});
   run_case({"MEDIT hexahedra", "hex.mesh",
             "MeshVersionFormatted 2\nDimension 3\nVertices\n8\n0 0 0 0\n1 0 0 0\n1 1 0 0\n0 1 0 0\n0 0 1 0\n1 0 1 0\n1 1 1 0\n0 1 1 0\n"
             "Hexahedra\n1\n1 2 3 4 5 6 7 8 0\nEnd\n",
-            "", 3, {"no triangles to work on", "1 other elements"}});
+            "", 3, {"1 volume elements are not tetrahedra", "only tetrahedral meshes"}});
 }
 
 TEST(CliBadInput, DuplicateVertices) {

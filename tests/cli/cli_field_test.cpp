@@ -111,6 +111,33 @@ TEST(CliField, VtuAsciiWritesTextVtkFiles) {
   }
 }
 
+// A quad mesh (an OBJ of 12 x 6 quads over a 2 x 1 rectangle, as modelling tools write
+// them) is solved on its triangles, two per quad, and report.json says so. The
+// rectangle's field is the constant cross: no singularity, energy 0.
+TEST(CliField, QuadMeshesAreSolvedOnTheirTriangles) {
+  TempDir dir;
+  std::ostringstream obj;
+  const int nx = 12, ny = 6;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) obj << "v " << 2.0 * i / nx << " " << 1.0 * j / ny << " 0\n";
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const int a = j * (nx + 1) + i + 1;
+      obj << "f " << a << " " << a + 1 << " " << a + nx + 2 << " " << a + nx + 1 << "\n";
+    }
+  const std::string mesh = skewframe::test::write_temp_file(dir, "quads.obj", obj.str());
+  const std::string out = dir.file("out");
+  const CliRun r = run_cli("field " + mesh + " --threads 1 -q -o " + out, dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_all(out + "/report.json"));
+  EXPECT_EQ(j["facets"].get<int>(), 2 * nx * ny);
+  bool told = false;
+  for (const auto& w : j["warnings"]) told = told || w.get<std::string>().find("72 faces with more than 3 corners") != std::string::npos;
+  EXPECT_TRUE(told) << j["warnings"].dump();
+  EXPECT_EQ(j["singularities"].size(), 0u);
+  EXPECT_LT(j["energy"]["final"].get<double>(), 1e-20);
+}
+
 TEST(CliField, ExitCodesAndNoPartialOutput) {
   TempDir dir;
   const std::string geo = skewframe::test::write_temp_file(dir, "part.geo", kSquareGeo);

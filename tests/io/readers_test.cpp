@@ -87,7 +87,7 @@ TEST_F(ReadersTest, ObjVerticesFacesLinesAndIndexForms) {
                                 "f 1/1 3/1 4/1\n"
                                 "f 1//1 2//1 4//1\n"
                                 "f -4/1/1 -3/1/1 -1/1/1\n"  // relative: 1 2 4
-                                "f 1 2 3 4\n"               // quad: ignored
+                                "f 1 2 3 4\n"               // quad: two triangles, diagonal 1-3 (the shorter)
                                 "l 1 2 3\n"
                                 "p 4\n");
   const RawMesh m = read_mesh(path);
@@ -96,12 +96,15 @@ TEST_F(ReadersTest, ObjVerticesFacesLinesAndIndexForms) {
   expect_point(m, 1, 1, 0, 0);
   expect_point(m, 2, 1, 1, 0);
   expect_point(m, 3, 0, 1, 0.5);
-  ASSERT_EQ(m.triangles.size(), 4u);
+  ASSERT_EQ(m.triangles.size(), 6u);
   EXPECT_EQ(m.triangles[0], (Tri{0, 1, 2}));
   EXPECT_EQ(m.triangles[1], (Tri{0, 2, 3}));
   EXPECT_EQ(m.triangles[2], (Tri{0, 1, 3}));
   EXPECT_EQ(m.triangles[3], (Tri{0, 1, 3}));
-  EXPECT_EQ(m.ignored_elements, 1u);
+  EXPECT_EQ(m.triangles[4], (Tri{0, 1, 2}));
+  EXPECT_EQ(m.triangles[5], (Tri{0, 2, 3}));
+  EXPECT_EQ(m.split_polygons, 1u);
+  EXPECT_EQ(m.ignored_elements, 0u);
   ASSERT_EQ(m.lines.size(), 2u);
   EXPECT_EQ(m.lines[1], (Seg{1, 2}));
   EXPECT_EQ(m.corners, std::vector<int>{3});
@@ -126,7 +129,7 @@ TEST_F(ReadersTest, ObjErrorsNameFileLineAndProblem) {
 
 // ---------------------------------------------------------------- OFF
 
-TEST_F(ReadersTest, OffTrianglesKeptOtherPolygonsIgnored) {
+TEST_F(ReadersTest, OffTrianglesKeptQuadsSplit) {
   const RawMesh m = read_mesh(file("a.off",
                                    "OFF\n"
                                    "# a square split in two, plus a quad on top\n"
@@ -141,9 +144,12 @@ TEST_F(ReadersTest, OffTrianglesKeptOtherPolygonsIgnored) {
                                    "4 0 1 2 3\n"));
   ASSERT_EQ(m.points.size(), 5u);
   expect_point(m, 4, 0.5, 0.5, 2.5);
-  ASSERT_EQ(m.triangles.size(), 2u);
+  ASSERT_EQ(m.triangles.size(), 4u);  // the quad split along 0-2
   EXPECT_EQ(m.triangles[1], (Tri{0, 2, 3}));
-  EXPECT_EQ(m.ignored_elements, 1u);
+  EXPECT_EQ(m.triangles[2], (Tri{0, 1, 2}));
+  EXPECT_EQ(m.triangles[3], (Tri{0, 2, 3}));
+  EXPECT_EQ(m.split_polygons, 1u);
+  EXPECT_EQ(m.ignored_elements, 0u);
 }
 
 TEST_F(ReadersTest, OffVariantsWithPerVertexData) {
@@ -193,14 +199,16 @@ TEST_F(ReadersTest, Medit2DWithReferences) {
                                    "End\n"));
   ASSERT_EQ(m.points.size(), 4u);
   expect_point(m, 2, 1, 1, 0);
-  ASSERT_EQ(m.triangles.size(), 2u);
+  ASSERT_EQ(m.triangles.size(), 4u);  // the quadrilateral split in two, its reference kept
   EXPECT_EQ(m.triangles[1], (Tri{0, 2, 3}));
-  EXPECT_EQ(m.triangle_tags, (std::vector<int>{7, 8}));
+  EXPECT_EQ(m.triangles[3], (Tri{0, 2, 3}));
+  EXPECT_EQ(m.triangle_tags, (std::vector<int>{7, 8, 0, 0}));
+  EXPECT_EQ(m.split_polygons, 1u);
   ASSERT_EQ(m.lines.size(), 2u);
   EXPECT_EQ(m.lines[1], (Seg{1, 2}));
   EXPECT_EQ(m.line_tags, (std::vector<int>{10, 11}));
   EXPECT_EQ(m.corners, (std::vector<int>{0, 2}));
-  EXPECT_EQ(m.ignored_elements, 1u);
+  EXPECT_EQ(m.ignored_elements, 0u);
 }
 
 TEST_F(ReadersTest, Medit3DTetsAndIgnoredHexes) {
@@ -215,7 +223,8 @@ TEST_F(ReadersTest, Medit3DTetsAndIgnoredHexes) {
   expect_point(m, 4, 1, 1, 1);
   ASSERT_EQ(m.tets.size(), 2u);
   EXPECT_EQ(m.tets[1], (Tet{1, 2, 3, 4}));
-  EXPECT_EQ(m.ignored_elements, 2u);
+  EXPECT_EQ(m.ignored_volumes, 2u);
+  EXPECT_EQ(m.ignored_elements, 0u);
   EXPECT_TRUE(m.triangles.empty());
 }
 
@@ -248,7 +257,7 @@ constexpr const char* kVtkMixed =
     "2 0 1\n"         // line
     "3 0 1 2\n"       // triangle
     "3 0 2 3\n"       // triangle
-    "4 0 1 2 3\n"     // quad: ignored
+    "4 0 1 2 3\n"     // quad: two triangles
     "4 0 1 2 4\n"     // tetra
     "3 0 1 2\n"       // polyline: two segments
     "CELL_TYPES 7\n"
@@ -261,13 +270,15 @@ TEST_F(ReadersTest, VtkAsciiMixedCells) {
   ASSERT_EQ(m.points.size(), 5u);
   expect_point(m, 4, 0.5, 0.5, 1);
   EXPECT_EQ(m.corners, std::vector<int>{4});
-  ASSERT_EQ(m.triangles.size(), 2u);
+  ASSERT_EQ(m.triangles.size(), 4u);
   EXPECT_EQ(m.triangles[1], (Tri{0, 2, 3}));
+  EXPECT_EQ(m.triangles[3], (Tri{0, 2, 3}));
   ASSERT_EQ(m.tets.size(), 1u);
   EXPECT_EQ(m.tets[0], (Tet{0, 1, 2, 4}));
   ASSERT_EQ(m.lines.size(), 3u);
   EXPECT_EQ(m.lines[2], (Seg{1, 2}));
-  EXPECT_EQ(m.ignored_elements, 1u);
+  EXPECT_EQ(m.split_polygons, 1u);
+  EXPECT_EQ(m.ignored_elements, 0u);
 }
 
 TEST_F(ReadersTest, VtkPolydataWithFieldAndMetadata) {
@@ -287,8 +298,9 @@ TEST_F(ReadersTest, VtkPolydataWithFieldAndMetadata) {
   expect_point(m, 2, 2, 2, 0);
   EXPECT_EQ(m.corners, std::vector<int>{3});
   EXPECT_EQ(m.lines.size(), 2u);
-  ASSERT_EQ(m.triangles.size(), 1u);
-  EXPECT_EQ(m.ignored_elements, 1u);
+  ASSERT_EQ(m.triangles.size(), 3u);  // the 4-gon split in two
+  EXPECT_EQ(m.split_polygons, 1u);
+  EXPECT_EQ(m.ignored_elements, 0u);
 }
 
 TEST_F(ReadersTest, Vtk51OffsetsConnectivity) {
@@ -343,11 +355,12 @@ TEST_F(ReadersTest, VtkBinaryBigEndianFloatAndDouble) {
     ASSERT_EQ(m.points.size(), 4u);
     expect_point(m, 1, kOddX, 0, 0);
     expect_point(m, 3, 0, 1, 0.25);
-    ASSERT_EQ(m.triangles.size(), 1u);
+    ASSERT_EQ(m.triangles.size(), 3u);  // the quad (type 9) split in two
     EXPECT_EQ(m.triangles[0], (Tri{0, 1, 2}));
     ASSERT_EQ(m.lines.size(), 1u);
     EXPECT_EQ(m.lines[0], (Seg{0, 3}));
-    EXPECT_EQ(m.ignored_elements, 1u);
+    EXPECT_EQ(m.split_polygons, 1u);
+    EXPECT_EQ(m.ignored_elements, 0u);
   }
 }
 
@@ -407,7 +420,7 @@ constexpr const char* kMsh22 =
     "2 1 2 0 7 10 20\n"       // line on curve 7
     "3 2 2 0 3 10 20 30\n"    // triangles on surfaces 3 and 4
     "4 2 2 0 4 10 30 40\n"
-    "5 3 2 0 5 10 20 50 30\n" // quad: ignored
+    "5 3 2 0 5 10 20 50 30\n" // quad on surface 5: two triangles
     "6 4 2 0 6 10 20 30 50\n" // tet
     "$EndElements\n";
 
@@ -415,15 +428,16 @@ TEST_F(ReadersTest, Msh22AsciiSparseNodeTags) {
   const RawMesh m = read_mesh(file("a.msh", kMsh22));
   ASSERT_EQ(m.points.size(), 5u);
   // Node tags map to the order of the points: check through the elements.
-  ASSERT_EQ(m.triangles.size(), 2u);
+  ASSERT_EQ(m.triangles.size(), 4u);
   std::vector<int> tags = m.triangle_tags;
   std::sort(tags.begin(), tags.end());
-  EXPECT_EQ(tags, (std::vector<int>{3, 4}));
-  for (std::size_t t = 0; t < 2; ++t) {
+  EXPECT_EQ(tags, (std::vector<int>{3, 4, 5, 5}));
+  EXPECT_EQ(m.split_polygons, 1u);
+  for (std::size_t t = 0; t < 4; ++t) {
     const Tri& tri = m.triangles[t];
     const Vec3 c = m.points[tri[2]];
     if (m.triangle_tags[t] == 3) EXPECT_EQ(c, Vec3(1, 1, 0));
-    else EXPECT_EQ(c, Vec3(0, 1, 0));
+    else if (m.triangle_tags[t] == 4) EXPECT_EQ(c, Vec3(0, 1, 0));
   }
   ASSERT_EQ(m.lines.size(), 1u);
   EXPECT_EQ(m.line_tags, std::vector<int>{7});
@@ -432,7 +446,7 @@ TEST_F(ReadersTest, Msh22AsciiSparseNodeTags) {
   EXPECT_EQ(m.points[m.corners[0]], Vec3(0, 0, 0));
   ASSERT_EQ(m.tets.size(), 1u);
   EXPECT_EQ(m.points[m.tets[0][3]], Vec3(2, 0.5, 0.75));
-  EXPECT_EQ(m.ignored_elements, 1u);
+  EXPECT_EQ(m.ignored_elements, 0u);
 }
 
 TEST_F(ReadersTest, Msh41Ascii) {
@@ -855,12 +869,89 @@ TEST_F(ReadersTest, SecondOrderElementsKeepTheirCorners) {
 }
 
 TEST_F(ReadersTest, MshWithoutUsableElementsStillReturnsAMesh) {
-  const RawMesh m = read_mesh(file("quads.msh",
-                                   "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n4\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n"
-                                   "$EndNodes\n$Elements\n1\n1 3 2 0 1 1 2 3 4\n$EndElements\n"));
-  EXPECT_EQ(m.points.size(), 4u);
+  // One hexahedron (type 5): counted, not kept (the tet pipelines refuse the mesh).
+  const RawMesh m = read_mesh(file("hex.msh",
+                                   "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$Nodes\n8\n1 0 0 0\n2 1 0 0\n3 1 1 0\n4 0 1 0\n"
+                                   "5 0 0 1\n6 1 0 1\n7 1 1 1\n8 0 1 1\n"
+                                   "$EndNodes\n$Elements\n1\n1 5 2 0 1 1 2 3 4 5 6 7 8\n$EndElements\n"));
+  EXPECT_EQ(m.points.size(), 8u);
   EXPECT_TRUE(m.triangles.empty());
-  EXPECT_EQ(m.ignored_elements, 1u);
+  EXPECT_TRUE(m.tets.empty());
+  EXPECT_EQ(m.ignored_volumes, 1u);
+  EXPECT_EQ(m.ignored_elements, 0u);
+}
+
+// Quads and polygons become triangles that cover the face exactly once: the same area,
+// every triangle turning the face's way (a non-convex quad has one valid diagonal, a
+// convex one takes its shorter), whatever the format. Quad-dominant meshes from gmsh's
+// recombination cover the domain.
+namespace {
+double signed_area_z(const RawMesh& m, const Tri& t) {
+  const Vec3 a = m.points[t[0]], b = m.points[t[1]], c = m.points[t[2]];
+  return 0.5 * (b - a).cross(c - a).z();
+}
+}  // namespace
+
+TEST_F(ReadersTest, FacesOfMoreCornersAreSplitIntoTrianglesOfTheSameArea) {
+  // A dart (reflex corner 4, area 1.5), a convex quad whose diagonal 2-4 is the shorter
+  // (area 3.1), a regular pentagon (area 5/2 sin 72 deg).
+  const RawMesh obj = read_mesh(file("faces.obj",
+                                     "v 0 0 0\nv 2 1 0\nv 0 2 0\nv 0.5 1 0\n"
+                                     "v 10 0 0\nv 13 0 0\nv 13.2 1 0\nv 10 1 0\n"
+                                     "f 1 2 3 4\nf 5 6 7 8\n"));
+  ASSERT_EQ(obj.triangles.size(), 4u);
+  EXPECT_EQ(obj.split_polygons, 2u);
+  for (const Tri& t : obj.triangles) EXPECT_GT(signed_area_z(obj, t), 0);
+  EXPECT_NEAR(signed_area_z(obj, obj.triangles[0]) + signed_area_z(obj, obj.triangles[1]), 1.5, 1e-14);
+  EXPECT_NEAR(signed_area_z(obj, obj.triangles[2]) + signed_area_z(obj, obj.triangles[3]), 3.1, 1e-14);
+  EXPECT_EQ(obj.triangles[0], (Tri{1, 2, 3}));  // the dart along 2-4 (1-based)
+  EXPECT_EQ(obj.triangles[2], (Tri{5, 6, 7}));  // the convex quad along 6-8
+
+  std::ostringstream off;
+  off << "OFF\n5 1 0\n";
+  for (int k = 0; k < 5; ++k) off << std::cos(2 * M_PI * k / 5) << " " << std::sin(2 * M_PI * k / 5) << " 0\n";
+  off << "5 0 1 2 3 4\n";
+  const RawMesh pent = read_mesh(file("pent.off", off.str()));
+  ASSERT_EQ(pent.triangles.size(), 3u);
+  double area = 0;
+  for (const Tri& t : pent.triangles) {
+    EXPECT_GT(signed_area_z(pent, t), 0);
+    area += signed_area_z(pent, t);
+  }
+  EXPECT_NEAR(area, 2.5 * std::sin(2 * M_PI / 5), 1e-6);
+
+  // VTK: a pixel (corners in x-then-y order, not around), a quadratic triangle by its
+  // corners, a hexahedron counted apart.
+  const RawMesh vtk = read_mesh(file("cells.vtk",
+                                     "# vtk DataFile Version 3.0\nc\nASCII\nDATASET UNSTRUCTURED_GRID\n"
+                                     "POINTS 8 double\n0 0 0 1 0 0 0 1 0 1 1 0 0 0 1 1 0 1 0 1 1 1 1 1\n"
+                                     "CELLS 3 21\n4 0 1 2 3\n6 0 1 2 4 5 6\n8 0 1 3 2 4 5 7 6\n"
+                                     "CELL_TYPES 3\n8\n22\n12\n"));
+  ASSERT_EQ(vtk.triangles.size(), 3u);
+  EXPECT_NEAR(signed_area_z(vtk, vtk.triangles[0]) + signed_area_z(vtk, vtk.triangles[1]), 1.0, 1e-14);
+  EXPECT_GT(signed_area_z(vtk, vtk.triangles[0]), 0);
+  EXPECT_GT(signed_area_z(vtk, vtk.triangles[1]), 0);
+  EXPECT_EQ(vtk.triangles[2], (Tri{0, 1, 2}));
+  EXPECT_EQ(vtk.ignored_volumes, 1u);
+  EXPECT_EQ(vtk.split_polygons, 1u);
+
+  // gmsh's recombined quads of a unit square with a hole: the triangles all turn one way
+  // (the sum of their signed areas is the sum of their areas: nothing folds over), and
+  // cover the domain (its area, less the circle's chords).
+  const RawMesh g = read_mesh(file("quads.geo",
+                                   "SetFactory(\"OpenCASCADE\");\nRectangle(1) = {0, 0, 0, 1, 1};\nDisk(2) = {0.5, 0.5, 0, 0.2};\n"
+                                   "BooleanDifference(3) = {Surface{1}; Delete;}{Surface{2}; Delete;};\n"
+                                   "Mesh.MeshSizeMax = 0.1;\nMesh.RecombineAll = 1;\n"));
+  EXPECT_GT(g.split_polygons, 20u);
+  double sum = 0, sum_abs = 0;
+  for (const Tri& f : g.triangles) {
+    EXPECT_GT(std::abs(signed_area_z(g, f)), 1e-4);
+    sum += signed_area_z(g, f);
+    sum_abs += std::abs(signed_area_z(g, f));
+  }
+  EXPECT_NEAR(std::abs(sum), sum_abs, 1e-12);
+  EXPECT_NEAR(sum_abs, 1 - M_PI * 0.04, 1e-2);
+  ASSERT_EQ(g.triangle_tags.size(), g.triangles.size());
 }
 
 TEST_F(ReadersTest, ReadingInsideACallersSessionKeepsItsModel) {
@@ -873,7 +964,7 @@ TEST_F(ReadersTest, ReadingInsideACallersSessionKeepsItsModel) {
   double size_max = 0;
   gmsh::option::getNumber("Mesh.MeshSizeMax", size_max);
 
-  EXPECT_EQ(read_mesh(file("a.msh", kMsh22)).triangles.size(), 2u);
+  EXPECT_EQ(read_mesh(file("a.msh", kMsh22)).triangles.size(), 4u);
   ReadOptions opt;
   opt.size = 0.3;
   EXPECT_GT(read_mesh(file("sq.geo", kSquareGeo), opt).triangles.size(), 4u);

@@ -54,6 +54,17 @@ std::vector<std::string> size_warnings(int dim, long facets) {
   return w;
 }
 
+std::vector<std::string> input_warnings(const std::string& input, const RawMesh& raw, int dim) {
+  std::vector<std::string> w;
+  if (dim == 2 && raw.split_polygons > 0)
+    w.push_back(fmt("%s: %zu faces with more than 3 corners (quads, polygons) were split into triangles: the field "
+                    "and its per-facet outputs are on the triangles", input.c_str(), raw.split_polygons));
+  if (raw.ignored_elements > 0)
+    w.push_back(fmt("%s: %zu elements were not read (faces of fewer than 3 corners, triangles whose corners "
+                    "coincide, or element kinds skewframe does not use)", input.c_str(), raw.ignored_elements));
+  return w;
+}
+
 std::vector<std::string> remesh_warnings(const std::string& input, double mesh_size, const std::string& rule) {
   if (rule.rfind(kOwnSizesTooCoarse, 0) != 0) return {};
   return {fmt("%s: %s (size %.4g); --size sets it", input.c_str(), rule.c_str(), mesh_size)};

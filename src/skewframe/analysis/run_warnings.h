@@ -10,8 +10,14 @@
 #include "skewframe/field/mbo.h"
 #include "skewframe/field/pipeline_2d.h"
 #include "skewframe/field/pipeline_3d.h"
+#include "skewframe/mesh/raw_mesh.h"
 
 namespace skewframe {
+
+// What reading the mesh changed or left out (RawMesh): faces of more than 3 corners
+// split into triangles (dim 2: the field lives on the triangles), elements of kinds not
+// read. `input` names the file.
+std::vector<std::string> input_warnings(const std::string& input, const RawMesh& raw, int dim);
 
 // Under 1,000 or over 200,000 facets (dim 2: triangles, 3: tetrahedra).
 std::vector<std::string> size_warnings(int dim, long facets);

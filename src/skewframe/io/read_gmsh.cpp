@@ -54,10 +54,15 @@ void run_gmsh(const GmshSession& session, const std::string& file, const char* v
   session.throw_on_error(file, verb);
 }
 
+// What is kept of an element type: points, lines, triangles and tets (any order, by
+// their corner nodes), quads (split into two triangles, add_face in raw_mesh.h); volume
+// types other than tets (hexahedra, prisms, pyramids) are counted in ignored_volumes
+// (volume), anything else as ignored (dim -1).
 struct ElementKind {
   int dim = -1;
   int corners = 0;  // primary nodes we keep
   int nodes = 0;    // nodes per element in gmsh's arrays
+  bool volume = false;
 };
 
 ElementKind element_kind(int type) {
@@ -66,8 +71,8 @@ ElementKind element_kind(int type) {
   std::vector<double> local;
   gmsh::model::mesh::getElementProperties(type, name, dim, order, nodes, local, primary);
   const bool kept = nodes >= primary && ((dim == 0 && primary == 1) || (dim == 1 && primary == 2) ||
-                                        (dim == 2 && primary == 3) || (dim == 3 && primary == 4));
-  return {kept ? dim : -1, primary, nodes};
+                                        (dim == 2 && (primary == 3 || primary == 4)) || (dim == 3 && primary == 4));
+  return {kept ? dim : -1, primary, nodes, dim == 3 && !kept};
 }
 
 // Copies the mesh of gmsh's current model.
@@ -96,7 +101,7 @@ RawMesh extract_mesh(const std::string& file) {
       const ElementKind kind = element_kind(types[t]);
       const std::size_t count = elems[t].size();
       if (kind.dim < 0 || nodes[t].size() != count * kind.nodes) {
-        mesh.ignored_elements += count;
+        (kind.volume ? mesh.ignored_volumes : mesh.ignored_elements) += count;
         continue;
       }
       for (std::size_t e = 0; e < count; ++e) {
@@ -114,8 +119,7 @@ RawMesh extract_mesh(const std::string& file) {
           mesh.lines.push_back({v[0], v[1]});
           mesh.line_tags.push_back(tag);
         } else if (kind.dim == 2) {
-          mesh.triangles.push_back({v[0], v[1], v[2]});
-          mesh.triangle_tags.push_back(tag);
+          add_face(mesh, v, static_cast<std::size_t>(kind.corners), true, tag);  // a quad: two triangles
         } else {
           mesh.tets.push_back({v[0], v[1], v[2], v[3]});
         }

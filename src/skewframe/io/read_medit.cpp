@@ -1,7 +1,8 @@
 // MEDIT / INRIA ASCII .mesh reader: MeshVersionFormatted, Dimension 2|3, Vertices
 // (coordinates + ref), Edges (-> lines, ref -> line_tags), Triangles (ref ->
-// triangle_tags), Tetrahedra, Corners (-> corners); Quadrilaterals, Hexahedra, Prisms
-// and Pyramids are counted as ignored; any other section (RequiredVertices, Ridges,
+// triangle_tags), Quadrilaterals (each split into two triangles, add_face in
+// raw_mesh.h), Tetrahedra, Corners (-> corners); Hexahedra, Prisms and Pyramids are
+// counted in ignored_volumes; any other section (RequiredVertices, Ridges,
 // Normals, ...) is skipped up to the next keyword; End stops. Indices are 1-based.
 // Keywords are matched case-insensitively; '#' starts a comment.
 // Hand-written on purpose: it reports the line of an error and is fuzzed, so it must
@@ -32,9 +33,9 @@ bool is_numeric(std::string_view tok) {
   return (c >= '0' && c <= '9') || c == '-' || c == '+' || c == '.';
 }
 
-// Elements we do not keep, with their vertex count per element.
+// Volume sections other than tetrahedra (not kept: ignored_volumes), with their vertex
+// count per element.
 int ignored_kind_size(std::string_view key) {
-  if (iequals(key, "Quadrilaterals")) return 4;
   if (iequals(key, "Hexahedra")) return 8;
   if (iequals(key, "Prisms")) return 6;
   if (iequals(key, "Pyramids")) return 5;
@@ -88,6 +89,12 @@ class MeditReader {
         mesh_.triangles.push_back({vertex(), vertex(), vertex()});
         mesh_.triangle_tags.push_back(ref());
       }
+    } else if (iequals(key, "Quadrilaterals")) {
+      const long long n = count("quadrilaterals", 10);
+      for (long long i = 0; i < n; ++i) {
+        const int q[4] = {vertex(), vertex(), vertex(), vertex()};
+        add_face(mesh_, q, 4, true, ref());  // split into two triangles
+      }
     } else if (iequals(key, "Tetrahedra")) {
       const long long n = count("tetrahedra", 10);
       for (long long i = 0; i < n; ++i) {
@@ -100,7 +107,7 @@ class MeditReader {
     } else if (const int nodes = ignored_kind_size(key); nodes > 0) {
       const long long n = count("elements", 2 * (nodes + 1));
       for (long long i = 0; i < n * (nodes + 1); ++i) cur_.next_int("element entry");
-      mesh_.ignored_elements += static_cast<std::size_t>(n);
+      mesh_.ignored_volumes += static_cast<std::size_t>(n);
     } else if (!is_numeric(key)) {
       skip_numbers();  // a section we do not use
     } else {

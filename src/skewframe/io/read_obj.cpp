@@ -1,5 +1,5 @@
 // Wavefront OBJ reader: `v` (2 or 3 coordinates, a 4th `w` ignored), `f` polygons
-// (triangles kept, larger polygons counted as ignored), `l` polylines -> line segments,
+// (triangles kept, larger polygons split into triangles: add_face, raw_mesh.h), `l` polylines -> line segments,
 // `p` points -> corners; `i`, `i/t`, `i//n`, `i/t/n` and negative (relative) indices.
 // Everything else (vt, vn, g, o, s, usemtl, ...) is skipped.
 // Hand-written on purpose: it reports the line of an error and is fuzzed, so it must
@@ -57,8 +57,7 @@ RawMesh parse_obj(std::string_view data, const std::string& name) {
     } else if (key == "f") {
       const std::vector<int> ids = read_indices(cur, mesh.points.size());
       if (ids.size() < 3) cur.fail_at(line, "face with fewer than 3 vertices");
-      if (ids.size() == 3) mesh.triangles.push_back({ids[0], ids[1], ids[2]});
-      else ++mesh.ignored_elements;
+      add_face(mesh, ids.data(), ids.size());  // quads and polygons split into triangles
     } else if (key == "l") {
       const std::vector<int> ids = read_indices(cur, mesh.points.size());
       if (ids.size() < 2) cur.fail_at(line, "line with fewer than 2 vertices");

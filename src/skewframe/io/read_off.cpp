@@ -1,11 +1,13 @@
 // Object File Format (OFF) reader: headers OFF / COFF / NOFF / CNOFF / STOFF (a missing
 // header is tolerated), '#' comments, "nv nf ne" counts, one vertex per line (x y z,
 // anything after it on the line such as colours or normals is ignored), faces
-// "n i1 .. in [colour]" with 0-based indices: triangles kept, other polygons counted as
+// "n i1 .. in [colour]" with 0-based indices: triangles kept, quads and larger polygons
+// split into triangles (add_face, raw_mesh.h), faces of fewer than 3 corners counted as
 // ignored. The edge count is read and ignored.
 // Hand-written on purpose: it reports the line of an error and is fuzzed, so it must
 // never crash, hang or allocate more than the file size justifies.
 #include <string>
+#include <vector>
 
 #include "skewframe/core/errors.h"
 #include "skewframe/io/read_mesh.h"
@@ -61,21 +63,21 @@ RawMesh parse_off(std::string_view data, const std::string& name) {
   }
 
   cur.check_count(nf, 4, "faces");  // "1 a\n": at least 4 bytes each
+  std::vector<int> face;
   for (long long f = 0; f < nf; ++f) {
     const long long n = cur.next_int("face size");
     const int line = cur.line();
     if (n < 1) cur.fail("bad face size " + std::to_string(n));
     cur.check_count(n, 2, "face vertices");
-    Tri tri{};
+    face.clear();
     for (long long k = 0; k < n; ++k) {
       const long long id = cur.next_int("vertex index");
       if (id < 0 || id >= nv)
         cur.fail("vertex index " + std::to_string(id) + " out of range (0.." + std::to_string(nv - 1) + ")");
-      if (k < 3) tri[k] = static_cast<int>(id);
+      face.push_back(static_cast<int>(id));
     }
     if (cur.line() != line) cur.fail_at(line, "face spans several lines (too few indices?)");
-    if (n == 3) mesh.triangles.push_back(tri);
-    else ++mesh.ignored_elements;
+    add_face(mesh, face.data(), face.size());  // quads and polygons split into triangles
     cur.skip_line();
   }
   return mesh;

@@ -2,7 +2,9 @@
 // CELLS, CELL_TYPES) and POLYDATA (POINTS, VERTICES, LINES, POLYGONS, TRIANGLE_STRIPS).
 // Cells are stored in the classic "n i1 .. in" layout or in the VTK 5.1 OFFSETS /
 // CONNECTIVITY layout. Cell types: 1 vertex and 2 poly-vertex -> corners, 3 line and
-// 4 poly-line -> lines, 5 triangle, 10 tetra; other kinds are counted as ignored.
+// 4 poly-line -> lines, 5 triangle, 10 tetra (and their quadratic kinds by their
+// corners); quads, pixels and polygons split into triangles (add_face, raw_mesh.h);
+// other volume cells counted in ignored_volumes, other kinds as ignored (add_cell).
 // FIELD and METADATA blocks are skipped; POINT_DATA / CELL_DATA end the reading.
 // Hand-written on purpose: it reports the line of an error and is fuzzed, so it must
 // never crash, hang or allocate more than the file size justifies.
@@ -241,17 +243,37 @@ class VtkReader {
     typed_ = true;
   }
 
+  // VTK cell types: 1/2 vertex / poly-vertex, 3/4 line / poly-line, 5 triangle, 7 polygon,
+  // 8 pixel, 9 quad, 10 tetrahedron; the quadratic 22 triangle, 23 quad, 24 tetrahedron
+  // and 28 biquadratic quad by their corner points (listed first); the volume cells 11
+  // voxel, 12 hexahedron, 13 wedge, 14 pyramid, 15 / 16 pentagonal / hexagonal prism, 25
+  // / 29 quadratic / triquadratic hexahedron, 26 quadratic wedge, 27 quadratic pyramid,
+  // 32 / 33 biquadratic wedges, 42 polyhedron are counted in ignored_volumes.
+  static bool is_volume_cell(long long type) {
+    switch (type) {
+      case 11: case 12: case 13: case 14: case 15: case 16: case 25: case 26: case 27: case 29: case 32: case 33: case 42:
+        return true;
+      default:
+        return false;
+    }
+  }
+
   void add_cell(long long type, std::size_t c, int line) {
     const std::size_t m = cells_.count(c);
     const int* v = cells_.nodes(c);
-    const int expected = type == 1 ? 1 : type == 3 ? 2 : type == 5 ? 3 : type == 10 ? 4 : 0;
+    const int expected = type == 1 ? 1 : type == 3 ? 2 : type == 5 ? 3 : type == 10 ? 4 : type == 8 || type == 9 ? 4
+                         : type == 22 ? 6 : type == 23 ? 8 : type == 24 ? 10 : type == 28 ? 9 : 0;
     if (expected > 0 && m != static_cast<std::size_t>(expected))
       cur_.fail_at(line, "cell " + std::to_string(c) + " of type " + std::to_string(type) + " has " +
                              std::to_string(m) + " points, expected " + std::to_string(expected));
     if (type == 1 || type == 2) mesh_.corners.insert(mesh_.corners.end(), v, v + m);
     else if (type == 3 || type == 4) add_polyline(v, m);
-    else if (type == 5) mesh_.triangles.push_back({v[0], v[1], v[2]});
-    else if (type == 10) mesh_.tets.push_back({v[0], v[1], v[2], v[3]});
+    else if (type == 5 || type == 22) mesh_.triangles.push_back({v[0], v[1], v[2]});
+    else if (type == 10 || type == 24) mesh_.tets.push_back({v[0], v[1], v[2], v[3]});
+    else if (type == 7) add_face(mesh_, v, m);
+    else if (type == 9 || type == 23 || type == 28) add_face(mesh_, v, 4);
+    else if (type == 8) { const int q[4] = {v[0], v[1], v[3], v[2]}; add_face(mesh_, q, 4); }  // pixel: 0 1 3 2 around
+    else if (is_volume_cell(type)) ++mesh_.ignored_volumes;
     else ++mesh_.ignored_elements;
   }
 
@@ -266,7 +288,7 @@ class VtkReader {
       const std::size_t m = cells.count(c);
       if (key == "VERTICES") mesh_.corners.insert(mesh_.corners.end(), v, v + m);
       else if (key == "LINES") add_polyline(v, m);
-      else if (key == "POLYGONS" && m == 3) mesh_.triangles.push_back({v[0], v[1], v[2]});
+      else if (key == "POLYGONS") add_face(mesh_, v, m);  // quads and polygons split into triangles
       else ++mesh_.ignored_elements;
     }
   }

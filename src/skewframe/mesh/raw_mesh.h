@@ -1,6 +1,9 @@
 // RawMesh: what a reader returns, before any topology is built. Element kinds are kept
-// apart; readers keep every kind they meet (points, lines, triangles, tets) and drop
-// others (quads, hexes, ...) into `ignored_elements`. Vertex ids are 0-based indices into
+// apart; readers keep every kind they meet (points, lines, triangles, tets), split faces
+// of more corners (quads, polygons) into triangles (split_polygons counts them), count
+// volume cells other than tets (hexahedra, prisms, pyramids: ignored_volumes; the tet
+// pipelines refuse such meshes) and drop anything else into `ignored_elements`. Vertex
+// ids are 0-based indices into
 // `points`. Entity tags (gmsh geometric entities / MEDIT references / VTK cell data) are
 // optional: an empty vector means "not provided"; otherwise it is parallel to its
 // element vector.
@@ -9,6 +12,7 @@
 #include <vector>
 
 #include "skewframe/core/types.h"
+#include <cstddef>
 
 namespace skewframe {
 
@@ -22,10 +26,24 @@ struct RawMesh {
   std::vector<int> triangle_tags;  // optional, parallel to triangles
   std::vector<int> line_tags;      // optional, parallel to lines
   std::size_t ignored_elements = 0;
+  std::size_t ignored_volumes = 0;  // hexahedra, prisms, pyramids, ... (not tetrahedra)
+  std::size_t split_polygons = 0;   // faces of 4 or more corners, now in `triangles`
   // When this mesh was made from a model: the target edge length used (0: the file's
   // own sizes) and the rule that chose it (the size given, or the CAD default's rule).
   double mesh_size = 0;
   std::string mesh_size_rule;
 };
+
+// Whether the mesh has volume elements (tets, or cells the tet pipelines refuse): the
+// commands then take the 3D route, which reports the refused cells.
+inline bool has_volume(const RawMesh& m) { return !m.tets.empty() || m.ignored_volumes > 0; }
+
+// Appends a face of n >= 3 corners (0-based ids, in order around it) to the triangles:
+// a triangle as it is; a quad along the diagonal whose two triangles face the same way
+// (the shorter one when both do: a non-convex quad has one valid diagonal); a larger
+// polygon as a fan from its first corner (mesh files' polygons are convex). `tag` goes to
+// triangle_tags when the mesh keeps tags (has_tags). Ids out of range are left for the
+// mesh checks to report (the quad then takes its first diagonal).
+void add_face(RawMesh& mesh, const int* ids, std::size_t n, bool has_tags = false, int tag = 0);
 
 }  // namespace skewframe

@@ -41,6 +41,13 @@ double TetMesh::bbox_diagonal() const {
 }
 
 TetMesh build_tet_mesh(const RawMesh& raw) {
+  if (raw.ignored_volumes > 0) {
+    std::ostringstream os;
+    os << raw.ignored_volumes << " volume elements are not tetrahedra (hexahedra, prisms or pyramids"
+       << (raw.tets.empty() ? "" : ", beside " + std::to_string(raw.tets.size()) + " tetrahedra")
+       << "): only tetrahedral meshes are supported; split them into tetrahedra first";
+    fail(raw, os.str());
+  }
   if (raw.tets.empty()) {
     std::ostringstream os;
     os << "no tetrahedra to work on (" << raw.triangles.size() << " triangles, " << raw.lines.size()
