@@ -935,6 +935,20 @@ TEST_F(ReadersTest, FacesOfMoreCornersAreSplitIntoTrianglesOfTheSameArea) {
   EXPECT_EQ(vtk.ignored_volumes, 1u);
   EXPECT_EQ(vtk.split_polygons, 1u);
 
+  // Two VTK triangle strips (POLYDATA) over a 4 x 1 band: their 7 triangles turn one way
+  // (every second one reversed) and cover the band but its last half square.
+  const RawMesh strip = read_mesh(file("strip.vtk",
+                                       "# vtk DataFile Version 3.0\ns\nASCII\nDATASET POLYDATA\n"
+                                       "POINTS 10 double\n0 0 0 0 1 0 1 0 0 1 1 0 2 0 0 2 1 0 3 0 0 3 1 0 4 0 0 4 1 0\n"
+                                       "TRIANGLE_STRIPS 2 13\n6 0 1 2 3 4 5\n5 4 5 6 7 8\n"));
+  ASSERT_EQ(strip.triangles.size(), 7u);
+  double strip_area = 0;
+  for (const Tri& t : strip.triangles) {
+    EXPECT_LT(signed_area_z(strip, t), 0);  // the strip starts clockwise: (0,0), (0,1), (1,0)
+    strip_area += std::abs(signed_area_z(strip, t));
+  }
+  EXPECT_NEAR(strip_area, 3.5, 1e-14);
+
   // gmsh's recombined quads of a unit square with a hole: the triangles all turn one way
   // (the sum of their signed areas is the sum of their areas: nothing folds over), and
   // cover the domain (its area, less the circle's chords).

@@ -3,7 +3,8 @@
 // Cells are stored in the classic "n i1 .. in" layout or in the VTK 5.1 OFFSETS /
 // CONNECTIVITY layout. Cell types: 1 vertex and 2 poly-vertex -> corners, 3 line and
 // 4 poly-line -> lines, 5 triangle, 10 tetra (and their quadratic kinds by their
-// corners); quads, pixels and polygons split into triangles (add_face, raw_mesh.h);
+// corners); quads, pixels and polygons split into triangles (add_face, raw_mesh.h),
+// triangle strips (6, and POLYDATA's TRIANGLE_STRIPS) into their triangles;
 // other volume cells counted in ignored_volumes, other kinds as ignored (add_cell).
 // FIELD and METADATA blocks are skipped; POINT_DATA / CELL_DATA end the reading.
 // Hand-written on purpose: it reports the line of an error and is fuzzed, so it must
@@ -243,7 +244,7 @@ class VtkReader {
     typed_ = true;
   }
 
-  // VTK cell types: 1/2 vertex / poly-vertex, 3/4 line / poly-line, 5 triangle, 7 polygon,
+  // VTK cell types: 1/2 vertex / poly-vertex, 3/4 line / poly-line, 5 triangle, 6 strip, 7 polygon,
   // 8 pixel, 9 quad, 10 tetrahedron; the quadratic 22 triangle, 23 quad, 24 tetrahedron
   // and 28 biquadratic quad by their corner points (listed first); the volume cells 11
   // voxel, 12 hexahedron, 13 wedge, 14 pyramid, 15 / 16 pentagonal / hexagonal prism, 25
@@ -271,10 +272,26 @@ class VtkReader {
     else if (type == 5 || type == 22) mesh_.triangles.push_back({v[0], v[1], v[2]});
     else if (type == 10 || type == 24) mesh_.tets.push_back({v[0], v[1], v[2], v[3]});
     else if (type == 7) add_face(mesh_, v, m);
+    else if (type == 6) add_strip(v, m);
     else if (type == 9 || type == 23 || type == 28) add_face(mesh_, v, 4);
     else if (type == 8) { const int q[4] = {v[0], v[1], v[3], v[2]}; add_face(mesh_, q, 4); }  // pixel: 0 1 3 2 around
     else if (is_volume_cell(type)) ++mesh_.ignored_volumes;
     else ++mesh_.ignored_elements;
+  }
+
+  // A triangle strip of m points: triangles (k, k+1, k+2), every second one turned to
+  // keep the strip's orientation; triangles that repeat a point (a strip's restarts)
+  // are left out. Counted with the split polygons when it makes more than one triangle.
+  void add_strip(const int* v, std::size_t m) {
+    if (m < 3) {
+      ++mesh_.ignored_elements;
+      return;
+    }
+    for (std::size_t k = 0; k + 2 < m; ++k) {
+      const int a = v[k % 2 ? k + 1 : k], b = v[k % 2 ? k : k + 1], c = v[k + 2];
+      if (a != b && b != c && a != c) mesh_.triangles.push_back({a, b, c});
+    }
+    if (m > 3) ++mesh_.split_polygons;
   }
 
   void add_polyline(const int* v, std::size_t m) {
@@ -289,6 +306,7 @@ class VtkReader {
       if (key == "VERTICES") mesh_.corners.insert(mesh_.corners.end(), v, v + m);
       else if (key == "LINES") add_polyline(v, m);
       else if (key == "POLYGONS") add_face(mesh_, v, m);  // quads and polygons split into triangles
+      else if (key == "TRIANGLE_STRIPS") add_strip(v, m);
       else ++mesh_.ignored_elements;
     }
   }
