@@ -69,7 +69,7 @@ int run_quad(QuadArgs q) {
   const char* volume = "quad meshes triangle surfaces, and this is a volume: --surface quad-meshes its boundary surface; "
                        "for a volume use `skewframe field` (its 3D frame field)";
   if (has_volume(raw) && !a.surface)
-    throw InputError(a.input + ": the mesh has " + (raw.tets.empty() ? "volume elements" : "tetrahedra") + ": " + volume);
+    throw InputError(a.input + ": the mesh has " + volume_kind(raw) + ": " + volume);
   raw.tets.clear();
   TriMesh2D mesh = build_tri_mesh(raw);
   if (mesh.is_surface() && !a.surface) {

@@ -307,7 +307,7 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
   FieldOptions2D o2 = options_2d(a);  // checks every option before reading
   RawMesh raw = read_input(source, elements, a, input);
   if (a.reject_tets && has_volume(raw))
-    throw InputError(input + ": the mesh has " + (raw.tets.empty() ? "volume elements" : "tetrahedra") + ": quad meshing is 2D only");
+    throw InputError(input + ": the mesh has " + volume_kind(raw) + ": quad meshing is 2D only");
   auto F = std::make_shared<Field>();
   F->start = t_start;
   std::vector<std::string> warnings;
