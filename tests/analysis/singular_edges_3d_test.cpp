@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
+#include <tuple>
 
 #include "skewframe/analysis/frame_stats_3d.h"
 #include "skewframe/analysis/singular_edges_3d.h"
@@ -278,8 +279,16 @@ struct SectorCase {
   std::vector<int> axis_edges;
 };
 
+// The same with the turn given as an angle (k quarter turns: k pi / 2).
+SectorCase sector_turn(double sector, double turn, const std::array<Vec3, 3>& base,
+                       const Eigen::Matrix3d& motion = Eigen::Matrix3d::Identity());
+
 SectorCase sector_case(double sector, int k, const std::array<Vec3, 3>& base,
                        const Eigen::Matrix3d& motion = Eigen::Matrix3d::Identity()) {
+  return sector_turn(sector, k * kPi / 2, base, motion);
+}
+
+SectorCase sector_turn(double sector, double turn, const std::array<Vec3, 3>& base, const Eigen::Matrix3d& motion) {
   const int n = 12;
   SectorCase c;
   c.mesh = build_tet_mesh(test::affine(test::prism_sector(n, sector), motion));
@@ -291,7 +300,7 @@ SectorCase sector_case(double sector, int k, const std::array<Vec3, 3>& base,
     double phi = std::atan2(p.y(), p.x());
     if (phi < -1e-9) phi += 2 * kPi;
     const double s = std::clamp((phi - first) / (last - first), 0.0, 1.0);
-    const Eigen::Matrix3d R = Eigen::AngleAxisd(k * kPi / 2 * s, Vec3::UnitZ()).toRotationMatrix();
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(turn * s, Vec3::UnitZ()).toRotationMatrix();
     c.field.dirs.push_back({(motion * R * base[0]).normalized(), (motion * R * base[1]).normalized(),
                             (motion * R * base[2]).normalized()});
   }
@@ -350,6 +359,40 @@ TEST(SingularEdges3D, BoundaryEdgeHexCountIsInvariantUnderMotionsAndReflections)
       int hexes = 0;
       classify_boundary_edge_3d(c.mesh, c.topo, c.field, c.axis_edges.at(0), 30.0, &hexes);
       EXPECT_EQ(hexes, 2 - k) << "k = " << k;
+    }
+  }
+}
+
+TEST(SingularEdges3D, SkewedBoundaryFramesCountHexesByTheirOwnSectors) {
+  // A frame holding the face normal y, its second direction beta (ccw about z) from it
+  // in the plane across the edge, its third along the edge. Its transverse lines cut
+  // the plane into sectors of beta and 180 - beta deg. Turned across the half disk by
+  // 180 - beta it ends with the second direction on the normal, one sector taken
+  // away: 1 hex (+1/4); turned by -beta, one sector added: 3 hexes (-1/4); by 180 deg,
+  // two sectors: other. Rounded to quarter turns, beta = 30 deg would read -30 deg as
+  // no turn and 150 deg as two.
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  Eigen::Matrix3d mirror = Eigen::Matrix3d::Identity();
+  mirror(0, 0) = -1;
+  for (double beta_deg : {15.0, 30.0, 60.0, 120.0, 160.0}) {
+    const double beta = deg2rad(beta_deg);
+    // y turned by beta counter-clockwise about z: (-sin beta, cos beta, 0).
+    const std::array<Vec3, 3> frame{Vec3(0, 1, 0), Vec3(-std::sin(beta), std::cos(beta), 0),
+                                    Vec3(0.1, -0.05, 1).normalized()};
+    const std::vector<std::tuple<double, BoundaryEdgeKind, int>> cases{
+        {0.0, BoundaryEdgeKind::Regular, 2},
+        {kPi - beta, BoundaryEdgeKind::PlusQuarter, 1},
+        {-beta, BoundaryEdgeKind::MinusQuarter, 3},
+        {kPi, BoundaryEdgeKind::Other, -1},
+        {-kPi, BoundaryEdgeKind::Other, 4}};
+    for (const auto& [turn, kind, n] : cases) {
+      for (const Eigen::Matrix3d& M : {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), rot, mirror}) {
+        const SectorCase c = sector_turn(kPi, turn, frame, M);
+        int hexes = -5;
+        EXPECT_EQ(classify_boundary_edge_3d(c.mesh, c.topo, c.field, c.axis_edges.at(0), 30.0, &hexes), kind)
+            << "beta " << beta_deg << " turn " << rad2deg(turn);
+        EXPECT_EQ(hexes, n) << "beta " << beta_deg << " turn " << rad2deg(turn);
+      }
     }
   }
 }

@@ -286,20 +286,48 @@ BoundaryEdgeKind classify_boundary_edge_3d(const TetMesh& mesh, const TetTopolog
     }
   }
   // The tracked normal direction turned about the edge by rot[m]; the boundary's own
-  // normal turned by `bend` (in (-90, 90] deg: 0 on a flat boundary). Each quarter turn
-  // of the difference takes a hex away (the field turns with the sweep) or adds one.
+  // normal turned by `bend` (in (-90, 90] deg: 0 on a flat boundary). The difference
+  // psi counts the frame's sectors the sweep passes, in the frame's own angles: its two
+  // transverse lines (the normal and the other direction off the edge) cut the plane
+  // about the edge into sectors of beta and 180 - beta deg (beta = 90 for an
+  // orthogonal frame), and each sector more that the frame turns with the sweep takes a
+  // hex away from the 2 around a smooth boundary edge, each sector less adds one.
+  //  - The tracked direction ends on the last face's normal (which direction it is
+  //    comes from the matching): psi is a whole number k of half turns, q = 2k.
+  //  - It ends on the other transverse direction, at beta_last (in (0, 180) deg
+  //    counter-clockwise) from the last normal: psi = k 180 deg + beta_last, q = 2k + 1.
+  //    Rounding psi to quarter turns instead miscounts skewed frames: a frame whose
+  //    second transverse direction lies 30 deg from the normal turns by -30 deg (one
+  //    sector, 3 hexes) or +150 deg (one sector the other way, 1 hex).
+  //    With an edge diagonal to the frame (a mesh edge across a face) the projections
+  //    of the two tangent directions fall on one line; where a free direction leaves
+  //    the tangent plane the line the tracked direction ends on is the sector bound.
+  //  - It ends along the edge (within the degenerate-frame angle): other.
   double bend = angle_about(t, n_first, n_last);
   if (bend > kPi / 2) bend -= kPi;
   if (bend <= -kPi / 2) bend += kPi;
-  const long q = std::lround((rot[m] - bend) / (kPi / 2));
-  const bool normal_kept = nearest(T, n_last) == m;
-  if ((q == 0) != normal_kept) {  // a turn that does not match which direction ends normal
-    if (hexes) *hexes = -1;
-    return BoundaryEdgeKind::Other;
+  const double psi = rot[m] - bend;
+  const int m_last = nearest(T, n_last);
+  long q = 0;
+  if (m_last == m) {
+    q = 2 * std::lround(psi / kPi);
+  } else {
+    // The line it ends on bounds the sectors; one within the degenerate-frame angle of
+    // the edge bounds none.
+    if (std::abs(T[m].dot(t)) >= std::cos(deg2rad(kDegenerateFrameDeg))) {
+      if (hexes) *hexes = -1;
+      return BoundaryEdgeKind::Other;
+    }
+    double beta = angle_about(t, n_last, T[m]);
+    if (beta <= 0) beta += kPi;  // as a line: counter-clockwise in (0, 180] deg
+    q = 2 * std::lround((psi - beta) / kPi) + 1;
   }
   const int count = 2 - static_cast<int>(q);
-  if (hexes) *hexes = count;
-  if (count == 2) return BoundaryEdgeKind::Regular;
+  if (count == 2) {
+    if (hexes) *hexes = 2;
+    return BoundaryEdgeKind::Regular;
+  }
+  if (hexes) *hexes = count >= 1 ? count : -1;
   if (count == 1) return BoundaryEdgeKind::PlusQuarter;
   if (count == 3) return BoundaryEdgeKind::MinusQuarter;
   return BoundaryEdgeKind::Other;

@@ -54,8 +54,8 @@ struct SingularEdge {
 };
 
 // A boundary edge by the number n of hexes the field puts around it (2 on a smooth
-// boundary): n = 1 is index +1/4, n = 3 index -1/4, anything else (or a frame whose
-// direction along the edge changes on the way) other.
+// boundary): n = 1 is index +1/4, n = 3 index -1/4, anything else (or a tracked normal
+// that ends along the edge) other.
 enum class BoundaryEdgeKind { Regular = 0, PlusQuarter = 1, MinusQuarter = -1, Other = 2 };
 
 struct BoundarySingularEdge {
@@ -87,13 +87,16 @@ EdgeKind classify_edge_3d(const TetMesh& mesh, const TetTopology& topo,
 // first boundary face to the tet on its last, tracking the frame by the same matching
 // as interior rings. The direction that holds the first face's normal is followed: on a
 // regular edge it ends as the last face's normal, having turned about the edge as the
-// boundary bends; each quarter turn more (in the sense of the ring) takes a hex away
-// from the 2 around a smooth boundary edge, each quarter turn less adds one, so
-// n = 2 - round((its turn - the bend) / 90 deg). A turn that does not match which
-// direction ends on the normal is other. *hexes (if non-null) receives n (-1 for
-// other without a count). Returns Regular for an edge that is sharp (|alpha - 180 deg|
-// at least the feature angle, alpha the interior dihedral angle: *hexes = 0) or where
-// the domain pinches (several fans: *hexes = 0).
+// boundary bends. The frame's two transverse lines (the normal and the other direction
+// off the edge) cut the plane about the edge into sectors of beta and 180 - beta deg
+// (90 and 90 when orthogonal); each sector more that the tracked direction turns (in
+// the sense of the ring, beyond the bend) takes a hex away from the 2 around a smooth
+// boundary edge, each sector less adds one: n = 2 - q, q even when it ends on the
+// normal, odd when it ends on the other transverse direction (the matching says which).
+// Ending along the edge is other. *hexes (if non-null) receives n (-1 for other with
+// n <= 0 or without a count). Returns Regular for an edge that is sharp
+// (|alpha - 180 deg| at least the feature angle, alpha the interior dihedral angle:
+// *hexes = 0) or where the domain pinches (several fans: *hexes = 0).
 BoundaryEdgeKind classify_boundary_edge_3d(const TetMesh& mesh, const TetTopology& topo,
                                            const FrameField3D& field, int edge,
                                            double feature_angle_deg, int* hexes = nullptr);
