@@ -319,3 +319,36 @@ Curve Loop(1) = {1, 2, 3}; Plane Surface(1) = {1};
             std::string::npos) << msg;
   EXPECT_NE(msg.find("cusp"), std::string::npos) << msg;
 }
+
+// A quarter disk of radius R: three 90 deg corners, so its field has one +1/4 cone.
+// Where the disk is under two quad edges across, no vertex is a whole edge length from
+// its three sides (the incircle's radius is 0.41 R): the cone is moved to the vertex
+// farthest from them instead of staying where the field put it, a third of an edge from
+// the arc, where the rounding squashed the strip between them (every size from 0.5 R
+// failed). Swept over sizes, and rotated and scaled.
+TEST(QuadMesh, QuarterDiskKeepsItsConeClearOfTheSidesAtCoarseSizes) {
+  for (const auto& [angle_deg, scale] : {std::pair{0.0, 1.0}, std::pair{37.0, 3.0}}) {
+    char geo[400];
+    std::snprintf(geo, sizeof geo, R"(SetFactory("OpenCASCADE");
+Disk(1) = {0, 0, 0, %g, %g};
+Rectangle(2) = {0, 0, 0, %g, %g};
+BooleanIntersection{ Surface{1}; Delete; }{ Surface{2}; Delete; }
+Rotate {{0, 0, 1}, {0, 0, 0}, %g} { Surface{1}; }
+)", scale, scale, 2 * scale, 2 * scale, deg2rad(angle_deg));
+    const FieldResult2D f =
+        compute_field_2d(planar_tri_mesh(mesh_geo_source(geo, ReadOptions{0.05 * scale, 2, 0}, "quarter_disk.geo")), {});
+    for (double h : {0.4, 0.5, 0.6, 0.7, 0.8}) {
+      QuadOptions2D qo;
+      qo.edge_length = h * scale;
+      const QuadResult2D q = quad_mesh_2d(f.mesh, f.topo, f.field, f.constraints.corner_vertices, qo);
+      const std::string where = "H " + std::to_string(h) + " R, rotated " + std::to_string(angle_deg);
+      EXPECT_TRUE(quad_mesh_is_valid(q, qo.min_scaled_jacobian)) << where << ": " << quad_mesh_failure(q, f.topo);
+      EXPECT_EQ(q.map.flattened_triangles, 0) << where;
+      EXPECT_GE(q.map.moved_singularities, 1) << where;
+      EXPECT_EQ(q.quality.irregular_boundary, 0) << where;
+      EXPECT_EQ(q.quality.irregular_interior, 1) << where;
+      ASSERT_EQ(q.quality.interior_irregular.count(3), 1u) << where;
+      EXPECT_NEAR(q.quality.corners_kept, 3, 0) << where;
+    }
+  }
+}

@@ -173,8 +173,10 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
   //    other, both vanish (a dipole smaller than a quad has no quad mesh).
   //  - A singular vertex within `singularity_boundary_distance` H of the boundary or of
   //    a feature curve (and not on one) is moved to the nearest vertex off both at least
-  //    that far from them and from every other singular vertex (within 3 H; else it
-  //    stays).
+  //    that far from them and from every other singular vertex (within 3 H). Where no
+  //    vertex is that far (a face narrower than two quads), to the vertex within 3 H
+  //    farthest from them, when that is at least 1.25 times as far as where it is; else
+  //    it stays.
   auto P3 = [&](int v) { return mesh.point3d(v); };
   // Where the map's iso-lines are held: the boundary and, on a surface, its feature
   // curves (their edges are integer iso-lines on both sides, so a cone next to one folds
@@ -188,29 +190,8 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     nbr[topo.edges[e][0]].push_back({topo.edges[e][1], e});
     nbr[topo.edges[e][1]].push_back({topo.edges[e][0], e});
   }
-  // The edges of the shortest path from p to the nearest vertex `accept` takes, within
-  // max_length; empty when there is none.
-  auto path_to = [&](int p, double max_length, const std::function<bool(int)>& accept) {
-    std::vector<double> dist(nv, 1e300);
-    std::vector<int> via(nv, -1);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
-    dist[p] = 0;
-    pq.push({0, p});
-    int target = -1;
-    while (!pq.empty()) {
-      const auto [d, v] = pq.top();
-      pq.pop();
-      if (d > dist[v]) continue;
-      if (d > max_length) break;
-      if (v != p && accept(v)) { target = v; break; }
-      if (v != p && singular[v]) continue;  // never through another singularity
-      for (const auto& [w, e] : nbr[v]) {
-        if (barrier_vertex[w]) continue;
-        const double nd = d + (P3(w) - P3(v)).norm();
-        if (nd < dist[w]) { dist[w] = nd; via[w] = e; pq.push({nd, w}); }
-      }
-    }
+  // The edges from p to `target` along the Dijkstra tree `via` (empty for target -1).
+  auto trace_path = [&](int p, int target, const std::vector<int>& via) {
     std::vector<int> path;
     for (int v = target; target >= 0 && v != p;) {
       const int e = via[v];
@@ -219,6 +200,53 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
     }
     std::reverse(path.begin(), path.end());
     return path;
+  };
+  // Dijkstra from p along interior mesh edges within max_length, never into a barrier
+  // vertex nor on through another singular vertex: visit(v) is called for each vertex
+  // reached (p excluded) in order of distance until it returns true. Returns the tree.
+  auto shortest_paths = [&](int p, double max_length, const std::function<bool(int)>& visit) {
+    std::vector<double> dist(nv, 1e300);
+    std::vector<int> via(nv, -1);
+    using Item = std::pair<double, int>;
+    std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
+    dist[p] = 0;
+    pq.push({0, p});
+    while (!pq.empty()) {
+      const auto [d, v] = pq.top();
+      pq.pop();
+      if (d > dist[v]) continue;
+      if (d > max_length) break;
+      if (v != p && visit(v)) break;
+      if (v != p && singular[v]) continue;  // never through another singularity
+      for (const auto& [w, e] : nbr[v]) {
+        if (barrier_vertex[w]) continue;
+        const double nd = d + (P3(w) - P3(v)).norm();
+        if (nd < dist[w]) { dist[w] = nd; via[w] = e; pq.push({nd, w}); }
+      }
+    }
+    return via;
+  };
+  // The edges of the shortest path from p to the nearest vertex `accept` takes, within
+  // max_length; empty when there is none.
+  auto path_to = [&](int p, double max_length, const std::function<bool(int)>& accept) {
+    int target = -1;
+    const auto via = shortest_paths(p, max_length, [&](int v) {
+      if (accept(v)) target = v;
+      return target >= 0;
+    });
+    return trace_path(p, target, via);
+  };
+  // The edges of the shortest path from p to the vertex of highest score within
+  // max_length, when that score exceeds `above`; else empty.
+  auto path_to_best = [&](int p, double max_length, double above, const std::function<double(int)>& score) {
+    int target = -1;
+    double best = above;
+    const auto via = shortest_paths(p, max_length, [&](int v) {
+      const double sc = score(v);
+      if (sc > best) { best = sc; target = v; }
+      return false;
+    });
+    return trace_path(p, target, via);
   };
   // Moves the cone at p along the path; returns the vertex it ends on.
   auto move_cone = [&](int p, const std::vector<int>& path) {
@@ -274,7 +302,22 @@ GridMap2D integer_grid_map_2d(const TriMesh2D& mesh, const TriTopology& topo,
           if (singular[r] && r != p && (P3(r) - P3(q)).norm() < dmin) return false;
         return true;
       };
-      const auto path = path_to(p, 3 * H, [&](int q) { return !singular[q] && bdist[q] >= dmin && far_from_singular(q); });
+      auto path = path_to(p, 3 * H, [&](int q) { return !singular[q] && bdist[q] >= dmin && far_from_singular(q); });
+      if (path.empty()) {
+        // No vertex that far (a face narrower than 2 H around the cone: a quarter disk
+        // of radius 1.7 H holds its cone at most 0.71 H from its sides): the vertex
+        // within 3 H farthest from the barriers and the other cones, when it is at least
+        // a quarter farther than where the cone is.
+        std::vector<int> others;
+        for (int r = 0; r < nv; ++r)
+          if (singular[r] && r != p) others.push_back(r);
+        auto clearance = [&](int q) {
+          double c = bdist[q];
+          for (int r : others) c = std::min(c, (P3(r) - P3(q)).norm());
+          return c;
+        };
+        path = path_to_best(p, 3 * H, 1.25 * clearance(p), clearance);
+      }
       if (path.empty()) continue;
       const int q = move_cone(p, path);
       SKEWFRAME_CHECK(singular[q]);
