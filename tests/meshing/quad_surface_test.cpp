@@ -154,3 +154,35 @@ TEST(QuadSurface, FeatureEdgesHoldOneCoordinateConsistentlyAcrossTheTransition) 
   std::printf("flipped %d stiffened %d of %d triangles\n", G.flipped_triangles, G.stiffened_folds, F.mesh.num_facets());
   EXPECT_LT(G.flipped_triangles, 40);
 }
+
+// A sphere as gmsh meshes a CAD sphere (seam and poles in its triangulation), at the
+// default lambda: the eight +1/4 cones fall between mesh vertices, and the quads around
+// a cone came out of the extraction as darts (its vertex pulled inside the triangle of
+// its neighbours, scaled Jacobian down to -0.8) at every size. Smoothing on the surface
+// (smooth_quads_surface) makes them convex. Swept over sizes from 0.1 to 0.3 R, and
+// rotated and scaled.
+TEST(QuadSurface, CadSphereQuadsAroundItsConesAreConvexAtEverySize) {
+  for (const auto& [angle_deg, scale] : {std::pair{0.0, 1.0}, std::pair{29.0, 5.0}}) {
+    char geo[300];
+    std::snprintf(geo, sizeof geo, R"(SetFactory("OpenCASCADE");
+Sphere(1) = {0, 0, 0, %g};
+Rotate {{1, 2, 3}, {0, 0, 0}, %g} { Volume{1}; }
+)", scale, deg2rad(angle_deg));
+    const RawMesh raw = mesh_geo_source(geo, ReadOptions{0.05 * scale, 2, 0}, "sphere.geo");
+    const FieldResult2D f = compute_field_2d(build_tri_mesh(raw), {});
+    ASSERT_EQ(f.singularities.size(), 8u);
+    for (double h : {0.1, 0.15, 0.3}) {
+      QuadOptions2D qo;
+      qo.edge_length = h * scale;
+      const QuadResult2D q = quad_mesh_2d(f.mesh, f.topo, f.field, f.constraints.corner_vertices, qo);
+      const std::string where = "H " + std::to_string(h) + " R, rotated " + std::to_string(angle_deg);
+      EXPECT_TRUE(quad_mesh_is_valid(q, qo.min_scaled_jacobian)) << where << ": " << quad_mesh_failure(q, f.topo);
+      EXPECT_GT(q.quality.sj_min, 0.2) << where;
+      EXPECT_EQ(q.quality.irregular_interior, 8) << where;
+      EXPECT_EQ(q.quality.interior_irregular.count(3) ? q.quality.interior_irregular.at(3) : 0, 8) << where;
+      // Flat quads cut the sphere's chords: within 1% of its area up to 0.15 R.
+      const double A = f.mesh.total_area();
+      if (h <= 0.15) EXPECT_NEAR(q.quality.area, A, 0.01 * A) << where;
+    }
+  }
+}

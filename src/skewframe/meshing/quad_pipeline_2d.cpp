@@ -61,8 +61,10 @@ QuadResult2D attempt(const TriMesh2D& mesh, const TriTopology& topo, const Frame
   R.timings_s["parametrization"] = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   R.extraction = extract_quads_2d(mesh, topo, R.map, H);
-  // Smoothing moves vertices in the plane: on a surface they stay on the iso-lines.
+  // Smoothing moves vertices in the plane, or on the surface (put back on its triangles).
   if (opt.smooth && !mesh.is_surface()) R.smoothing_moves = smooth_quads_2d(R.extraction.mesh);
+  if (opt.smooth && mesh.is_surface())
+    R.smoothing_moves = smooth_quads_surface(R.extraction.mesh, mesh, topo, opt.feature_edges);
   R.timings_s["extraction"] = seconds_since(t0);
   t0 = std::chrono::steady_clock::now();
   R.quality = measure_quads_2d(R.extraction.mesh, mesh, topo, corners, &field);

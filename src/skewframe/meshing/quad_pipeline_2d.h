@@ -18,7 +18,7 @@ namespace skewframe {
 struct QuadOptions2D {
   // Target quad edge length H; <= 0: 3 x the mean edge length of the triangle mesh.
   double edge_length = 0;
-  bool smooth = true;  // smart Laplacian smoothing next to poor quads (smooth_quads.h; planar only)
+  bool smooth = true;  // smart Laplacian smoothing next to poor quads (smooth_quads.h), planar and on surfaces
   std::vector<int> feature_edges;  // surfaces: interior feature edges, on integer iso-lines
   // When a mesh is not all-quad or has a quad of scaled Jacobian below
   // min_scaled_jacobian, retry with H scaled by 0.95, 1.05, 0.9, 1.1, ... (at most
