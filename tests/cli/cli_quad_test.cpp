@@ -170,6 +170,7 @@ Extrude {0, 0, 0.5} { Surface{1}; }
   EXPECT_NE(r.err.find("the mesh has only 14 triangles"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("mesh it finer (--size"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("its map folds"), std::string::npos) << r.err;  // the best map's folds, named
+  EXPECT_NE(r.err.find(dir.file("coarse") + "/mesh.msh: no valid quad mesh"), std::string::npos) << r.err;  // and the file
   EXPECT_FALSE(fs::exists(out));
   // With --field the .geo keeps its own sizes: the mesh that field.txt belongs to.
   const CliRun with_field = run_cli("quad " + geo + " --surface --field " + dir.file("coarse") + "/field.txt -o " + out + " -q", dir);
