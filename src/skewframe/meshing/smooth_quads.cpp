@@ -202,8 +202,9 @@ int smooth_quads_surface(QuadMesh2D& M, const TriMesh2D& domain, const TriTopolo
   std::vector<char> barrier(topo.edges.size(), 0);
   for (int e : topo.boundary_edges) barrier[e] = 1;
   for (int e : feature_edges) barrier[e] = 1;
-  // Vertices on the boundary, on a feature curve (within 1e-9 of the mesh's size of a
-  // barrier edge near the host) or without a host stay where the extraction put them.
+  // Vertices on the boundary, on a feature curve (within 1e-9 of the largest coordinate
+  // of a barrier edge around the host: the extraction puts them on the edge, to
+  // round-off) or without a host stay where the extraction put them.
   double scale = 0;
   for (const Vec3& p : M.points) scale = std::max(scale, p.cwiseAbs().maxCoeff());
   const double tol = 1e-9 * std::max(scale, 1e-300);
