@@ -118,21 +118,9 @@ int run_quad(QuadArgs q) {
   QuadOptions2D qo;
   qo.edge_length = q.edge_length;
   qo.feature_edges = R.constraints.feature_edges;
-  // A mesh too coarse for its field (a singularity needs interior vertices around it)
-  // is the likelier cause than the size: say so.
-  const int nf = R.mesh.num_facets();
-  char hint[160] = "try another --edge-length";
-  if (nf < kMeshingMinElements)
-    std::snprintf(hint, sizeof hint, "the mesh has only %d triangles: mesh it finer (--size for .geo and CAD input)", nf);
-  QuadResult2D Q;
-  try {
-    Q = quad_mesh_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo);
-  } catch (const NumericalError& e) {
-    // Every size's constrained solve broke down (quad_mesh_2d keeps the first error).
-    throw NumericalError(a.input + ": no valid quad mesh: at every size tried, " + e.what() + "; " + hint);
-  }
+  const QuadResult2D Q = quad_mesh_or_fail(a.input, R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo,
+                                          kMeshingMinElements, "--edge-length", "--size");
   const auto& qq = Q.quality;
-  if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) throw NumericalError(a.input + ": " + quad_mesh_failure(Q, R.topo) + "; " + hint);
   for (const std::string& m : quad_mesh_warnings(Q, R.mesh.total_area(), static_cast<int>(R.singularities.size())))
     w.add(m);
   if (!a.quiet) std::fprintf(stderr, "skewframe: writing the results ...\n");

@@ -672,9 +672,9 @@ PYBIND11_MODULE(_core, m) {
     QuadResult2D Q;
     {
       py::gil_scoped_release release;
-      Q = quad_mesh_2d(R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo);
+      Q = quad_mesh_or_fail(R.mesh.source, R.mesh, R.topo, R.field, R.constraints.corner_vertices, qo,
+                            kMeshingMinElements, "edge_length", "size=");
     }
-    if (!quad_mesh_is_valid(Q, qo.min_scaled_jacobian)) throw NumericalError(quad_mesh_failure(Q, R.topo) + "; try another edge_length");
     const QuadMesh2D& M = Q.extraction.mesh;
     std::vector<Vec3> pts;
     for (int i = 0; i < M.num_vertices(); ++i) pts.push_back(M.point3d(i));

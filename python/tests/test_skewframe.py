@@ -458,3 +458,25 @@ def test_momentum_and_continuation_tolerance_are_the_commands(geo2d, geo3d, tmp_
     assert f.energy == pytest.approx(report["energy"]["final"], rel=1e-12, abs=1e-12)
     with pytest.raises(ValueError):
         skewframe.field(geo2d, momentum=-1)
+
+
+@needs_cli
+def test_quad_failure_names_the_mesh_as_the_command_does(tmp_path):
+    # A triangle prism's .geo meshes its surface into 14 triangles; quad-meshing that
+    # mesh fails, and both the command and the module name the file and say to mesh finer.
+    geo = tmp_path / "prism.geo"
+    geo.write_text('SetFactory("OpenCASCADE");\n'
+                   "Point(1) = {-0.5, 0, 0, 1.0}; Point(2) = {0.5, 0, 0, 1.0}; Point(3) = {0, 0.8660254, 0, 1.0};\n"
+                   "Line(1) = {1, 2}; Line(2) = {2, 3}; Line(3) = {3, 1};\n"
+                   "Curve Loop(1) = {1, 2, 3}; Plane Surface(1) = {1};\n"
+                   "Extrude {0, 0, 0.5} { Surface{1}; }\n")
+    assert run_cli(["field", str(geo), "--surface", "-o", str(tmp_path / "f"), "-q"]).returncode == 0
+    mesh = str(tmp_path / "f" / "mesh.msh")
+    r = run_cli(["quad", mesh, "-o", str(tmp_path / "q"), "-q"])
+    assert r.returncode == 4
+    with pytest.raises(ArithmeticError) as e:
+        skewframe.quad(mesh, threads=1)
+    msg = str(e.value)
+    assert msg.startswith("numerical failure: " + mesh + ": no valid quad mesh"), msg
+    assert msg.endswith("; the mesh has only 14 triangles: mesh it finer (size= for .geo and CAD input)"), msg
+    assert r.stderr.strip() == "skewframe: " + msg.replace("(size= for", "(--size for")

@@ -177,4 +177,24 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
   return best;
 }
 
+QuadResult2D quad_mesh_or_fail(const std::string& source, const TriMesh2D& mesh, const TriTopology& topo,
+                               const FrameField2D& field, const std::vector<int>& corners, const QuadOptions2D& opt,
+                               int coarse_below, const std::string& edge_option, const std::string& size_option) {
+  // A mesh too coarse for its field (a singularity needs interior vertices around it)
+  // is the likelier cause than the size: say so.
+  const int nf = mesh.num_facets();
+  const std::string hint = nf < coarse_below ? "the mesh has only " + std::to_string(nf) + " triangles: mesh it finer (" +
+                                                   size_option + " for .geo and CAD input)"
+                                             : "try another " + edge_option;
+  QuadResult2D Q;
+  try {
+    Q = quad_mesh_2d(mesh, topo, field, corners, opt);
+  } catch (const NumericalError& e) {
+    // Every size's constrained solve broke down (quad_mesh_2d keeps the first error).
+    throw NumericalError(source + ": no valid quad mesh: at every size tried, " + e.what() + "; " + hint);
+  }
+  if (!quad_mesh_is_valid(Q, opt.min_scaled_jacobian)) throw NumericalError(source + ": " + quad_mesh_failure(Q, topo) + "; " + hint);
+  return Q;
+}
+
 }  // namespace skewframe

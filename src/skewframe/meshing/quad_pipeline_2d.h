@@ -80,4 +80,13 @@ QuadResult2D quad_mesh_2d(const TriMesh2D& mesh, const TriTopology& topo,
                           const FrameField2D& field, const std::vector<int>& corners,
                           const QuadOptions2D& opt);
 
+// quad_mesh_2d for the command and the Python module: a valid mesh, or a NumericalError
+// "SOURCE: no valid quad mesh ...; HINT" (quad_mesh_failure, or every size's solve
+// failing). HINT: for a mesh of fewer than `coarse_below` triangles "the mesh has only N
+// triangles: mesh it finer (SIZE_OPTION for .geo and CAD input)", else "try another
+// EDGE_OPTION".
+QuadResult2D quad_mesh_or_fail(const std::string& source, const TriMesh2D& mesh, const TriTopology& topo,
+                               const FrameField2D& field, const std::vector<int>& corners, const QuadOptions2D& opt,
+                               int coarse_below, const std::string& edge_option, const std::string& size_option);
+
 }  // namespace skewframe
