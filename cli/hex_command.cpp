@@ -59,7 +59,6 @@ int run_hex(HexArgs h) {
   const double t_read = seconds_since(t_start);
   Warnings w(a.quiet);
   for (const std::string& m : read_warnings) w.add(m);
-  for (const std::string& m : remesh_warnings(a.input, mesh_size, mesh_size_rule)) w.add(m);
   if (mesh.reoriented > 0) w.add(std::to_string(mesh.reoriented) + " inverted tetrahedra were reoriented");
 
   FieldResult3D R;

@@ -88,7 +88,6 @@ int run_quad(QuadArgs q) {
   const double t_read = seconds_since(t_start);
   Warnings w(a.quiet);
   for (const std::string& m : read_warnings) w.add(m);
-  for (const std::string& m : remesh_warnings(a.input, mesh_size, mesh_size_rule)) w.add(m);
   auto progress = install_progress(o.mbo, a, 2, mesh.num_facets(), false);
   if (q.field_file.empty()) {
     announce_size(a, 2, mesh.num_facets(), mesh.num_vertices(), progress->estimate_s(), w);

@@ -353,7 +353,6 @@ std::shared_ptr<Field> compute(const py::object& source, const py::object& eleme
     add_mesh_size(params, raw.mesh_size, raw.mesh_size_rule);
     F->report = report_2d(R, params);
     warnings = input_warnings(input, raw, 2);
-    for (auto& m : remesh_warnings(input, raw.mesh_size, raw.mesh_size_rule)) warnings.push_back(std::move(m));
     for (auto& m : size_warnings(2, R.mesh.num_facets())) warnings.push_back(std::move(m));
     for (auto& m : result_warnings_2d(R, input, o2.mbo.solver, o2.mbo.max_iterations)) warnings.push_back(std::move(m));
     F->result = std::move(R);

@@ -62,6 +62,7 @@ std::vector<std::string> input_warnings(const std::string& input, const RawMesh&
   if (raw.ignored_elements > 0)
     w.push_back(fmt("%s: %zu elements were not read (faces of fewer than 3 corners, triangles whose corners "
                     "coincide, or element kinds skewframe does not use)", input.c_str(), raw.ignored_elements));
+  for (std::string& m : remesh_warnings(input, raw.mesh_size, raw.mesh_size_rule)) w.push_back(std::move(m));
   return w;
 }
 

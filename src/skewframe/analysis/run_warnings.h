@@ -16,7 +16,8 @@ namespace skewframe {
 
 // What reading the mesh changed or left out (RawMesh): faces of more than 3 corners
 // split into triangles (dim 2: the field lives on the triangles), elements of kinds not
-// read. `input` names the file.
+// read, and a model meshed again at a finer size (remesh_warnings, from its mesh_size
+// and mesh_size_rule). `input` names the file.
 std::vector<std::string> input_warnings(const std::string& input, const RawMesh& raw, int dim);
 
 // Under 1,000 or over 200,000 facets (dim 2: triangles, 3: tetrahedra).
