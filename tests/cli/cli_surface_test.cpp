@@ -234,18 +234,20 @@ TEST(CliSurface, CadPartSurfaceQuadMesh) {
   }
 }
 
-// The same part at H 0.28: no size gives a clean map (quad_map_is_clean): each folds its
-// map somewhere or has irregular vertices that are no cone; the one used, 0.294, folds
-// two triangles and has one irregular vertex that is no cone. (Which sizes are clean moves with the last bits of the field: at H 0.3
-// the first size was clean once the optimizer ran in breadth-first facet order.) So the mesh is valid but has irregular vertices beyond the 8 corners and the
-// singularities. The command says so on stderr and in
+// The same part at H 0.29: no size gives a clean map (quad_map_is_clean): each folds its
+// map somewhere or has irregular vertices that are no cone; the one used, 0.2465, folds
+// one triangle and has two irregular vertices that are no cone. (Which sizes are clean
+// moves with the last bits of the field: at H 0.3 the first size was clean once the
+// optimizer ran in breadth-first facet order; at H 0.28, used here before, once the
+// tangent bases were transported along a spanning tree.) So the mesh is valid but has
+// irregular vertices beyond the 8 corners and the singularities. The command says so on stderr and in
 // report.json (the Python module's report takes its warnings from the same
 // quad_mesh_warnings; test_quad_warns_as_the_command_does checks that path).
 TEST(CliSurface, QuadMeshWithoutACleanMapIsWarnedAbout) {
   TempDir dir;
   const std::string geo = write_temp_file(dir, "part.geo", kPartGeo);
   const std::string out = dir.file("quad");
-  const CliRun r = run_cli(SKEWFRAME_CLI, "quad " + geo + " --surface --edge-length 0.28 -o " + out + " --threads 1", dir);
+  const CliRun r = run_cli(SKEWFRAME_CLI, "quad " + geo + " --surface --edge-length 0.29 -o " + out + " --threads 1", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   const nlohmann::json j = report_of(out);
   const nlohmann::json& p = j["quad"]["parametrization"];

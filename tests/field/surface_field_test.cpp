@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <tuple>
@@ -75,6 +76,50 @@ TEST(SurfaceMesh, ConnectionAnglesAddUpToTheAngleDefectAroundAVertex) {
     EXPECT_GT(defect, 0);
     const double r = std::remainder(S - defect, 2 * kPi);
     EXPECT_NEAR(r, 0.0, 1e-12) << "vertex " << v;
+  }
+}
+
+// The tangent bases are transported along a spanning tree of the facets (TriMesh2D,
+// finish_surface): at least #F - #components pairs turn by exactly 0, on a closed
+// sphere, a torus (also with its triangles reversed) and two spheres at once; on the
+// bent parallelogram, whose planar strips make it developable (no angle defect), every
+// pair does, so it is solved without any transport. With bases along each facet's first
+// edge almost no pair had angle 0. Every basis stays orthonormal with e1 in the facet's
+// plane.
+TEST(SurfaceMesh, TangentBasesAreTransportedAlongASpanningTree) {
+  RawMesh two = cube_sphere(3);
+  {
+    const RawMesh other = transformed(cube_sphere(3), Eigen::Matrix3d::Identity(), 1.0, Vec3(5, 0, 0));
+    const int off = static_cast<int>(two.points.size());
+    two.points.insert(two.points.end(), other.points.begin(), other.points.end());
+    for (Tri f : other.triangles) two.triangles.push_back({f[0] + off, f[1] + off, f[2] + off});
+  }
+  RawMesh shuffled = torus(2, 0.7, 24, 12);
+  std::reverse(shuffled.triangles.begin(), shuffled.triangles.end());
+  for (const auto& [raw, what] : {std::pair<RawMesh, std::string>{cube_sphere(4), "sphere"},
+                                  {torus(2, 0.7, 24, 12), "torus"},
+                                  {shuffled, "torus, triangles reversed"},
+                                  {bent_parallelogram(12, 8, 2.0), "bent parallelogram"},
+                                  {two, "two spheres"}}) {
+    const bool developable = what == "bent parallelogram";
+    const TriMesh2D m = build_tri_mesh(raw);
+    const TriTopology topo = build_tri_topology(m);
+    ASSERT_TRUE(m.is_surface()) << what;
+    int zero = 0;
+    for (int e : topo.pairs) {
+      const int i = topo.edge_tris[e][0], j = topo.edge_tris[e][1];
+      zero += m.connection_angle(i, j, topo.edges[e][0], topo.edges[e][1]) == 0.0;
+    }
+    EXPECT_GE(zero, m.num_facets() - topo.num_components) << what;
+    if (developable) EXPECT_EQ(zero, static_cast<int>(topo.pairs.size())) << what;
+    else EXPECT_LT(zero, static_cast<int>(topo.pairs.size())) << what << ": a curved surface turns somewhere";
+    for (int t = 0; t < m.num_facets(); ++t) {
+      const TangentBasis& B = m.basis[t];
+      EXPECT_NEAR(B.e1.norm(), 1.0, 1e-12) << what;
+      EXPECT_NEAR(B.e1.dot(B.n), 0.0, 1e-12) << what;
+      EXPECT_NEAR(B.e2.dot(B.e1), 0.0, 1e-12) << what;
+      EXPECT_NEAR(B.n.dot(B.e2.cross(B.e1)), -1.0, 1e-12) << what;  // e2 = n x e1
+    }
   }
 }
 

@@ -111,8 +111,35 @@ GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets
     wsum_[p.i] += p.w;
     wsum_[p.j] += p.w;
   }
+  nbr_turn_start_.assign(nbr_start_.begin() + 1, nbr_start_.end());
   if (transport) {
     SKEWFRAME_CHECK(2 * static_cast<int>(m_.transport_orders.size()) == K_);
+    // Per facet, the entries that turn (angle != 0) after those that do not, so the
+    // kernels transport only those (a surface's bases are chosen so that most pairs do
+    // not turn: TriMesh2D, finish_surface).
+    for (int t = 0; t < nf_; ++t) {
+      int w = nbr_start_[t];
+      std::vector<int> turn_j;
+      std::vector<double> turn_w, turn_a;
+      for (int e = nbr_start_[t]; e < nbr_start_[t + 1]; ++e) {
+        if (angle[e] == 0) {
+          nbr_j_[w] = nbr_j_[e];
+          nbr_w_[w] = nbr_w_[e];
+          angle[w] = 0;
+          ++w;
+        } else {
+          turn_j.push_back(nbr_j_[e]);
+          turn_w.push_back(nbr_w_[e]);
+          turn_a.push_back(angle[e]);
+        }
+      }
+      nbr_turn_start_[t] = w;
+      for (std::size_t k = 0; k < turn_j.size(); ++k, ++w) {
+        nbr_j_[w] = turn_j[k];
+        nbr_w_[w] = turn_w[k];
+        angle[w] = turn_a[k];
+      }
+    }
     nbr_rot_.resize(entries * K_);
     for (std::size_t e = 0; e < entries; ++e)
       for (int q = 0; q < K_ / 2; ++q) {
@@ -179,7 +206,13 @@ struct GnKernels {
       const VecK ct = cmap(t);
       VecK r = VecK::Zero();
       double ft = 0;
-      for (int e = S.nbr_start_[t]; e < S.nbr_start_[t + 1]; ++e) {
+      const int e0 = S.nbr_start_[t], et = S.nbr_turn_start_[t], e1 = S.nbr_start_[t + 1];
+      for (int e = e0; e < et; ++e) {
+        const VecK d = ct - cmap(S.nbr_j_[e]);
+        r += S.nbr_w_[e] * d;
+        ft += 0.5 * S.nbr_w_[e] * d.dot(bw.cwiseProduct(d));
+      }
+      for (int e = et; e < e1; ++e) {
         const VecK d = ct - seen(S, e, cmap(S.nbr_j_[e]));
         r += S.nbr_w_[e] * d;
         ft += 0.5 * S.nbr_w_[e] * d.dot(bw.cwiseProduct(d));
@@ -284,12 +317,9 @@ struct GnKernels {
     auto h_times = [&](int t, const VecV& pt) -> VecV {
       const VecK ut = umap(t);
       VecK rr = VecK::Zero();
-      const int e0 = S.nbr_start_[t], e1 = S.nbr_start_[t + 1];
-      if (S.nbr_rot_.empty()) {
-        for (int e = e0; e < e1; ++e) rr += nw[e] * (ut - umap(nj[e]));
-      } else {
-        for (int e = e0; e < e1; ++e) rr += nw[e] * (ut - seen(S, e, umap(nj[e])));
-      }
+      const int e0 = S.nbr_start_[t], et = S.nbr_turn_start_[t], e1 = S.nbr_start_[t + 1];
+      for (int e = e0; e < et; ++e) rr += nw[e] * (ut - umap(nj[e]));
+      for (int e = et; e < e1; ++e) rr += nw[e] * (ut - seen(S, e, umap(nj[e])));
       VecV qt = 2 * Jf(t).template cast<double>().transpose() * bw.cwiseProduct(rr) + 2 * tau * pt;
       if (!S.plain_[t]) {
         const Eigen::Map<const VecV> frt(fr + static_cast<std::size_t>(t) * V);

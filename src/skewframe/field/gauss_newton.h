@@ -80,6 +80,10 @@ class GaussNewtonDiffusion {
   // each coefficient pair, t the entry's connection angle seen from its facet; empty
   // when every angle is 0 (planar domains, 3D).
   std::vector<double> nbr_rot_;
+  // Per facet, its first entry that turns (angle != 0): entries [nbr_start_[t],
+  // nbr_turn_start_[t]) are compared as they are, the rest after transport; without
+  // transport nbr_turn_start_[t] = nbr_start_[t + 1].
+  std::vector<int> nbr_turn_start_;
   // Per facet 1 when all its entries are free and none is in the E_b term, so the CG
   // skips the masks (the same arithmetic: the masks multiply by 1).
   std::vector<char> plain_;

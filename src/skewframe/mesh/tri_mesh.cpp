@@ -49,6 +49,8 @@ double TriMesh2D::connection_angle(int i, int j, int a, int b) const {
   double t = std::atan2(ej.y(), ej.x()) - std::atan2(ei.y(), ei.x());
   if (t > kPi) t -= 2 * kPi;
   if (t <= -kPi) t += 2 * kPi;
+  // The pairs of the bases' spanning tree (finish_surface) turn by round-off only.
+  if (std::abs(t) < 1e-12) t = 0;
   return t;
 }
 
@@ -250,18 +252,25 @@ TriMesh2D finish_planar(const RawMesh& raw, Validated V) {
 // A vertex as the input numbers it, for messages.
 std::string raw_point(const TriMesh2D& m, int v) { return std::to_string(m.raw_vertex[v]); }
 
-// Orients the triangles of a surface consistently (breadth-first over shared edges, per
-// component), outward on closed components (positive enclosed volume). Throws on
-// non-manifold edges and non-orientable components.
-void orient_surface(const RawMesh& raw, TriMesh2D& m) {
-  const int nf = m.num_facets(), nv = m.num_vertices();
-  std::unordered_map<long long, std::array<int, 3>> uses;  // edge -> up to two triangles, count
-  uses.reserve(std::size_t(nf) * 2);
-  auto key = [nv](int a, int b) { return (long long)std::min(a, b) * nv + std::max(a, b); };
+// The triangles on each edge of a surface: up to two, and how many (throws on an edge
+// of three or more). Keyed by the undirected edge, so it stays valid when triangles are
+// turned over.
+struct EdgeUses {
+  int nv = 0;
+  std::unordered_map<long long, std::array<int, 3>> by_edge;  // {first, second or -1, count}
+  long long key(int a, int b) const { return (long long)std::min(a, b) * nv + std::max(a, b); }
+  const std::array<int, 3>& at(int a, int b) const { return by_edge.at(key(a, b)); }
+};
+
+EdgeUses edge_uses(const RawMesh& raw, const TriMesh2D& m) {
+  const int nf = m.num_facets();
+  EdgeUses E;
+  E.nv = m.num_vertices();
+  E.by_edge.reserve(std::size_t(nf) * 2);
   for (int t = 0; t < nf; ++t) {
     for (int k = 0; k < 3; ++k) {
       const int a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
-      auto [it, inserted] = uses.try_emplace(key(a, b), std::array<int, 3>{t, -1, 1});
+      auto [it, inserted] = E.by_edge.try_emplace(E.key(a, b), std::array<int, 3>{t, -1, 1});
       if (inserted) continue;
       auto& u = it->second;
       if (u[2] == 2) {
@@ -273,6 +282,33 @@ void orient_surface(const RawMesh& raw, TriMesh2D& m) {
       u[2] = 2;
     }
   }
+  return E;
+}
+
+// Breadth-first over the facets from s through the edges: side(t, a, b, o) is called for
+// every side a -> b of every facet t reached, o the other triangle on that edge (-1 on a
+// boundary edge); o is entered (once) when side returns true.
+template <class Side>
+void breadth_first(const TriMesh2D& m, const EdgeUses& E, int s, Side side) {
+  std::queue<int> q;
+  q.push(s);
+  while (!q.empty()) {
+    const int t = q.front();
+    q.pop();
+    for (int k = 0; k < 3; ++k) {
+      const int a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
+      const auto& u = E.at(a, b);
+      const int o = u[2] < 2 ? -1 : u[0] == t ? u[1] : u[0];
+      if (side(t, a, b, o)) q.push(o);
+    }
+  }
+}
+
+// Orients the triangles of a surface consistently (breadth-first over shared edges, per
+// component), outward on closed components (positive enclosed volume). Throws on
+// non-orientable components.
+void orient_surface(const RawMesh& raw, TriMesh2D& m, const EdgeUses& E) {
+  const int nf = m.num_facets();
   // Does triangle t run the directed edge a -> b?
   auto runs = [&](int t, int a, int b) {
     const auto& f = m.triangles[t];
@@ -287,29 +323,22 @@ void orient_surface(const RawMesh& raw, TriMesh2D& m) {
     std::vector<int> members{s};
     comp[s] = ncomp;
     bool closed = true;
-    std::queue<int> q;
-    q.push(s);
-    while (!q.empty()) {
-      const int t = q.front();
-      q.pop();
-      for (int k = 0; k < 3; ++k) {
-        const int a = m.triangles[t][k], b = m.triangles[t][(k + 1) % 3];
-        const auto& u = uses.at(key(a, b));
-        if (u[2] < 2) { closed = false; continue; }
-        const int n = u[0] == t ? u[1] : u[0];
-        // Consistent: the neighbour runs the shared edge b -> a.
-        const bool consistent = !runs(n, a, b);
-        if (comp[n] < 0) {
-          comp[n] = ncomp;
-          if (!consistent) std::swap(m.triangles[n][1], m.triangles[n][2]);
-          members.push_back(n);
-          q.push(n);
-        } else if (!consistent) {
-          fail(raw, "the surface is not orientable (a Moebius strip or the like: triangles " +
-                        std::to_string(t) + " and " + std::to_string(n) + " cannot be oriented alike)");
-        }
+    breadth_first(m, E, s, [&](int t, int a, int b, int n) {
+      if (n < 0) { closed = false; return false; }
+      // Consistent: the neighbour runs the shared edge b -> a.
+      const bool consistent = !runs(n, a, b);
+      if (comp[n] < 0) {
+        comp[n] = ncomp;
+        if (!consistent) std::swap(m.triangles[n][1], m.triangles[n][2]);
+        members.push_back(n);
+        return true;
       }
-    }
+      if (!consistent) {
+        fail(raw, "the surface is not orientable (a Moebius strip or the like: triangles " +
+                      std::to_string(t) + " and " + std::to_string(n) + " cannot be oriented alike)");
+      }
+      return false;
+    });
     if (closed) {
       double vol = 0;
       for (int t : members) {
@@ -328,10 +357,12 @@ TriMesh2D finish_surface(const RawMesh& raw, Validated V) {
   m.points = V.pts;
   m.vertices.reserve(V.pts.size());
   for (const auto& p : V.pts) m.vertices.push_back(m.plane.to2d(p));
-  orient_surface(raw, m);
+  const EdgeUses E = edge_uses(raw, m);
+  orient_surface(raw, m, E);
   const double min_area = 1e-14 * V.diag * V.diag;
-  m.basis.resize(m.num_facets());
-  for (int t = 0; t < m.num_facets(); ++t) {
+  const int nf = m.num_facets();
+  m.basis.resize(nf);
+  for (int t = 0; t < nf; ++t) {
     const auto& f = m.triangles[t];
     const Vec3 a = m.points[f[1]] - m.points[f[0]], b = m.points[f[2]] - m.points[f[0]];
     const Vec3 c = a.cross(b);
@@ -340,6 +371,31 @@ TriMesh2D finish_surface(const RawMesh& raw, Validated V) {
     B.n = c.normalized();
     B.e1 = a.normalized();
     B.e2 = B.n.cross(B.e1);
+  }
+  // The gauge (MATH.md sec. 9): the first facet of each component keeps e1 along its
+  // first edge; every other facet takes its breadth-first parent's e1 transported
+  // across their shared edge (the edge has the same angle in both bases). The pairs
+  // of that spanning tree then have connection angle 0 (TriMesh2D::connection_angle),
+  // so the solvers transport coefficients across the other pairs only: on a
+  // developable surface (a bent plate) they are the only ones that turn at all, by the
+  // angle defects around their cycles. Any gauge gives the same fields; this one
+  // saves work.
+  std::vector<char> seen(nf, 0);
+  for (int s = 0; s < nf; ++s) {
+    if (seen[s]) continue;
+    seen[s] = 1;
+    breadth_first(m, E, s, [&](int t, int a, int b, int o) {
+      if (o < 0 || seen[o]) return false;
+      seen[o] = 1;
+      // d at angle alpha in t's basis; o's e1 is d turned by -alpha about o's normal.
+      const Vec3 d = (m.points[b] - m.points[a]).normalized();
+      const double alpha = std::atan2(d.dot(m.basis[t].e2), d.dot(m.basis[t].e1));
+      TangentBasis& B = m.basis[o];
+      const Vec3 w = B.n.cross(d);
+      B.e1 = (std::cos(alpha) * d - std::sin(alpha) * w).normalized();
+      B.e2 = B.n.cross(B.e1);
+      return true;
+    });
   }
   carry_hints(raw, V.newid, m);
   return std::move(m);

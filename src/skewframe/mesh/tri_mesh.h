@@ -5,7 +5,9 @@
 //    and `plane` maps results back to 3D). Triangles are counter-clockwise in the plane
 //    frame, and every facet's tangent basis is the plane frame's (e1, e2).
 //  - Surface (is_surface()): `points` holds the 3D positions and `basis` a tangent basis
-//    per facet (e1 along its edge f[0] -> f[1], n its unit normal, e2 = n x e1);
+//    per facet (n its unit normal, e2 = n x e1; e1 along the edge f[0] -> f[1] on the
+//    first facet of each component, transported from its breadth-first parent across
+//    their shared edge on every other, so the pairs of that spanning tree do not turn);
 //    triangles are consistently oriented (counter-clockwise about n; on a closed
 //    component n points outward). `vertices` then holds the projection onto the fitted
 //    plane, which no field computation reads.
