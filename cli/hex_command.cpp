@@ -85,6 +85,19 @@ int run_hex(HexArgs h) {
 
   HexOptions3D ho;
   ho.edge_length = h.edge_length;
+  // One line per size tried: a large part takes minutes per size.
+  if (!a.quiet) {
+    ho.on_attempt = [](int k, int n, const HexResult3D& r, double s) {
+      if (r.valid)
+        std::fprintf(stderr, "skewframe: hex: size %d of at most %d: valid at H %.4g, %d hexes, %.1f s\n", k, n,
+                     r.edge_length, r.quality.hexes, s);
+      else if (r.failure.find(" at H ") != std::string::npos)  // the reason names the size
+        std::fprintf(stderr, "skewframe: hex: size %d of at most %d: %s, %.1f s\n", k, n, r.failure.c_str(), s);
+      else
+        std::fprintf(stderr, "skewframe: hex: size %d of at most %d: H %.4g: %s, %.1f s\n", k, n, r.edge_length,
+                     r.failure.c_str(), s);
+    };
+  }
   HexResult3D X;
   try {
     X = hex_mesh_3d(R.mesh, R.topo, R.field, ho);

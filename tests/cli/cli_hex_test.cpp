@@ -225,6 +225,37 @@ TEST(CliHex, ThirtyDegreeCornerNeedsTheSkewedField) {
   EXPECT_LT(h.at("quality").at("scaled_jacobian").at("min").get<double>(), std::sin(45 * 3.14159265358979 / 180));
 }
 
+// Progress: one stderr line per size tried, with its outcome and the time so far; a run
+// that fails at every size lists all seven before the error, a valid one stops at the
+// first valid size. -q prints none of them.
+TEST(CliHex, ProgressNamesEverySizeTried) {
+  TempDir dir;
+  const std::string geo = skewframe::test::write_temp_file(dir, "acute30.geo", kAcute30Block);
+  const CliRun fail = run_cli("hex " + geo + " --size 0.15 --edge-length 0.2 --init smooth --max-iterations 0 "
+                              "--continuation 0 -o " + dir.file("cross"), dir);
+  ASSERT_EQ(fail.code, 4) << fail.err;
+  for (int k = 1; k <= 7; ++k) {
+    const std::string line = "skewframe: hex: size " + std::to_string(k) + " of at most 7: ";
+    const auto at = fail.err.find(line);
+    ASSERT_NE(at, std::string::npos) << line << "\n" << fail.err;
+    const std::string rest = fail.err.substr(at + line.size(), fail.err.find('\n', at) - at - line.size());
+    EXPECT_NE(rest.find("tets flipped in the parametrization"), std::string::npos) << rest;
+    EXPECT_NE(rest.find(" at H "), std::string::npos) << rest;
+    EXPECT_EQ(rest.substr(rest.size() - 2), " s") << rest;
+  }
+  EXPECT_EQ(fail.err.find("size 8 of"), std::string::npos) << fail.err;
+  EXPECT_LT(fail.err.find("size 7 of at most 7"), fail.err.find("no valid hex mesh")) << fail.err;
+
+  const std::string box = skewframe::test::write_temp_file(dir, "sheared.geo", kShearedBox);
+  const CliRun ok = run_cli("hex " + box + " --size 0.25 --edge-length 0.25 -o " + dir.file("ok"), dir);
+  ASSERT_EQ(ok.code, 0) << ok.err;
+  EXPECT_NE(ok.err.find("skewframe: hex: size 1 of at most 7: valid at H 0.25, 64 hexes, "), std::string::npos) << ok.err;
+  EXPECT_EQ(ok.err.find("size 2 of"), std::string::npos) << ok.err;
+  const CliRun quiet = run_cli("hex " + box + " --size 0.25 --edge-length 0.25 -q -o " + dir.file("quiet"), dir);
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+}
+
 TEST(CliHex, FailuresWriteNothing) {
   TempDir dir;
   const std::string box = skewframe::test::write_temp_file(dir, "box.geo", kBox);

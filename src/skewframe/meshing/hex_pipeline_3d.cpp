@@ -87,9 +87,11 @@ HexResult3D hex_mesh_3d(const TetMesh& mesh, const TetTopology& topo, const Fram
   const double H = opt.edge_length > 0 ? opt.edge_length : 3 * mean_edge_length_3d(mesh, topo);
   HexResult3D first;
   std::map<std::string, double> times;
+  const auto t0 = std::chrono::steady_clock::now();
   for (int a = 0; a < std::max(1, opt.attempts); ++a) {
     const double scale = a == 0 ? 1.0 : 1.0 + ((a + 1) / 2) * 0.05 * (a % 2 ? -1 : 1);
     HexResult3D R = hex_mesh_at(mesh, topo, field, opt, H * scale);
+    if (opt.on_attempt) opt.on_attempt(a + 1, std::max(1, opt.attempts), R, seconds_since(t0));
     for (const auto& [k, v] : R.timings_s) times[k] += v;
     R.requested_edge_length = H;
     R.attempts = a + 1;

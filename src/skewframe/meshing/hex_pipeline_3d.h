@@ -3,6 +3,7 @@
 // the quality and fit measures (hex_quality.h), with the validity test every written hex
 // mesh passes. The CLI (`skewframe hex`) fills the options, calls this and writes.
 #pragma once
+#include <functional>
 #include <map>
 #include <string>
 
@@ -13,6 +14,8 @@
 
 namespace skewframe {
 
+struct HexResult3D;
+
 struct HexOptions3D {
   // Target distance H between hex layers; <= 0: 3 x the mean edge length of the tet mesh.
   double edge_length = 0;
@@ -20,6 +23,9 @@ struct HexOptions3D {
   // When the mesh at H is not valid, retry with H scaled by 0.95, 1.05, 0.9, 1.1, ...
   // (at most `attempts` runs in all) and keep the first valid one.
   int attempts = 7;
+  // Called after each attempt (progress on long runs): its number (1-based), the most
+  // that will run, its result and the seconds since hex_mesh_3d began.
+  std::function<void(int attempt, int attempts, const HexResult3D& result, double seconds)> on_attempt;
 };
 
 struct HexResult3D {
