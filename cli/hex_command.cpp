@@ -107,7 +107,11 @@ int run_hex(HexArgs h) {
   X.timings_s["read"] = t_read;
   X.timings_s["field"] = field_s;
   if (!X.valid) {
-    const std::string tried = X.attempts > 1 ? " (" + std::to_string(X.attempts) + " sizes from 0.85 H to 1.15 H tried)" : "";
+    const std::string tried =
+        X.folds_from_field ? " (" + std::to_string(X.attempts) + " sizes tried, the last two folding more than 20 tets each: "
+                                 "folds that come from the field, which no other size undoes)"
+        : X.attempts > 1   ? " (" + std::to_string(X.attempts) + " sizes from 0.85 H to 1.15 H tried)"
+                           : "";
     throw NumericalError(a.input + ": no valid hex mesh: " + X.failure + tried);
   }
   if (X.attempts > 1) {

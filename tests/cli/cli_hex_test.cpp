@@ -225,32 +225,58 @@ TEST(CliHex, ThirtyDegreeCornerNeedsTheSkewedField) {
   EXPECT_LT(h.at("quality").at("scaled_jacobian").at("min").get<double>(), std::sin(45 * 3.14159265358979 / 180));
 }
 
-// Progress: one stderr line per size tried, with its outcome and the time so far; a run
-// that fails at every size lists all seven before the error, a valid one stops at the
-// first valid size. -q prints none of them.
+// Progress: one stderr line per size tried, with its outcome and the time so far. A
+// cylinder whose map folds a few tets (4 to 6) at every size lists all seven before the
+// error; the 30 deg block's cross field folds hundreds at the first two sizes, which
+// ends the search there (folds from the field: HexResult3D::folds_from_field) and says
+// why; a valid mesh stops at the first valid size. -q prints none of them.
 TEST(CliHex, ProgressNamesEverySizeTried) {
   TempDir dir;
-  const std::string geo = skewframe::test::write_temp_file(dir, "acute30.geo", kAcute30Block);
-  const CliRun fail = run_cli("hex " + geo + " --size 0.15 --edge-length 0.2 --init smooth --max-iterations 0 "
-                              "--continuation 0 -o " + dir.file("cross"), dir);
-  ASSERT_EQ(fail.code, 4) << fail.err;
+  // The lines "skewframe: hex: size k of at most 7: ..." in order, without the prefix.
+  auto size_lines = [](const std::string& err) {
+    std::vector<std::string> lines;
+    for (std::size_t at = 0; (at = err.find("skewframe: hex: size ", at)) != std::string::npos;) {
+      const std::size_t end = err.find('\n', at);
+      lines.push_back(err.substr(at + 21, end - at - 21));
+      at = end;
+    }
+    return lines;
+  };
+  const std::string cyl = skewframe::test::write_temp_file(
+      dir, "cyl.geo", "SetFactory(\"OpenCASCADE\");\nCylinder(1) = {0, 0, 0, 0, 0, 1, 0.5, 2*Pi};\n");
+  const CliRun few = run_cli("hex " + cyl + " --size 0.1 --edge-length 0.15 -o " + dir.file("cyl"), dir);
+  ASSERT_EQ(few.code, 4) << few.err;
+  const auto seven = size_lines(few.err);
+  ASSERT_EQ(seven.size(), 7u) << few.err;
   for (int k = 1; k <= 7; ++k) {
-    const std::string line = "skewframe: hex: size " + std::to_string(k) + " of at most 7: ";
-    const auto at = fail.err.find(line);
-    ASSERT_NE(at, std::string::npos) << line << "\n" << fail.err;
-    const std::string rest = fail.err.substr(at + line.size(), fail.err.find('\n', at) - at - line.size());
-    EXPECT_NE(rest.find("tets flipped in the parametrization"), std::string::npos) << rest;
-    EXPECT_NE(rest.find(" at H "), std::string::npos) << rest;
-    EXPECT_EQ(rest.substr(rest.size() - 2), " s") << rest;
+    const std::string& l = seven[k - 1];
+    EXPECT_EQ(l.rfind(std::to_string(k) + " of at most 7: ", 0), 0u) << l;
+    EXPECT_NE(l.find("tets flipped in the parametrization"), std::string::npos) << l;
+    EXPECT_NE(l.find(" at H "), std::string::npos) << l;
+    EXPECT_EQ(l.substr(l.size() - 2), " s") << l;
   }
-  EXPECT_EQ(fail.err.find("size 8 of"), std::string::npos) << fail.err;
-  EXPECT_LT(fail.err.find("size 7 of at most 7"), fail.err.find("no valid hex mesh")) << fail.err;
+  EXPECT_NE(few.err.find("(7 sizes from 0.85 H to 1.15 H tried)"), std::string::npos) << few.err;
+  EXPECT_LT(few.err.find("size 7 of at most 7"), few.err.find("no valid hex mesh")) << few.err;
+
+  const std::string acute = skewframe::test::write_temp_file(dir, "acute30.geo", kAcute30Block);
+  const CliRun many = run_cli("hex " + acute + " --size 0.15 --edge-length 0.2 --init smooth --max-iterations 0 "
+                              "--continuation 0 -o " + dir.file("cross"), dir);
+  ASSERT_EQ(many.code, 4) << many.err;
+  const auto two = size_lines(many.err);
+  ASSERT_EQ(two.size(), 2u) << many.err;
+  for (const std::string& l : two) {
+    const int folds = std::stoi(l.substr(l.find(": ") + 2));
+    EXPECT_GT(folds, 20) << l;
+  }
+  EXPECT_NE(many.err.find("(2 sizes tried, the last two folding more than 20 tets each: folds that come from the field"),
+            std::string::npos) << many.err;
 
   const std::string box = skewframe::test::write_temp_file(dir, "sheared.geo", kShearedBox);
   const CliRun ok = run_cli("hex " + box + " --size 0.25 --edge-length 0.25 -o " + dir.file("ok"), dir);
   ASSERT_EQ(ok.code, 0) << ok.err;
-  EXPECT_NE(ok.err.find("skewframe: hex: size 1 of at most 7: valid at H 0.25, 64 hexes, "), std::string::npos) << ok.err;
-  EXPECT_EQ(ok.err.find("size 2 of"), std::string::npos) << ok.err;
+  const auto one = size_lines(ok.err);
+  ASSERT_EQ(one.size(), 1u) << ok.err;
+  EXPECT_EQ(one[0].rfind("1 of at most 7: valid at H 0.25, 64 hexes, ", 0), 0u) << one[0];
   const CliRun quiet = run_cli("hex " + box + " --size 0.25 --edge-length 0.25 -q -o " + dir.file("quiet"), dir);
   ASSERT_EQ(quiet.code, 0) << quiet.err;
   EXPECT_EQ(quiet.err, "");

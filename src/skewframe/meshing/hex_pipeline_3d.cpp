@@ -88,6 +88,8 @@ HexResult3D hex_mesh_3d(const TetMesh& mesh, const TetTopology& topo, const Fram
   HexResult3D first;
   std::map<std::string, double> times;
   const auto t0 = std::chrono::steady_clock::now();
+  constexpr int kFieldFolds = 20;
+  bool previous_many_folds = false;
   for (int a = 0; a < std::max(1, opt.attempts); ++a) {
     const double scale = a == 0 ? 1.0 : 1.0 + ((a + 1) / 2) * 0.05 * (a % 2 ? -1 : 1);
     HexResult3D R = hex_mesh_at(mesh, topo, field, opt, H * scale);
@@ -96,11 +98,22 @@ HexResult3D hex_mesh_3d(const TetMesh& mesh, const TetTopology& topo, const Fram
     R.requested_edge_length = H;
     R.attempts = a + 1;
     // A field the map cannot follow at any size (e.g. singular edges without a cut) is
-    // not retried.
-    const bool size_independent = !R.map.ok;
+    // not retried, nor one whose map folds more than kFieldFolds tets at two sizes in a
+    // row: a size change undoes the few folds of a rounding conflict, while dozens come
+    // from the field's singular graph, at every size (on the CAD set: i11o 91 to 116
+    // tets at each of its seven sizes, n13o 554 to 556, i01o 773 after 370 s; none of
+    // its failing models meshed at a later size).
+    const bool many_folds = R.map.ok && R.map.flipped_tets > kFieldFolds;
+    const bool size_independent = !R.map.ok || (many_folds && previous_many_folds);
+    previous_many_folds = many_folds;
     if (R.valid || size_independent) {
       R.timings_s = times;
-      if (!R.valid && a > 0) { first.timings_s = times; first.attempts = a + 1; return first; }
+      if (!R.valid && a > 0) {
+        first.timings_s = times;
+        first.attempts = a + 1;
+        first.folds_from_field = many_folds;
+        return first;
+      }
       return R;
     }
     if (a == 0) first = std::move(R);

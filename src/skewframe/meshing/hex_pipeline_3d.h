@@ -21,7 +21,8 @@ struct HexOptions3D {
   double edge_length = 0;
   double max_volume_error = 0.01;  // relative
   // When the mesh at H is not valid, retry with H scaled by 0.95, 1.05, 0.9, 1.1, ...
-  // (at most `attempts` runs in all) and keep the first valid one.
+  // (at most `attempts` runs in all) and keep the first valid one; not after two sizes
+  // in a row whose maps fold more than 20 tets (HexResult3D::folds_from_field).
   int attempts = 7;
   // Called after each attempt (progress on long runs): its number (1-based), the most
   // that will run, its result and the seconds since hex_mesh_3d began.
@@ -32,6 +33,9 @@ struct HexResult3D {
   double edge_length = 0;       // H used
   double requested_edge_length = 0;
   int attempts = 1;
+  // The sizes stopped early: the last two tried both folded more than 20 tets, folds that
+  // come from the field (its singular graph), which no other size undoes.
+  bool folds_from_field = false;
   double mean_edge_length = 0;  // measured on the hex mesh
   GridMap3D map;
   HexExtraction3D extraction;
