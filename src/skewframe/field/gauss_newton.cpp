@@ -8,6 +8,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "skewframe/core/chunked_sum.h"
 #include "skewframe/core/errors.h"
@@ -117,27 +118,24 @@ GaussNewtonDiffusion::GaussNewtonDiffusion(SmoothnessModel model, int num_facets
     // Per facet, the entries that turn (angle != 0) after those that do not, so the
     // kernels transport only those (a surface's bases are chosen so that most pairs do
     // not turn: TriMesh2D, finish_surface).
+    std::vector<std::tuple<int, double, double>> turning;  // (neighbour, weight, angle), reused
     for (int t = 0; t < nf_; ++t) {
       int w = nbr_start_[t];
-      std::vector<int> turn_j;
-      std::vector<double> turn_w, turn_a;
+      turning.clear();
       for (int e = nbr_start_[t]; e < nbr_start_[t + 1]; ++e) {
-        if (angle[e] == 0) {
-          nbr_j_[w] = nbr_j_[e];
-          nbr_w_[w] = nbr_w_[e];
-          angle[w] = 0;
-          ++w;
-        } else {
-          turn_j.push_back(nbr_j_[e]);
-          turn_w.push_back(nbr_w_[e]);
-          turn_a.push_back(angle[e]);
+        if (angle[e] != 0) {
+          turning.emplace_back(nbr_j_[e], nbr_w_[e], angle[e]);
+          continue;
         }
+        nbr_j_[w] = nbr_j_[e];
+        nbr_w_[w] = nbr_w_[e];
+        angle[w++] = 0;
       }
       nbr_turn_start_[t] = w;
-      for (std::size_t k = 0; k < turn_j.size(); ++k, ++w) {
-        nbr_j_[w] = turn_j[k];
-        nbr_w_[w] = turn_w[k];
-        angle[w] = turn_a[k];
+      for (const auto& [j, pw, a] : turning) {
+        nbr_j_[w] = j;
+        nbr_w_[w] = pw;
+        angle[w++] = a;
       }
     }
     nbr_rot_.resize(entries * K_);
