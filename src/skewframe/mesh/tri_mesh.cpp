@@ -376,10 +376,11 @@ TriMesh2D finish_surface(const RawMesh& raw, Validated V) {
   // first edge; every other facet takes its breadth-first parent's e1 transported
   // across their shared edge (the edge has the same angle in both bases). The pairs
   // of that spanning tree then have connection angle 0 (TriMesh2D::connection_angle),
-  // so the solvers transport coefficients across the other pairs only: on a
-  // developable surface (a bent plate) they are the only ones that turn at all, by the
-  // angle defects around their cycles. Any gauge gives the same fields; this one
-  // saves work.
+  // so the solvers transport coefficients across the other pairs only. Those turn by
+  // the holonomy of the cycle each closes (the angle defects it encloses): by round-off
+  // alone on a developable surface such as a plate bent along straight rulings, which
+  // then has no turning pair at all. Any gauge gives the same fields; this one saves
+  // work.
   std::vector<char> seen(nf, 0);
   for (int s = 0; s < nf; ++s) {
     if (seen[s]) continue;
